@@ -1,0 +1,123 @@
+// The `wetdem` command: a thin layer over the library. It parses the command line,
+// builds the config tree (file, then --set overrides), and hands over to the runner.
+// Exit codes: 0 success, 1 runtime failure, 2 bad input (config, files, command line).
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "io/config.hpp"
+#include "sim/runner.hpp"
+#include "sim/sim_config.hpp"
+#include "sweep/sweep.hpp"
+#include "tools/tools.hpp"
+
+namespace {
+
+wetdem::config::Tree make_tree(const std::string& file, const std::vector<std::string>& sets) {
+  wetdem::config::Tree t;
+  if (!file.empty()) wetdem::config::parse_file(file, t);
+  for (const auto& s : sets) wetdem::config::apply_override(s, t);
+  // record particles.file as an absolute path so OUT/config.toml is self-contained
+  if (t.is_set("particles.file")) {
+    std::string f = t.get_string("particles.file");
+    if (!f.empty() && f[0] != '/') {
+      const std::string base = t.origin("particles.file").rfind("--set", 0) == 0 ? "." : t.base_dir;
+      f = std::filesystem::absolute(std::filesystem::path(base) / f).lexically_normal().string();
+      t.set("particles.file", f, t.origin("particles.file"));
+    }
+  }
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"wetdem: 2D discrete-element simulation of sheared wet and dry granular packs\n"
+               "(Kovalcinova, Kondic et al., 'Energy dissipation in sheared wet granular assemblies')"};
+  app.set_version_flag("--version", std::string("wetdem ") + WETDEM_VERSION);
+  app.require_subcommand(1);
+
+  std::string cfg_file, out_dir = "out", resume_dir;
+  std::vector<std::string> sets;
+  int threads = 1;
+  bool quiet = false;
+
+  auto* run = app.add_subcommand("run", "run a simulation (no CONFIG: the built-in default, a shortened wet shear cell)");
+  run->add_option("config", cfg_file, "config file (TOML)");
+  run->add_option("--set", sets, "override a key: --set section.key=value (repeatable)");
+  run->add_option("--out", out_dir, "output directory")->capture_default_str();
+  run->add_option("--threads", threads, "OpenMP threads (results are identical for any number)")->check(CLI::Range(1, 1024));
+  run->add_flag("--quiet,-q", quiet, "no progress lines");
+  run->add_option("--resume", resume_dir, "continue the run in DIR from its last checkpoint");
+
+  auto* cfg = app.add_subcommand("config", "print the fully resolved config, every default included, with comments");
+  cfg->add_option("config", cfg_file, "config file (TOML)");
+  cfg->add_option("--set", sets, "override a key (repeatable)");
+
+  std::string sweep_file;
+  int jobs = 1;
+  auto* sweep = app.add_subcommand("sweep", "run a grid of configs (base config × lists of overrides × seeds)");
+  sweep->add_option("sweep", sweep_file, "sweep file (TOML)")->required();
+  sweep->add_option("--jobs", jobs, "runs at a time on this machine")->check(CLI::Range(1, 1024));
+  sweep->add_option("--out", out_dir, "sweep output directory")->capture_default_str();
+  sweep->add_flag("--quiet,-q", quiet, "no progress lines");
+
+  std::string dir;
+  auto* plot = app.add_subcommand("plot", "draw the paper's figures (PNG, PDF) from a run or sweep directory");
+  plot->add_option("dir", dir, "run or sweep output directory")->required();
+  auto* render = app.add_subcommand("render", "draw pictures of the pack (PNG) and a movie of a cycle (MP4)");
+  render->add_option("dir", dir, "run output directory with snapshots")->required();
+  std::vector<std::string> extra;
+  plot->add_option("args", extra, "extra arguments for the script");
+  render->add_option("args", extra, "extra arguments for the script");
+  plot->allow_extras();
+  render->allow_extras();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  try {
+    if (run->parsed()) {
+      wetdem::RunOptions opt;
+      opt.threads = threads;
+      opt.quiet = quiet;
+      if (!resume_dir.empty()) {
+        if (!cfg_file.empty() || !sets.empty())
+          throw wetdem::InputError("--resume takes the config from the checkpoint: give no CONFIG and no --set with it");
+        opt.resume = true;
+        opt.out_dir = resume_dir;
+        return wetdem::run_simulation(wetdem::config::Tree{}, opt);
+      }
+      opt.out_dir = out_dir;
+      return wetdem::run_simulation(make_tree(cfg_file, sets), opt);
+    }
+    if (cfg->parsed()) {
+      const auto tree = make_tree(cfg_file, sets);
+      const auto c = wetdem::resolve(tree);
+      std::fputs(wetdem::config::render(tree, wetdem::resolved_extras(c)).c_str(), stdout);
+      return 0;
+    }
+    if (sweep->parsed()) return wetdem::sweep::run_sweep(sweep_file, out_dir, jobs, quiet, argv[0]);
+    if (plot->parsed()) return wetdem::tools::run_python("plot_paper.py", dir, extra, argv[0]);
+    if (render->parsed()) return wetdem::tools::run_python("render.py", dir, extra, argv[0]);
+  } catch (const wetdem::InputError& e) {
+    std::fprintf(stderr, "wetdem: error: %s\n", e.what());
+    return 2;
+  } catch (const wetdem::RuntimeError& e) {
+    std::fprintf(stderr, "wetdem: runtime error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wetdem: unexpected error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

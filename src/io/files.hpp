@@ -1,0 +1,96 @@
+#pragma once
+// Output files that survive a kill at any moment:
+//  - write_atomic(): whole files (config.toml, final_state.csv, summary.json) are
+//    written to a temporary file in the same directory, fsync'ed, then renamed over the
+//    target, so a reader sees the old file or the new one, never a half one;
+//  - StreamFile: row-by-row files (timeseries.csv, cycles.csv, ...) are written as
+//    NAME.partial while the run goes on and renamed to NAME when it ends. A killed run
+//    leaves only .partial files; `wetdem run --resume` truncates them to the length
+//    recorded in the last checkpoint and continues them.
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace wetdem::io {
+
+/// Write `content` to `path` atomically. Throws RuntimeError on failure (disk full, ...).
+void write_atomic(const std::string& path, const std::string& content);
+
+/// Create a directory (and parents). Throws InputError if impossible (e.g. not writable).
+void make_dirs(const std::string& path);
+bool file_exists(const std::string& path);
+std::string read_file(const std::string& path);
+
+class StreamFile {
+ public:
+  StreamFile() = default;
+  ~StreamFile();
+  StreamFile(const StreamFile&) = delete;
+  StreamFile& operator=(const StreamFile&) = delete;
+
+  /// Open NAME.partial, truncated to `offset` bytes (0: new file). With offset > 0 the
+  /// file must exist and be at least that long.
+  void open(const std::string& path, std::uint64_t offset = 0);
+  void write(const std::string& s);
+  void flush();  ///< fflush + fsync
+  std::uint64_t offset() const { return offset_; }
+  /// Flush, close and rename NAME.partial to NAME.
+  void finish();
+  bool is_open() const { return f_ != nullptr; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::FILE* f_ = nullptr;
+  std::string path_;
+  std::uint64_t offset_ = 0;
+};
+
+/// Format a double for CSV/JSON: shortest representation that round-trips ("nan", "inf").
+std::string num(double v);
+
+/// CSV row builder.
+class CsvRow {
+ public:
+  CsvRow& add(double v);
+  CsvRow& add(std::int64_t v);
+  CsvRow& add(const std::string& s);
+  std::string str() const { return line_ + "\n"; }
+
+ private:
+  void sep() {
+    if (!first_) line_ += ',';
+    first_ = false;
+  }
+  std::string line_;
+  bool first_ = true;
+};
+
+std::string csv_header(const std::vector<std::string>& cols);
+
+/// Minimal JSON writer (objects, arrays, numbers, strings, booleans); NaN -> null.
+class Json {
+ public:
+  Json& begin_object(const std::string& key = "");
+  Json& end_object();
+  Json& begin_array(const std::string& key = "");
+  Json& end_array();
+  Json& kv(const std::string& key, double v);
+  Json& kv(const std::string& key, std::int64_t v);
+  Json& kv(const std::string& key, int v) { return kv(key, static_cast<std::int64_t>(v)); }
+  Json& kv(const std::string& key, bool v);
+  Json& kv(const std::string& key, const std::string& v);
+  Json& kv(const std::string& key, const char* v) { return kv(key, std::string(v)); }
+  Json& value(double v);
+  Json& value(const std::string& v);
+  std::string str() const { return out_ + "\n"; }
+
+ private:
+  void prefix(const std::string& key);
+  static std::string quote(const std::string& s);
+  std::string out_;
+  std::vector<bool> first_{true};
+  int depth_ = 0;
+};
+
+}  // namespace wetdem::io

@@ -1,0 +1,61 @@
+#pragma once
+// Snapshots for ParaView and OVITO (output.snapshot_every, output.snapshot_format):
+//   OUT/snapshots/particles_NNNNNN.vtp  VTK XML PolyData: one vertex per particle with
+//       id, radius, velocity, omega, group, wall, fn_total (Σ |contact normal force|),
+//       fn_norm (fn_total over its mean over system particles, the paper's Fig. 2
+//       colour), n_contacts, n_bridges, d2min (last interval; NaN when none);
+//   OUT/snapshots/contacts_NNNNNN.vtp   the contact/bridge network: a line between the
+//       centres of every touching or bridged pair with fn, ft, fcap, bridge, contact;
+//   OUT/particles.pvd, OUT/contacts.pvd collections (ParaView plays them in time);
+//   OUT/snapshots/dump.lammpstrj        LAMMPS dump text (OVITO), format "lammps"/"both".
+// Every snapshot file is written atomically; the index and the dump are streams whose
+// lengths the checkpoint records, so a resumed run continues them without duplicates.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/files.hpp"
+
+namespace wetdem {
+
+class Simulation;
+
+/// Per-particle and per-contact quantities of a snapshot (also used by tests).
+struct SnapshotData {
+  std::vector<double> fn_total, fn_norm, d2min;
+  std::vector<std::int32_t> n_contacts, n_bridges;
+  struct Edge {
+    std::int32_t i, j;
+    double fn, ft, fcap;
+    bool contact, bridge;
+  };
+  std::vector<Edge> edges;
+};
+SnapshotData snapshot_data(const Simulation& sim);
+
+class SnapshotWriter {
+ public:
+  SnapshotWriter(std::string out_dir, std::string format) : out_(std::move(out_dir)), format_(std::move(format)) {}
+  void open(bool resume, std::int64_t count, std::uint64_t off_index, std::uint64_t off_dump);
+  void write(const Simulation& sim);
+  void flush();
+  void finish();
+  std::int64_t count() const { return count_; }
+  std::uint64_t index_offset() const { return index_.is_open() ? index_.offset() : 0; }
+  std::uint64_t dump_offset() const { return dump_.is_open() ? dump_.offset() : 0; }
+
+ private:
+  void write_pvd();
+  std::string out_, format_;
+  bool open_ = false;
+  std::int64_t count_ = 0;
+  io::StreamFile index_, dump_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+/// VTK XML PolyData text for the particles / the contact network of a simulation.
+std::string particles_vtp(const Simulation& sim, const SnapshotData& d);
+std::string contacts_vtp(const Simulation& sim, const SnapshotData& d);
+std::string lammps_dump(const Simulation& sim, const SnapshotData& d);
+
+}  // namespace wetdem

@@ -1,0 +1,298 @@
+#include "neighbor/pair_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <tuple>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace wetdem {
+
+void PairList::clear() {
+  for (auto* v : {&i, &j}) v->clear();
+  for (auto* v : {&dsum_half, &m_red, &cap_d, &cap_f0, &cap_k, &s_max, &xi, &fdn, &fdt}) v->clear();
+  flags.clear();
+  block_pair_begin.clear();
+  spill_slot.clear();
+  spill_order.clear();
+  spill_target.clear();
+  spill_block_begin.clear();
+  n_spill = 0;
+}
+
+bool NeighborBuilder::needs_rebuild(const Particles& p) const {
+  if (ref_x_.size() != p.size()) return true;
+  const double lim = 0.25 * skin_ * skin_;
+  const std::size_t n = p.size();
+  const double* x = p.x.data();
+  const double* y = p.y.data();
+  const double* rx = ref_x_.data();
+  const double* ry = ref_y_.data();
+  double mx = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double dx = x[k] - rx[k], dy = y[k] - ry[k];
+    mx = std::max(mx, dx * dx + dy * dy);
+  }
+  return !(mx <= lim);  // NaN positions also force a rebuild (and are caught by health checks)
+}
+
+void build_blocks(PairList& pl, std::size_t n_particles) {
+  const std::int32_t B = PairList::kBlockRows;
+  const std::size_t nb = (n_particles + B - 1) / B;
+  pl.block_pair_begin.assign(nb + 1, 0);
+  const std::size_t np = pl.size();
+  // pairs are sorted by i: block b owns pairs with i in [b B, (b+1) B)
+  std::size_t p = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    pl.block_pair_begin[b] = static_cast<std::int32_t>(p);
+    const std::int64_t hi = static_cast<std::int64_t>(b + 1) * B;
+    while (p < np && pl.i[p] < hi) ++p;
+  }
+  pl.block_pair_begin[nb] = static_cast<std::int32_t>(np);
+  pl.spill_slot.assign(np, -1);
+  pl.spill_target.clear();
+  std::int32_t ns = 0;
+  for (std::size_t q = 0; q < np; ++q) {
+    if (pl.i[q] / B != pl.j[q] / B) {
+      pl.spill_slot[q] = ns++;
+      pl.spill_target.push_back(pl.j[q]);
+    }
+  }
+  pl.n_spill = ns;
+  pl.spill_order.resize(static_cast<std::size_t>(ns));
+  std::iota(pl.spill_order.begin(), pl.spill_order.end(), 0);
+  std::stable_sort(pl.spill_order.begin(), pl.spill_order.end(),
+                   [&](std::int32_t a, std::int32_t b) { return pl.spill_target[a] < pl.spill_target[b]; });
+  pl.spill_block_begin.assign(nb + 1, 0);
+  std::size_t s = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    pl.spill_block_begin[b] = static_cast<std::int32_t>(s);
+    const std::int64_t hi = static_cast<std::int64_t>(b + 1) * B;
+    while (s < pl.spill_order.size() && pl.spill_target[pl.spill_order[s]] < hi) ++s;
+  }
+  pl.spill_block_begin[nb] = ns;
+}
+
+namespace {
+
+struct OldState {
+  std::int64_t key;
+  double xi, fdn, fdt;
+  std::uint8_t flags;
+};
+
+inline std::int64_t pair_key(std::int32_t a, std::int32_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::int64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+}
+
+}  // namespace
+
+void NeighborBuilder::build(Particles& p, const Domain& dom, const BridgeSetup& bs, PairList& pl,
+                            std::vector<std::int32_t>& perm) {
+  const std::size_t n = p.size();
+  const std::size_t ns = p.n_system;
+  perm.clear();
+
+  // 1. remember the history of touching / bridged pairs by their stable ids
+  std::vector<OldState> carried;
+  for (std::size_t q = 0; q < pl.size(); ++q) {
+    const std::uint8_t f = pl.flags[q];
+    if (f & (pairflag::contact | pairflag::bridge)) {
+      // keys by id for now; mapped to new indices after the sort
+      carried.push_back({pair_key(p.id[pl.i[q]], p.id[pl.j[q]]), pl.xi[q], pl.fdn[q], pl.fdt[q],
+                         static_cast<std::uint8_t>(f & (pairflag::contact | pairflag::bridge))});
+    }
+  }
+
+  // 2. wrap periodic coordinates
+  if (dom.periodic()) {
+    for (std::size_t k = 0; k < n; ++k) {
+      p.x[k] = dom.wrap_x(p.x[k]);
+      p.y[k] = dom.wrap_y(p.y[k]);
+    }
+  }
+
+  // 3. cell grid
+  double dmax = 0.0;
+  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
+  for (std::size_t k = 0; k < n; ++k) {
+    dmax = std::max(dmax, p.d[k]);
+    xmin = std::min(xmin, p.x[k]);
+    xmax = std::max(xmax, p.x[k]);
+    ymin = std::min(ymin, p.y[k]);
+    ymax = std::max(ymax, p.y[k]);
+  }
+  if (n == 0) {
+    pl.clear();
+    build_blocks(pl, 0);
+    return;
+  }
+  if (!std::isfinite(xmin) || !std::isfinite(xmax) || !std::isfinite(ymin) || !std::isfinite(ymax))
+    throw RuntimeError("neighbour build: a particle position is not finite (NaN or Inf)");
+  const double extra = bs.reach + skin_;
+  const double cell = dmax + extra;  // ≥ the largest list cutoff (di+dj)/2 + reach + skin
+  double x0 = xmin, y0 = ymin, lx = xmax - xmin, ly = ymax - ymin;
+  if (dom.periodic_x) { x0 = dom.xlo; lx = dom.lx(); }
+  if (dom.periodic_y) { y0 = dom.ylo; ly = dom.ly(); }
+  std::int64_t ncx = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(lx / cell)));
+  std::int64_t ncy = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(ly / cell)));
+  if (static_cast<double>(ncx) * static_cast<double>(ncy) > 64.0 * static_cast<double>(n) + 1e6)
+    throw RuntimeError(fmt::format("neighbour build: particles spread over [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}], "
+                                   "far larger than the pack: a particle has escaped (see the health checks)",
+                                   xmin, xmax, ymin, ymax));
+  const double cwx = (dom.periodic_x ? lx / static_cast<double>(ncx) : std::max(lx / static_cast<double>(ncx), cell));
+  const double cwy = (dom.periodic_y ? ly / static_cast<double>(ncy) : std::max(ly / static_cast<double>(ncy), cell));
+  auto cell_of = [&](std::size_t k) -> std::int64_t {
+    std::int64_t cx = static_cast<std::int64_t>((p.x[k] - x0) / cwx);
+    std::int64_t cy = static_cast<std::int64_t>((p.y[k] - y0) / cwy);
+    cx = std::clamp<std::int64_t>(cx, 0, ncx - 1);
+    cy = std::clamp<std::int64_t>(cy, 0, ncy - 1);
+    return cy * ncx + cx;
+  };
+
+  // 4. spatial sort of system particles by cell (stable): neighbours in memory are
+  //    neighbours in space, and blocks of rows are compact bands of the domain.
+  std::vector<std::int64_t> cell_id(n);
+  for (std::size_t k = 0; k < n; ++k) cell_id[k] = cell_of(k);
+  if (sort_ && ns > 1) {
+    std::vector<std::int32_t> order(ns);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return cell_id[a] < cell_id[b]; });
+    bool identity = true;
+    for (std::size_t k = 0; k < ns; ++k) identity &= (order[k] == static_cast<std::int32_t>(k));
+    if (!identity) {
+      perm.resize(n);
+      for (std::size_t k = 0; k < ns; ++k) perm[k] = order[k];
+      for (std::size_t k = ns; k < n; ++k) perm[k] = static_cast<std::int32_t>(k);
+      p.permute(perm);
+      std::vector<std::int64_t> c2(n);
+      for (std::size_t k = 0; k < n; ++k) c2[k] = cell_id[perm[k]];
+      cell_id.swap(c2);
+      ++stats_.sorts;
+    }
+  }
+
+  // 5. counting sort of all particles into cells
+  const std::size_t ncell = static_cast<std::size_t>(ncx * ncy);
+  std::vector<std::int32_t> cstart(ncell + 1, 0), citems(n);
+  for (std::size_t k = 0; k < n; ++k) ++cstart[static_cast<std::size_t>(cell_id[k]) + 1];
+  for (std::size_t c = 0; c < ncell; ++c) cstart[c + 1] += cstart[c];
+  {
+    std::vector<std::int32_t> fill(cstart.begin(), cstart.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) citems[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_id[k])]++)] = static_cast<std::int32_t>(k);
+  }
+
+  // 6. rows: for each system particle i, the j > i within (di+dj)/2 + reach + skin
+  PairList nl;
+  nl.i.reserve(ns * 4);
+  nl.j.reserve(ns * 4);
+  std::vector<std::int32_t> row;
+  for (std::size_t ii = 0; ii < ns; ++ii) {
+    const std::int32_t i = static_cast<std::int32_t>(ii);
+    row.clear();
+    const std::int64_t c = cell_id[ii];
+    const std::int64_t cx = c % ncx, cy = c / ncx;
+    for (std::int64_t oy = -1; oy <= 1; ++oy) {
+      std::int64_t yy = cy + oy;
+      if (yy < 0 || yy >= ncy) {
+        if (!dom.periodic_y) continue;
+        yy = (yy + ncy) % ncy;
+      }
+      for (std::int64_t ox = -1; ox <= 1; ++ox) {
+        std::int64_t xx = cx + ox;
+        if (xx < 0 || xx >= ncx) {
+          if (!dom.periodic_x) continue;
+          xx = (xx + ncx) % ncx;
+        }
+        const std::size_t cc = static_cast<std::size_t>(yy * ncx + xx);
+        for (std::int32_t q = cstart[cc]; q < cstart[cc + 1]; ++q) {
+          const std::int32_t jj = citems[static_cast<std::size_t>(q)];
+          if (jj <= i) continue;
+          double dx = p.x[ii] - p.x[jj], dy = p.y[ii] - p.y[jj];
+          dom.min_image(dx, dy);
+          const double cut = 0.5 * (p.d[ii] + p.d[jj]) + extra;
+          if (dx * dx + dy * dy < cut * cut) row.push_back(jj);
+        }
+      }
+    }
+    std::sort(row.begin(), row.end());
+    row.erase(std::unique(row.begin(), row.end()), row.end());
+    for (std::int32_t jj : row) {
+      nl.i.push_back(i);
+      nl.j.push_back(jj);
+    }
+  }
+
+  // 7. per-pair constants
+  const std::size_t np = nl.i.size();
+  nl.dsum_half.resize(np);
+  nl.m_red.resize(np);
+  nl.cap_d.resize(np);
+  nl.cap_f0.assign(np, 0.0);
+  nl.cap_k.assign(np, 0.0);
+  nl.s_max.assign(np, 0.0);
+  nl.xi.assign(np, 0.0);
+  nl.fdn.assign(np, 0.0);
+  nl.fdt.assign(np, 0.0);
+  nl.flags.assign(np, 0);
+  for (std::size_t q = 0; q < np; ++q) {
+    const std::int32_t a = nl.i[q], b = nl.j[q];
+    const double da = p.d[a], db = p.d[b];
+    nl.dsum_half[q] = 0.5 * (da + db);
+    nl.m_red[q] = p.m[a] * p.m[b] / (p.m[a] + p.m[b]);
+    const double dr = capillary::reduced_diameter(da, db);
+    nl.cap_d[q] = dr;
+    const bool wallpair = p.group[b] != Group::system;
+    if (bs.enabled && (!wallpair || bs.wall_bridges)) {
+      nl.flags[q] = pairflag::bridge_allowed;
+      nl.cap_f0[q] = capillary::force_at_contact(dr, bs.params);
+      nl.cap_k[q] = capillary::separation_scale(dr, bs.params);
+      nl.s_max[q] = capillary::s_max(dr, bs.params);
+    }
+  }
+
+  // 8. carry history: ids -> new indices, then merge with the (sorted) new list
+  if (!carried.empty()) {
+    std::vector<std::int32_t> index_of_id(n, -1);
+    std::int32_t maxid = 0;
+    for (std::size_t k = 0; k < n; ++k) maxid = std::max(maxid, p.id[k]);
+    index_of_id.assign(static_cast<std::size_t>(maxid) + 1, -1);
+    for (std::size_t k = 0; k < n; ++k) index_of_id[static_cast<std::size_t>(p.id[k])] = static_cast<std::int32_t>(k);
+    for (auto& c : carried) {
+      const auto ida = static_cast<std::int32_t>(c.key >> 32);
+      const auto idb = static_cast<std::int32_t>(c.key & 0xffffffff);
+      c.key = pair_key(index_of_id[static_cast<std::size_t>(ida)], index_of_id[static_cast<std::size_t>(idb)]);
+    }
+    std::sort(carried.begin(), carried.end(), [](const OldState& a, const OldState& b) { return a.key < b.key; });
+    std::size_t q = 0;
+    std::size_t lost = 0;
+    for (const auto& c : carried) {
+      while (q < np && pair_key(nl.i[q], nl.j[q]) < c.key) ++q;
+      if (q < np && pair_key(nl.i[q], nl.j[q]) == c.key) {
+        nl.xi[q] = c.xi;
+        nl.fdn[q] = c.fdn;
+        nl.fdt[q] = c.fdt;
+        nl.flags[q] |= c.flags;
+      } else {
+        ++lost;
+      }
+    }
+    if (lost)
+      throw RuntimeError("neighbour rebuild lost the history of " + std::to_string(lost) +
+                         " touching or bridged pair(s): a particle moved more than the skin in one step "
+                         "(reduce time.dt or raise neighbor.skin)");
+  }
+
+  build_blocks(nl, n);
+  pl = std::move(nl);
+  ref_x_ = p.x;
+  ref_y_ = p.y;
+  ++stats_.builds;
+}
+
+}  // namespace wetdem

@@ -1,0 +1,114 @@
+#pragma once
+// Verlet pair list with per-pair contact history.
+//
+// Pairs (i, j) with i < j are stored sorted by (i, j) in structure-of-arrays form. Every
+// listed pair owns its history slot (tangential spring ξ, the dashpot forces of the last
+// step for the trapezoid energy ledger, contact and bridge flags); a pair that is only a
+// neighbour has zero history. At a rebuild the history of every pair that is touching
+// or bridged is carried to the new list through the particles' stable ids, so a
+// re-ordering of particles (spatial sort) never loses a contact.
+//
+// A pair is listed if r < (di+dj)/2 + reach + skin, where reach is the largest bridge
+// rupture distance (0 when dry). The list is rebuilt when some particle moved more than
+// skin/2 since the last build, so no contact can form and no bridge can rupture between
+// rebuilds without its pair being listed.
+//
+// Deterministic threading. Rows (the i of a pair) are cut into fixed blocks of
+// kBlockRows particles. Within a block, forces are scattered directly; a contribution to
+// a j outside the block goes to a spill slot and is added afterwards, in pair order.
+// The sum seen by every particle therefore has one fixed order, whatever the number of
+// threads: 1 and N threads give bit-identical trajectories.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "contact/kernels/capillary.hpp"
+#include "neighbor/domain.hpp"
+#include "state/particles.hpp"
+
+namespace wetdem {
+
+namespace pairflag {
+inline constexpr std::uint8_t contact = 1;         ///< touching at the last force evaluation
+inline constexpr std::uint8_t bridge = 2;          ///< a capillary bridge exists
+inline constexpr std::uint8_t bridge_allowed = 4;  ///< this pair may form a bridge (constant)
+}  // namespace pairflag
+
+/// Per-pair capillary constants (depend on the pair's reduced diameter only).
+struct BridgeSetup {
+  bool enabled = false;
+  bool wall_bridges = true;
+  capillary::Params params;
+  double reach = 0.0;  ///< largest S_max over all pairs (list cutoff extension)
+};
+
+struct PairList {
+  static constexpr std::int32_t kBlockRows = 2048;
+
+  // topology
+  std::vector<std::int32_t> i, j;
+  // per-pair constants
+  std::vector<double> dsum_half;  ///< (di + dj) / 2
+  std::vector<double> m_red;      ///< reduced mass (non-system particles count with m = 1)
+  std::vector<double> cap_d;      ///< reduced diameter 2 di dj / (di + dj)
+  std::vector<double> cap_f0;     ///< π d σ cosθ (force at contact), 0 if no bridge allowed
+  std::vector<double> cap_k;      ///< sqrt(d / 2V)
+  std::vector<double> s_max;      ///< rupture distance
+  // history
+  std::vector<double> xi;   ///< tangential spring
+  std::vector<double> fdn;  ///< normal dashpot force of the last step
+  std::vector<double> fdt;  ///< tangential dashpot force of the last step
+  std::vector<std::uint8_t> flags;
+
+  // deterministic block scatter
+  std::vector<std::int32_t> block_pair_begin;  ///< size n_blocks + 1
+  std::vector<std::int32_t> spill_slot;        ///< per pair: slot for the j contribution, or -1
+  std::vector<std::int32_t> spill_order;       ///< slots sorted by (target particle, slot)
+  std::vector<std::int32_t> spill_target;      ///< target particle of each slot
+  std::vector<std::int32_t> spill_block_begin; ///< into spill_order, per target block (n_blocks_all + 1)
+  std::int32_t n_spill = 0;
+
+  std::size_t size() const { return i.size(); }
+  std::size_t n_blocks() const { return block_pair_begin.empty() ? 0 : block_pair_begin.size() - 1; }
+  void clear();
+};
+
+/// Neighbour-list builder: cell grid, optional spatial sort, history carry-over.
+class NeighborBuilder {
+ public:
+  struct Stats {
+    std::int64_t builds = 0;
+    std::int64_t sorts = 0;
+  };
+
+  NeighborBuilder() = default;
+  NeighborBuilder(double skin, bool sort_particles) : skin_(skin), sort_(sort_particles) {}
+
+  /// Rebuild `pl` for the current positions. May permute system particles of `p`
+  /// (spatial sort); then `perm` (new -> old) is returned non-empty. History is carried.
+  /// Periodic directions are wrapped into the box first.
+  void build(Particles& p, const Domain& dom, const BridgeSetup& bs, PairList& pl, std::vector<std::int32_t>& perm);
+
+  /// True when some particle has moved more than skin/2 since the last build.
+  bool needs_rebuild(const Particles& p) const;
+
+  double skin() const { return skin_; }
+  const Stats& stats() const { return stats_; }
+  Stats& stats() { return stats_; }
+  const std::vector<double>& ref_x() const { return ref_x_; }
+  const std::vector<double>& ref_y() const { return ref_y_; }
+  /// Restore reference positions (checkpoint restart).
+  void set_reference(std::vector<double> rx, std::vector<double> ry) { ref_x_ = std::move(rx); ref_y_ = std::move(ry); }
+  double cutoff_extra(const BridgeSetup& bs) const { return bs.reach + skin_; }
+
+ private:
+  double skin_ = 0.3;
+  bool sort_ = true;
+  std::vector<double> ref_x_, ref_y_;
+  Stats stats_;
+};
+
+/// Build the spill structure (block scatter) for the current list; exposed for tests.
+void build_blocks(PairList& pl, std::size_t n_particles);
+
+}  // namespace wetdem

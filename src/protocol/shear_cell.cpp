@@ -1,0 +1,97 @@
+#include "protocol/shear_cell.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace wetdem {
+
+const char* wall_name(int w) {
+  switch (w) {
+    case 0: return "bottom";
+    case 1: return "top";
+    case 2: return "left";
+    case 3: return "right";
+  }
+  return "?";
+}
+
+std::vector<ParticleSpec> build_shear_cell(const SimConfig& c, Rng& rng, ShearCellGeometry& geo) {
+  geo.lx = c.lx;
+  geo.ly = c.ly;
+  geo.wall_d = c.wall_d;
+  geo.c_bottom0 = -0.5 * c.ly - 0.5 * c.wall_d;
+  geo.c_top0 = 0.5 * c.ly + 0.5 * c.wall_d;
+
+  std::vector<ParticleSpec> specs;
+  // system particles on a grid, centred
+  const double s = c.grid_spacing > 0 ? c.grid_spacing : c.d_max;
+  const auto nx = static_cast<std::int64_t>(std::floor(c.lx / s + 1e-9));
+  const auto ny = static_cast<std::int64_t>(std::floor(c.ly / s + 1e-9));
+  geo.n_grid_x = nx;
+  geo.n_grid_y = ny;
+  std::int64_t n = nx * ny;
+  if (c.n_particles > 0) {
+    if (c.n_particles > n)
+      throw InputError("shear_cell.n_particles = " + std::to_string(c.n_particles) + " does not fit the grid of " +
+                       std::to_string(n) + " sites (lx / grid_spacing × ly / grid_spacing); allowed 1 … " + std::to_string(n));
+    n = c.n_particles;
+  }
+  const double x0 = -0.5 * c.lx + 0.5 * (c.lx - static_cast<double>(nx) * s) + 0.5 * s;
+  const double y0 = -0.5 * c.ly + 0.5 * (c.ly - static_cast<double>(ny) * s) + 0.5 * s;
+  double mvx = 0, mvy = 0, msum = 0;
+  for (std::int64_t k = 0; k < n; ++k) {
+    ParticleSpec p;
+    p.x = x0 + static_cast<double>(k % nx) * s;
+    p.y = y0 + static_cast<double>(k / nx) * s;
+    p.d = rng.uniform(c.d_min, c.d_max);
+    p.vx = rng.uniform(-c.init_speed, c.init_speed);
+    p.vy = rng.uniform(-c.init_speed, c.init_speed);
+    p.group = Group::system;
+    const double m = c.mass_scaling == MassScaling::d2 ? p.d * p.d : p.d * p.d * p.d;
+    mvx += m * p.vx;
+    mvy += m * p.vy;
+    msum += m;
+    specs.push_back(p);
+  }
+  for (auto& p : specs) {  // zero total momentum
+    p.vx -= mvx / msum;
+    p.vy -= mvy / msum;
+  }
+
+  // top and bottom rows: centres from −Lx/2 to Lx/2
+  const auto nw = static_cast<std::int64_t>(std::llround(c.lx / c.wall_spacing));
+  const double dxw = c.lx / static_cast<double>(nw);
+  for (int wall = 0; wall < 2; ++wall) {
+    const double yc = wall == 0 ? geo.c_bottom0 : geo.c_top0;
+    for (std::int64_t k = 0; k <= nw; ++k) {
+      ParticleSpec p;
+      p.x = -0.5 * c.lx + static_cast<double>(k) * dxw;
+      p.y = yc;
+      p.d = c.wall_d;
+      p.group = Group::driven;
+      p.wall = wall;
+      specs.push_back(p);
+    }
+  }
+  // side columns: cover every position of the top/bottom walls (they only move inward
+  // when compressing; the endpoints are fixed while shearing) with a margin
+  const double ylo = geo.c_bottom0 - 2.0 * c.wall_d, yhi = geo.c_top0 + 2.0 * c.wall_d;
+  const auto nc = static_cast<std::int64_t>(std::ceil((yhi - ylo) / c.wall_spacing));
+  const double dyw = (yhi - ylo) / static_cast<double>(nc);
+  for (int wall = 2; wall < 4; ++wall) {
+    const double xc = (wall == 2 ? -1.0 : 1.0) * (0.5 * c.lx + 0.5 * c.wall_d);
+    for (std::int64_t k = 0; k <= nc; ++k) {
+      ParticleSpec p;
+      p.x = xc;
+      p.y = ylo + static_cast<double>(k) * dyw;
+      p.d = c.wall_d;
+      p.group = Group::fixed;
+      p.wall = wall;
+      specs.push_back(p);
+    }
+  }
+  return specs;
+}
+
+}  // namespace wetdem

@@ -1,0 +1,40 @@
+#pragma once
+// The paper's shear cell (paper §II B, SPEC.md §4): a rectangular box of system disks
+// between four walls made of particles.
+//
+// Geometry (x = 0 at the centre of the cell):
+//  - interior width Lx between the faces of the left/right walls, interior height Ly
+//    between the faces of the top/bottom walls (initially);
+//  - top/bottom walls: rows of monodisperse wall particles whose centres span
+//    x ∈ [−Lx/2, Lx/2] (the endpoints of the parabola sit at x = ±Lx/2 and never move),
+//    baseline C at Ly/2 + wall_d/2 (top) and −Ly/2 − wall_d/2 (bottom);
+//  - left/right walls: fixed columns at x = ±(Lx/2 + wall_d/2), tall enough for every
+//    position of the top and bottom walls (they overlap the row ends: wall–wall pairs
+//    do not interact, and no gap is left at the corners);
+//  - system particles: diameters uniform in [d_min, d_max], on a rectangular grid of
+//    spacing grid_spacing (default d_max) centred in the box, velocities uniform in
+//    ±init_speed (total momentum removed). Everything is drawn from the seed.
+#include <cstdint>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "sim/sim_config.hpp"
+#include "state/particles.hpp"
+
+namespace wetdem {
+
+enum class WallId : std::int32_t { bottom = 0, top = 1, left = 2, right = 3 };
+inline constexpr int kNumWalls = 4;
+const char* wall_name(int w);
+
+struct ShearCellGeometry {
+  double lx = 47, ly = 17, wall_d = 1;
+  double c_bottom0 = 0, c_top0 = 0;  ///< initial baselines
+  std::int64_t n_grid_x = 0, n_grid_y = 0;
+};
+
+/// Build the particle specs of the cell (system particles first, then walls
+/// bottom, top, left, right).
+std::vector<ParticleSpec> build_shear_cell(const SimConfig& c, Rng& rng, ShearCellGeometry& geo);
+
+}  // namespace wetdem

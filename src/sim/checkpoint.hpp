@@ -1,0 +1,38 @@
+#pragma once
+// Checkpoints: the complete state of a run (particles, pair list with contact and bridge
+// history, walls and their drivers, energy ledger, cycle and α-bin accumulators, D²min
+// interval, RNG, phase/cycle, and the lengths of the streaming output files), written
+// atomically (temp file, fsync, rename) with a format version and an FNV-1a checksum.
+// A run resumed from a checkpoint is bit-identical to one that never stopped.
+//
+// File layout: "WETDEMCK" | u32 version | u32 reserved | u64 payload bytes | payload | u64 checksum.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace wetdem {
+
+class Simulation;
+
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+/// What the runner stores next to the simulation state.
+struct RunnerState {
+  std::string config_text;  ///< resolved config of the run
+  std::uint64_t off_timeseries = 0, off_cycles = 0, off_bins = 0, off_snap_index = 0, off_dump = 0;
+  std::int64_t snapshot_count = 0;
+  double wall_seconds = 0;  ///< wall time spent before this checkpoint
+};
+
+/// Serialise the state to `path` atomically.
+void write_checkpoint(const std::string& path, const Simulation& sim, const RunnerState& rs);
+
+/// Read only the runner part and the config text (to rebuild the Simulation first).
+RunnerState read_checkpoint_header(const std::string& path);
+
+/// Overwrite the state of `sim` (built from the same config) from the checkpoint.
+/// Throws InputError if the file is truncated, corrupted, of another version, or does
+/// not match the simulation.
+void load_checkpoint(const std::string& path, Simulation& sim, RunnerState& rs);
+
+}  // namespace wetdem

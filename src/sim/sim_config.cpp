@@ -1,0 +1,179 @@
+#include "sim/sim_config.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+
+namespace wetdem {
+
+double SimConfig::paper_period() {
+  // SPEC §4: T = 2π h_max / v_max, h_max = 23.5 tan 4°, v_max = 1e-4 π / 2
+  const double hmax = 23.5 * std::tan(4.0 * units::pi / 180.0);
+  const double vmax = 1e-4 * units::pi / 2.0;
+  return 2.0 * units::pi * hmax / vmax;
+}
+
+SimConfig resolve(const config::Tree& t) {
+  SimConfig c;
+  c.scenario = t.get_string("scenario.type");
+  c.seed = static_cast<std::uint64_t>(t.get_int("scenario.seed"));
+  c.particles_file = t.get_string("particles.file");
+  if (!c.particles_file.empty() && c.particles_file[0] != '/' && t.base_dir != ".")
+    c.particles_file = t.base_dir + "/" + c.particles_file;
+  c.periodic_x = t.get_bool("domain.periodic_x");
+  c.periodic_y = t.get_bool("domain.periodic_y");
+  c.xlo = t.get_real("domain.xlo");
+  c.xhi = t.get_real("domain.xhi");
+  c.ylo = t.get_real("domain.ylo");
+  c.yhi = t.get_real("domain.yhi");
+  c.kn_paper = t.get_real("material.kn");
+  c.restitution = t.get_real("material.restitution");
+  c.capillary = t.get_bool("capillary.enabled");
+  if (t.is_set("material.mu")) {
+    c.mu = t.get_real("material.mu");
+  } else {
+    c.mu = c.capillary ? 0.25 : 0.29;
+    c.mu_derived = true;
+  }
+  c.kt_over_kn = t.get_real("material.kt_over_kn");
+  c.eta_t_over_eta_n = t.get_real("material.eta_t_over_eta_n");
+  c.mass_scaling = t.get_string("material.mass_scaling") == "d3" ? MassScaling::d3 : MassScaling::d2;
+  c.dt = t.get_real("time.dt");
+  c.t_end = t.get_real("time.t_end");
+  c.gravity = t.get_bool("physics.gravity");
+  c.volume = t.get_real("capillary.volume");
+  c.contact_angle_deg = t.get_real("capillary.contact_angle_deg");
+  c.surface_tension = t.get_real("capillary.surface_tension");
+  c.rupture_name = t.get_string("capillary.rupture");
+  capillary::parse_rupture(c.rupture_name, c.rupture);
+  c.wall_bridges = t.get_bool("capillary.wall_bridges");
+  c.diameter_m = t.get_real("physical.diameter");
+  c.density = t.get_real("physical.density");
+  c.g_phys = t.get_real("physical.g");
+  c.lx = t.get_real("shear_cell.lx");
+  c.ly = t.get_real("shear_cell.ly");
+  c.d_min = t.get_real("shear_cell.d_min");
+  c.d_max = t.get_real("shear_cell.d_max");
+  c.wall_d = t.get_real("shear_cell.wall_d");
+  c.wall_spacing = t.get_real("shear_cell.wall_spacing");
+  c.grid_spacing = t.get_real("shear_cell.grid_spacing");
+  c.init_speed = t.get_real("shear_cell.init_speed");
+  c.n_particles = t.get_int("shear_cell.n_particles");
+  c.wall_mass = t.get_real("walls.mass");
+  c.wall_damping = t.get_real("walls.damping");
+  c.p_init = t.get_real("protocol.p_init");
+  c.period = t.get_real("protocol.period");
+  c.alpha_max_deg = t.get_real("protocol.alpha_max_deg");
+  c.compress_max_time = t.get_real("protocol.compress_max_time");
+  c.compress_ke_tol = t.get_real("protocol.compress_ke_tol");
+  c.compress_v_tol = t.get_real("protocol.compress_v_tol");
+  c.compress_p_tol = t.get_real("protocol.compress_p_tol");
+  c.compress_hold_time = t.get_real("protocol.compress_hold_time");
+  c.servo_min_cycles = t.get_int("protocol.servo_min_cycles");
+  c.servo_max_cycles = t.get_int("protocol.servo_max_cycles");
+  c.servo_tol = t.get_real("protocol.servo_tol");
+  c.fixed_min_cycles = t.get_int("protocol.fixed_min_cycles");
+  c.fixed_max_cycles = t.get_int("protocol.fixed_max_cycles");
+  c.fixed_tol = t.get_real("protocol.fixed_tol");
+  c.measure_cycles = t.get_int("protocol.measure_cycles");
+  c.sample_every = t.get_int("analysis.sample_every");
+  c.d2min_interval = t.get_real("analysis.d2min_interval");
+  c.d2min_radius = t.get_real("analysis.d2min_radius");
+  c.alpha_bins = t.get_int("analysis.alpha_bins");
+  c.output_every = t.get_int("output.every");
+  c.snapshot_every = t.get_int("output.snapshot_every");
+  c.snapshot_format = t.get_string("output.snapshot_format");
+  c.progress = t.get_bool("output.progress");
+  c.skin = t.get_real("neighbor.skin");
+  c.sort = t.get_bool("neighbor.sort");
+  c.checkpoint_every = t.get_int("checkpoint.every");
+  c.health_every = t.get_int("health.check_every");
+  c.max_overlap = t.get_real("health.max_overlap");
+
+  auto where = [&](const char* key) { return fmt::format("'{}' ({})", key, t.origin(key)); };
+
+  // ---- contradictions between keys ----
+  if (c.scenario == "particles") {
+    if (c.particles_file.empty())
+      throw InputError("scenario.type = \"particles\" needs particles.file (a CSV with columns x,y,vx,vy,omega,d,group)");
+    if (!(c.t_end > 0.0))
+      throw InputError(fmt::format("scenario.type = \"particles\" needs time.t_end > 0 (got {})", c.t_end));
+    if (c.periodic_x && !(c.xhi > c.xlo))
+      throw InputError(fmt::format("domain.periodic_x needs domain.xhi > domain.xlo (got xlo = {}, xhi = {})", c.xlo, c.xhi));
+    if (c.periodic_y && !(c.yhi > c.ylo))
+      throw InputError(fmt::format("domain.periodic_y needs domain.yhi > domain.ylo (got ylo = {}, yhi = {})", c.ylo, c.yhi));
+  } else {
+    if (c.periodic_x || c.periodic_y)
+      throw InputError("domain.periodic_x/periodic_y are for the particles scenario; the shear cell has walls");
+    if (c.d_min > c.d_max)
+      throw InputError(fmt::format("shear_cell.d_min = {} is larger than shear_cell.d_max = {}: need d_min ≤ d_max", c.d_min, c.d_max));
+    if (c.wall_spacing > c.wall_d)
+      throw InputError(fmt::format("shear_cell.wall_spacing = {} exceeds shear_cell.wall_d = {}: the walls would have gaps; "
+                                   "allowed wall_spacing ≤ wall_d", c.wall_spacing, c.wall_d));
+    const double gs = c.grid_spacing > 0 ? c.grid_spacing : c.d_max;
+    if (gs < c.d_max)
+      throw InputError(fmt::format("shear_cell.grid_spacing = {} is smaller than d_max = {}: the initial grid would overlap",
+                                   gs, c.d_max));
+    if (gs > c.lx || gs > c.ly)
+      throw InputError(fmt::format("shear_cell.grid_spacing = {} does not fit the box {} x {}", gs, c.lx, c.ly));
+    const double hmax = 0.5 * c.lx * std::tan(c.alpha_max_deg * units::pi / 180.0);
+    if (hmax > 0.25 * c.ly)
+      throw InputError(fmt::format("protocol.alpha_max_deg = {} bends the walls by {:.3g} (half the width × tan α_m), more "
+                                   "than a quarter of shear_cell.ly = {}: the walls would cross the pack; reduce alpha_max_deg",
+                                   c.alpha_max_deg, hmax, c.ly));
+    if (c.servo_min_cycles > c.servo_max_cycles)
+      throw InputError(fmt::format("protocol.servo_min_cycles = {} > protocol.servo_max_cycles = {}", c.servo_min_cycles, c.servo_max_cycles));
+    if (c.fixed_min_cycles > c.fixed_max_cycles)
+      throw InputError(fmt::format("protocol.fixed_min_cycles = {} > protocol.fixed_max_cycles = {}", c.fixed_min_cycles, c.fixed_max_cycles));
+    if (c.period < 100.0 * c.dt)
+      throw InputError(fmt::format("protocol.period = {} is shorter than 100 time steps (time.dt = {}): allowed period ≥ {}",
+                                   c.period, c.dt, 100.0 * c.dt));
+    const double steps_per_cycle = std::llround(c.period / c.dt);
+    if (c.d2min_interval * steps_per_cycle < 1.0)
+      throw InputError(fmt::format("analysis.d2min_interval = {} of a period is shorter than one time step", c.d2min_interval));
+  }
+  (void)where;
+
+  // ---- derived ----
+  c.kn = units::kn_sim();
+  c.kt = c.kt_over_kn * c.kn;
+  c.eta_n = units::eta_n_from_restitution(c.restitution);
+  c.eta_t = c.eta_t_over_eta_n * c.eta_n;
+  c.g_sim = c.gravity ? units::g_sim(c.kn_paper) : 0.0;
+  c.tau_c_s = units::tau_c_seconds(c.diameter_m, c.g_phys, c.kn_paper);
+  c.mass_kg = units::mass_kg(c.diameter_m, c.density);
+  c.sigma_sim = units::sigma_sim(c.surface_tension, c.diameter_m, c.density, c.g_phys, c.kn_paper);
+  c.cap.sigma = c.sigma_sim;
+  c.cap.theta = c.contact_angle_deg * units::pi / 180.0;
+  c.cap.cos_theta = std::cos(c.cap.theta);
+  c.cap.volume = c.volume;
+  c.cap.rupture = c.rupture;
+  c.alpha_max = c.alpha_max_deg * units::pi / 180.0;
+  return c;
+}
+
+config::Resolved resolved_extras(const SimConfig& c) {
+  config::Resolved r;
+  if (c.mu_derived)
+    r.derived["material.mu"] = {c.mu, c.capillary ? "capillary.enabled = true -> μ_wet = 0.25" : "capillary.enabled = false -> μ_dry = 0.29"};
+  auto f = [](double v) { return fmt::format("{:.10g}", v); };
+  r.info.push_back({"kn_sim (simulation units)", f(c.kn)});
+  r.info.push_back({"kt_sim", f(c.kt)});
+  r.info.push_back({"eta_n (1/τc, × reduced mass)", f(c.eta_n)});
+  r.info.push_back({"eta_t", f(c.eta_t)});
+  r.info.push_back({"collision time of two average particles (τc)", f(units::collision_time(c.restitution))});
+  r.info.push_back({"tau_c (s)", f(c.tau_c_s)});
+  r.info.push_back({"m_bar (kg)", f(c.mass_kg)});
+  r.info.push_back({"sigma_sim (surface tension, simulation units)", f(c.sigma_sim)});
+  r.info.push_back({"F_c(0) for d = 1 (simulation units)", f(capillary::force_at_contact(1.0, c.cap))});
+  r.info.push_back({"S_max for d = 1", f(capillary::s_max(1.0, c.cap))});
+  r.info.push_back({"E_c(S_max) for d = 1", f(capillary::energy(capillary::s_max(1.0, c.cap), 1.0, c.cap))});
+  r.info.push_back({"g_sim (simulation units, if gravity on)", f(units::g_sim(c.kn_paper))});
+  r.info.push_back({"paper period T (τc)", f(SimConfig::paper_period())});
+  return r;
+}
+
+}  // namespace wetdem

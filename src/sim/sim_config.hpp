@@ -1,0 +1,89 @@
+#pragma once
+// The typed configuration of a run: one field per config key (io/config.cpp registry),
+// plus the quantities derived from them (σ in simulation units, ηn, ...). Built once
+// from a config::Tree by resolve(), which also checks contradictions between keys.
+#include <cstdint>
+#include <string>
+
+#include "contact/kernels/capillary.hpp"
+#include "io/config.hpp"
+#include "state/particles.hpp"
+
+namespace wetdem {
+
+struct SimConfig {
+  // [scenario]
+  std::string scenario = "shear_cell";
+  std::uint64_t seed = 1;
+  // [particles]
+  std::string particles_file;  ///< resolved path
+  // [domain]
+  bool periodic_x = false, periodic_y = false;
+  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
+  // [material]
+  double kn_paper = 4000, restitution = 0.5, mu = 0.25, kt_over_kn = 6.0 / 7.0, eta_t_over_eta_n = 1.0;
+  MassScaling mass_scaling = MassScaling::d2;
+  // [time]
+  double dt = 0.02, t_end = 0;
+  // [physics]
+  bool gravity = false;
+  // [capillary]
+  bool capillary = true;
+  double volume = 7.4e-3, contact_angle_deg = 12, surface_tension = 0.072;
+  capillary::Rupture rupture = capillary::Rupture::willett;
+  std::string rupture_name = "willett";
+  bool wall_bridges = true;
+  // [physical]
+  double diameter_m = 5e-4, density = 2500, g_phys = 9.81;
+  // [shear_cell]
+  double lx = 47, ly = 17, d_min = 0.8, d_max = 1.2, wall_d = 1.0, wall_spacing = 1.0, grid_spacing = 0,
+         init_speed = 0.1;
+  std::int64_t n_particles = 0;
+  // [walls]
+  double wall_mass = 0, wall_damping = 1.0;
+  // [protocol]
+  double p_init = 0.2, period = 2000, alpha_max_deg = 4;
+  double compress_max_time = 5000, compress_ke_tol = 1e-8, compress_v_tol = 1e-4, compress_p_tol = 0.01,
+         compress_hold_time = 20;
+  std::int64_t servo_min_cycles = 1, servo_max_cycles = 2, fixed_min_cycles = 1, fixed_max_cycles = 2,
+               measure_cycles = 3;
+  double servo_tol = 2e-3, fixed_tol = 0.02;
+  // [analysis]
+  std::int64_t sample_every = 10, alpha_bins = 9;
+  double d2min_interval = 1.0 / 72.0, d2min_radius = 2.5;
+  // [output]
+  std::int64_t output_every = 1000, snapshot_every = 0;
+  std::string snapshot_format = "vtp";
+  bool progress = true;
+  // [neighbor]
+  double skin = 0.3;
+  bool sort = true;
+  // [checkpoint]
+  std::int64_t checkpoint_every = 500000;
+  // [health]
+  std::int64_t health_every = 100;
+  double max_overlap = 0.25;
+
+  // ---- derived ----
+  double kn = 0;           ///< simulation units, π²/2
+  double kt = 0;
+  double eta_n = 0, eta_t = 0;
+  double g_sim = 0;        ///< gravity in simulation units (0 when off)
+  double sigma_sim = 0;    ///< surface tension in simulation units
+  double tau_c_s = 0;      ///< τc in seconds
+  double mass_kg = 0;      ///< m̄ in kg
+  capillary::Params cap;   ///< capillary parameters in simulation units
+  double alpha_max = 0;    ///< radians
+  bool mu_derived = false;
+
+  /// Paper protocol values used to say whether a run is shortened.
+  static double paper_period();
+};
+
+/// Build and validate. Throws InputError naming the keys involved.
+SimConfig resolve(const config::Tree& tree);
+
+/// The derived values to print in the resolved config.
+config::Resolved resolved_extras(const SimConfig& c);
+
+}  // namespace wetdem

@@ -1,0 +1,333 @@
+#include "sim/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "core/error.hpp"
+#include "core/hash.hpp"
+#include "core/units.hpp"
+#include "diag/d2min.hpp"
+#include "integrate/velocity_verlet.hpp"
+#include "io/particle_csv.hpp"
+
+namespace wetdem {
+
+Simulation::Simulation(const SimConfig& cfg) : cfg_(cfg), rng_(cfg.seed) {
+  std::vector<ParticleSpec> specs;
+  if (cfg.scenario == "shear_cell") {
+    cell_ = true;
+    specs = build_shear_cell(cfg_, rng_, geo_);
+  } else {
+    specs = io::read_particles_csv(cfg.particles_file);
+  }
+  setup(specs);
+}
+
+Simulation::Simulation(const SimConfig& cfg, const std::vector<ParticleSpec>& specs) : cfg_(cfg), rng_(cfg.seed) {
+  cell_ = false;
+  setup(specs);
+}
+
+void Simulation::setup(const std::vector<ParticleSpec>& specs) {
+  p_ = make_particles(specs, cfg_.mass_scaling);
+  dom_.periodic_x = cfg_.periodic_x;
+  dom_.periodic_y = cfg_.periodic_y;
+  dom_.xlo = cfg_.xlo;
+  dom_.xhi = cfg_.xhi;
+  dom_.ylo = cfg_.ylo;
+  dom_.yhi = cfg_.yhi;
+
+  // forces
+  fp_.normal = {cfg_.kn, cfg_.eta_n};
+  fp_.tangential = {cfg_.kt, cfg_.eta_t, cfg_.mu};
+  fp_.cap = cfg_.cap;
+  fp_.capillary = cfg_.capillary;
+  fp_.dt = cfg_.dt;
+  fp_.gravity = cfg_.g_sim;
+
+  // bridges: the list must reach the largest rupture distance of any pair
+  bs_.enabled = cfg_.capillary;
+  bs_.wall_bridges = cfg_.wall_bridges;
+  bs_.params = cfg_.cap;
+  if (bs_.enabled && p_.size() > 0) {
+    double dmin = std::numeric_limits<double>::infinity(), dmax = 0;
+    for (std::size_t k = 0; k < p_.size(); ++k) {
+      if (p_.group[k] != Group::system && !cfg_.wall_bridges) continue;
+      dmin = std::min(dmin, p_.d[k]);
+      dmax = std::max(dmax, p_.d[k]);
+    }
+    bs_.reach = std::max(capillary::s_max(dmin, bs_.params), capillary::s_max(dmax, bs_.params));
+  }
+
+  // the time step must resolve the stiffest pair
+  double msys = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < p_.n_system; ++k) msys = std::min(msys, p_.m[k]);
+  if (std::isfinite(msys)) {
+    const double mred = std::min(0.5 * msys, msys / (msys + 1.0));
+    const double tmin = units::pi / std::sqrt(cfg_.kn / mred);
+    if (cfg_.dt > 0.1 * tmin)
+      throw InputError(fmt::format("time.dt = {} is too large for the stiffest pair (undamped collision time {:.4g}): "
+                                   "allowed time.dt ≤ {:.4g} (a tenth of it; the paper uses 1/50)",
+                                   cfg_.dt, tmin, 0.1 * tmin));
+  }
+
+  nb_ = NeighborBuilder(cfg_.skin, cfg_.sort);
+  if (cell_) {
+    proto_.init(cfg_, geo_, p_);
+    stats_.configure(static_cast<int>(cfg_.alpha_bins), cfg_.alpha_max);
+    d2_steps_ = std::max<std::int64_t>(1, std::llround(cfg_.d2min_interval * static_cast<double>(proto_.steps_per_cycle())));
+    end_step_ = cfg_.t_end > 0 ? std::llround(cfg_.t_end / cfg_.dt) : -1;
+  } else {
+    end_step_ = std::llround(cfg_.t_end / cfg_.dt);
+  }
+  // system slots in id order (D²min, snapshots)
+  std::int32_t maxid = 0;
+  for (std::size_t k = 0; k < p_.size(); ++k) maxid = std::max(maxid, p_.id[k]);
+  slot_of_id_.assign(static_cast<std::size_t>(maxid) + 1, -1);
+  std::vector<std::int32_t> ids;
+  for (std::size_t k = 0; k < p_.n_system; ++k) ids.push_back(p_.id[k]);
+  std::sort(ids.begin(), ids.end());
+  id_of_slot_ = ids;
+  for (std::size_t s = 0; s < ids.size(); ++s) slot_of_id_[static_cast<std::size_t>(ids[s])] = static_cast<std::int32_t>(s);
+
+  dfx_prev_.assign(p_.size() - p_.n_system, 0.0);
+  dfy_prev_.assign(p_.size() - p_.n_system, 0.0);
+  rebuild();
+  initial_forces();
+  stored0_ = stored();
+}
+
+void Simulation::rebuild() {
+  nb_.build(p_, dom_, bs_, pl_, perm_);
+  scratch_.resize(pl_);
+}
+
+void Simulation::initial_forces() {
+  // F(0) for the first half kick; bridges of pairs touching at t = 0 form here.
+  const StepTotals t = force_pass(p_, pl_, dom_, fp_, scratch_, false, threads_);
+  ledger_.formed += t.formed;
+  if (cell_) {
+    for (std::size_t k = p_.n_system; k < p_.size(); ++k) proto_.y_prev[k - p_.n_system] = p_.y[k];
+    proto_.after_force(p_, true);
+  }
+  for (std::size_t k = p_.n_system; k < p_.size(); ++k) {
+    dfx_prev_[k - p_.n_system] = p_.fx[k];
+    dfy_prev_[k - p_.n_system] = p_.fy[k];
+  }
+}
+
+double Simulation::driven_work() {
+  // free driven particles (no wall) moved by v dt during the step; their force on the
+  // system is −f (trapezoid, as for the walls)
+  double w = 0.0;
+  const double dt = cfg_.dt;
+  for (std::size_t k = p_.n_system; k < p_.size(); ++k) {
+    const std::size_t q = k - p_.n_system;
+    if (p_.group[k] == Group::driven && p_.wall[k] < 0)
+      w -= 0.5 * ((dfx_prev_[q] + p_.fx[k]) * p_.vx[k] + (dfy_prev_[q] + p_.fy[k]) * p_.vy[k]) * dt;
+    dfx_prev_[q] = p_.fx[k];
+    dfy_prev_[q] = p_.fy[k];
+  }
+  return w;
+}
+
+bool Simulation::want_sample(std::int64_t step) const {
+  return sample_all_ || step % cfg_.sample_every == 0 || step % cfg_.output_every == 0;
+}
+
+bool Simulation::finished() const {
+  if (end_step_ >= 0 && step_ >= end_step_) return true;
+  return cell_ && proto_.phase() == Phase::done;
+}
+
+Sample Simulation::make_sample(const StepTotals& t) const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Sample s;
+  double area = nan;
+  if (cell_) {
+    s.p1 = proto_.walls[1].pressure;
+    s.p2 = proto_.walls[0].pressure;
+    s.p_cf = 0.5 * (s.p1 + s.p2);
+    s.gap = proto_.gap();
+    area = proto_.area();
+  } else {
+    s.p1 = s.p2 = s.p_cf = s.gap = nan;
+    if (dom_.periodic_x && dom_.periodic_y) area = dom_.lx() * dom_.ly();
+  }
+  double kxx = 0, kxy = 0, kyy = 0;
+  for (std::size_t k = 0; k < p_.n_system; ++k) {
+    kxx += p_.m[k] * p_.vx[k] * p_.vx[k];
+    kxy += p_.m[k] * p_.vx[k] * p_.vy[k];
+    kyy += p_.m[k] * p_.vy[k] * p_.vy[k];
+  }
+  s.sxx = (t.vxx + kxx) / area;
+  s.syy = (t.vyy + kyy) / area;
+  s.sxy = (0.5 * (t.vxy + t.vyx) + kxy) / area;
+  s.p_stress = 0.5 * (s.sxx + s.syy);
+  for (std::uint8_t f : pl_.flags) {
+    s.n_contacts += (f & pairflag::contact) ? 1 : 0;
+    s.n_bridges += (f & pairflag::bridge) ? 1 : 0;
+  }
+  return s;
+}
+
+StepEvents Simulation::step() {
+  StepEvents ev;
+  const std::int64_t n = step_;
+  const double dt = cfg_.dt;
+  {
+    StageScope sc(timers_, Stage::protocol);
+    if (cell_) proto_.move_walls(p_, n);
+  }
+  {
+    StageScope sc(timers_, Stage::kick_drift);
+    half_kick(p_, dt);
+    drift(p_, dt);
+  }
+  {
+    StageScope sc(timers_, Stage::neighbor);
+    if (nb_.needs_rebuild(p_)) rebuild();
+  }
+  const bool sample = want_sample(n + 1);
+  StepTotals tot;
+  {
+    StageScope sc(timers_, Stage::force);
+    tot = force_pass(p_, pl_, dom_, fp_, scratch_, sample, threads_);
+  }
+  {
+    StageScope sc(timers_, Stage::kick);
+    half_kick(p_, dt);
+  }
+  double ew = 0.0;
+  {
+    StageScope sc(timers_, Stage::ledger);
+    ew = cell_ ? proto_.after_force(p_) : 0.0;
+    ew += driven_work();
+    ledger_.add(tot, ew);
+  }
+  last_tot_ = tot;
+  step_ = n + 1;
+  {
+    StageScope sc(timers_, Stage::diagnostics);
+    if (cell_ && stats_.active()) stats_.add_step(tot, ew, proto_.alpha_at(step_), proto_.rising_at(step_));
+    if (sample) {
+      ev.sampled = true;
+      ev.sample = make_sample(tot);
+      if (cell_ && stats_.active()) stats_.add_sample(ev.sample, proto_.alpha_at(step_), proto_.rising_at(step_));
+      if (cell_ && proto_.phase() == Phase::compress) {
+        const double ke = kinetic_energy(p_) / static_cast<double>(std::max<std::size_t>(1, p_.n_system));
+        if (proto_.compress_sample(step_, ke, static_cast<double>(step_ - last_sample_step_) * dt)) {
+          ev.phase_changed = true;
+          stats_.begin_cycle(1, proto_.phase(), step_, stored());
+          d2_.active = false;
+        }
+      }
+      last_sample_step_ = step_;
+    }
+    if (cell_ && stats_.active()) {
+      d2min_step(ev);
+      if (proto_.is_cycle_end(step_)) {
+        const Stored st = stored();
+        ev.cycle_row = stats_.end_cycle(step_, st, ev.bin_rows);
+        ev.cycle_ended = true;
+        const Phase before = proto_.phase();
+        const bool done = proto_.cycle_end(step_, ev.cycle_row.gap, ev.cycle_row.p_stress);
+        ev.phase_changed = ev.phase_changed || proto_.phase() != before;
+        if (done) {
+          ev.done = true;
+        } else {
+          stats_.begin_cycle(ev.cycle_row.cycle + 1, proto_.phase(), step_, st);
+          d2min_step(ev);  // start the first interval of the new cycle
+        }
+      }
+    }
+  }
+  if (end_step_ >= 0 && step_ >= end_step_) ev.done = true;
+  return ev;
+}
+
+void Simulation::d2min_step(StepEvents& ev) {
+  const std::int64_t spc = proto_.steps_per_cycle();
+  const std::int64_t off = (step_ - proto_.shear_start()) % spc;
+  if (d2_.active && step_ - d2_.start_step == d2_steps_) {
+    std::vector<double> x1(id_of_slot_.size()), y1(id_of_slot_.size());
+    for (std::size_t k = 0; k < p_.n_system; ++k) {
+      const auto s = static_cast<std::size_t>(slot_of_id_[static_cast<std::size_t>(p_.id[k])]);
+      x1[s] = p_.x[k];
+      y1[s] = p_.y[k];
+    }
+    d2_last_ = d2min(d2_.x0, d2_.y0, x1, y1, cfg_.d2min_radius);
+    const std::int64_t mid = d2_.start_step + d2_steps_ / 2;
+    stats_.add_d2min(finite_mean(d2_last_), proto_.alpha_at(mid), proto_.rising_at(mid));
+    ev.d2min_ready = true;
+    d2_.active = false;
+  }
+  if (!d2_.active && off % d2_steps_ == 0 && off + d2_steps_ <= spc) {
+    d2_.active = true;
+    d2_.start_step = step_;
+    d2_.x0.assign(id_of_slot_.size(), 0.0);
+    d2_.y0.assign(id_of_slot_.size(), 0.0);
+    for (std::size_t k = 0; k < p_.n_system; ++k) {
+      const auto s = static_cast<std::size_t>(slot_of_id_[static_cast<std::size_t>(p_.id[k])]);
+      d2_.x0[s] = p_.x[k];
+      d2_.y0[s] = p_.y[k];
+    }
+  }
+}
+
+void Simulation::check_health() const {
+  const double t = time();
+  for (std::size_t k = 0; k < p_.n_system; ++k) {
+    if (!std::isfinite(p_.x[k]) || !std::isfinite(p_.y[k]) || !std::isfinite(p_.vx[k]) || !std::isfinite(p_.vy[k]) ||
+        !std::isfinite(p_.w[k]))
+      throw HealthError(fmt::format("step {} (t = {:.6g}): particle id {} has a non-finite state (x = {}, y = {}, vx = {}, "
+                                    "vy = {}, omega = {}): the integration blew up; reduce time.dt (now {})",
+                                    step_, t, p_.id[k], p_.x[k], p_.y[k], p_.vx[k], p_.vy[k], p_.w[k], cfg_.dt));
+  }
+  for (std::size_t q = 0; q < pl_.size(); ++q) {
+    if (!(pl_.flags[q] & pairflag::contact)) continue;
+    const auto i = static_cast<std::size_t>(pl_.i[q]), j = static_cast<std::size_t>(pl_.j[q]);
+    double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
+    dom_.min_image(dx, dy);
+    const double ov = pl_.dsum_half[q] - std::sqrt(dx * dx + dy * dy);
+    const double dmin = std::min(p_.d[i], p_.d[j]);
+    if (ov > cfg_.max_overlap * dmin)
+      throw HealthError(fmt::format("step {} (t = {:.6g}): particles id {} and id {} at ({:.4g}, {:.4g}) overlap by {:.4g}, "
+                                    "{:.3g} of the smaller diameter (limit health.max_overlap = {}): the forces are too "
+                                    "large for the spring; lower protocol.p_init or time.dt, or raise health.max_overlap",
+                                    step_, t, p_.id[i], p_.id[j], p_.x[i], p_.y[i], ov, ov / dmin, cfg_.max_overlap));
+  }
+  if (cell_) {
+    const double hl = 0.5 * geo_.lx, wd = geo_.wall_d;
+    const double h = 0.5 * geo_.lx * std::tan(proto_.alpha_at(step_));
+    for (std::size_t k = 0; k < p_.n_system; ++k) {
+      const double xr = 2.0 * p_.x[k] / geo_.lx;
+      const double shape = std::max(0.0, 1.0 - xr * xr);
+      const double ybot = proto_.walls[0].base + h * shape, ytop = proto_.walls[1].base + h * shape;
+      if (std::fabs(p_.x[k]) > hl + wd || p_.y[k] < ybot - wd || p_.y[k] > ytop + wd)
+        throw HealthError(fmt::format("step {} (t = {:.6g}, phase {}): particle id {} left the cell at ({:.4g}, {:.4g}) "
+                                      "(walls: bottom y = {:.4g}, top y = {:.4g} at that x, sides x = ±{:.4g}); the "
+                                      "confinement is too weak or the time step too large: raise protocol.p_init "
+                                      "or lower time.dt",
+                                      step_, t, phase_name(proto_.phase()), p_.id[k], p_.x[k], p_.y[k], ybot, ytop, hl + 0.5 * wd));
+    }
+  }
+}
+
+std::uint64_t Simulation::state_hash() const {
+  std::vector<std::size_t> order(p_.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p_.id[a] < p_.id[b]; });
+  Fnv1a h;
+  for (std::size_t k : order) {
+    const double v[5] = {p_.x[k], p_.y[k], p_.vx[k], p_.vy[k], p_.w[k]};
+    h.add(v, sizeof v);
+  }
+  return h.value();
+}
+
+}  // namespace wetdem

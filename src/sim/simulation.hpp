@@ -1,0 +1,167 @@
+#pragma once
+// The simulation: state, and one step pipeline with named stages (the stage names are
+// also the timer keys):
+//
+//   protocol     walls to their positions at t+dt (servo half kick + drift, shear shape)
+//   kick_drift   half kick (v += F dt/2m, ω += τ dt/2I), drift (x += v dt)
+//   neighbor     rebuild the Verlet list if some particle moved more than skin/2
+//   force        pair kernels -> forces, torques, history, dissipation of this step
+//   kick         second half kick
+//   ledger       wall work (trapezoid) and the step's dissipation into the ledger;
+//                servo update from the wall forces
+//   diagnostics  cycle / α-bin accumulation, samples (pressures, stress), D²min,
+//                phase transitions
+//
+// Diagnostics only read the state. Writers (Runner) consume the events a step returns.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "contact/force_pass.hpp"
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "core/timer.hpp"
+#include "diag/cycle_stats.hpp"
+#include "diag/energy.hpp"
+#include "neighbor/domain.hpp"
+#include "neighbor/pair_list.hpp"
+#include "protocol/protocol.hpp"
+#include "protocol/shear_cell.hpp"
+#include "sim/sim_config.hpp"
+#include "state/particles.hpp"
+
+namespace wetdem {
+
+/// A numerical health check failed; the message says what, where, and what to change.
+class HealthError : public RuntimeError {
+ public:
+  explicit HealthError(const std::string& what) : RuntimeError(what) {}
+};
+
+struct StepEvents {
+  bool sampled = false;
+  Sample sample;
+  bool cycle_ended = false;
+  CycleRow cycle_row;
+  std::vector<BinRow> bin_rows;
+  bool phase_changed = false;
+  bool done = false;
+  bool d2min_ready = false;  ///< a D²min interval ended this step (values in last_d2min())
+};
+
+class Simulation {
+  friend struct CheckpointIO;
+
+ public:
+  /// Build the scenario of the config (shear cell or particles file).
+  explicit Simulation(const SimConfig& cfg);
+  /// Build from explicit particle specs (tests, benchmarks).
+  Simulation(const SimConfig& cfg, const std::vector<ParticleSpec>& specs);
+
+  /// One step of the pipeline.
+  StepEvents step();
+  /// True when the run has reached its end (protocol done, or t_end).
+  bool finished() const;
+
+  // ---- views ----
+  const SimConfig& config() const { return cfg_; }
+  Particles& particles() { return p_; }
+  const Particles& particles() const { return p_; }
+  PairList& pairs() { return pl_; }
+  const PairList& pairs() const { return pl_; }
+  const Domain& domain() const { return dom_; }
+  const Ledger& ledger() const { return ledger_; }
+  Ledger& ledger() { return ledger_; }
+  const ForceParams& force_params() const { return fp_; }
+  Stored stored() const { return stored_energies(p_, pl_, dom_, fp_); }
+  const Stored& stored_at_start() const { return stored0_; }
+  bool is_shear_cell() const { return cell_; }
+  ShearProtocol& protocol() { return proto_; }
+  const ShearProtocol& protocol() const { return proto_; }
+  const ShearCellGeometry& geometry() const { return geo_; }
+  CycleStats& cycle_stats() { return stats_; }
+  std::int64_t step_count() const { return step_; }
+  double time() const { return static_cast<double>(step_) * cfg_.dt; }
+  std::int64_t end_step() const { return end_step_; }
+  StageTimers& timers() { return timers_; }
+  const StageTimers& timers() const { return timers_; }
+  const NeighborBuilder& neighbor() const { return nb_; }
+  NeighborBuilder& neighbor() { return nb_; }
+  Rng& rng() { return rng_; }
+  const StepTotals& last_totals() const { return last_tot_; }
+  Phase phase() const { return cell_ ? proto_.phase() : Phase::free; }
+  double alpha() const { return cell_ ? proto_.alpha_at(step_) : 0.0; }
+  std::int64_t cycle() const { return cell_ ? proto_.cycle_of(step_ + 1) : 0; }
+  /// The current sample (pressures and counts) from the last force pass' virial.
+  Sample make_sample(const StepTotals& t) const;
+  /// Per-particle D²min of the last completed interval, indexed by system slot (id order).
+  const std::vector<double>& last_d2min() const { return d2_last_; }
+  std::int32_t slot_of_id(std::int32_t id) const { return slot_of_id_[static_cast<std::size_t>(id)]; }
+
+  /// Determinism hash of positions, velocities and spins in id order.
+  std::uint64_t state_hash() const;
+
+  void set_threads(int n) { threads_ = n < 1 ? 1 : n; }
+  int threads() const { return threads_; }
+  /// Force a sample (virial) at every step (tests).
+  void set_sample_every_step(bool on) { sample_all_ = on; }
+  /// Check health now (NaN, overlaps, escapes). Throws HealthError.
+  void check_health() const;
+  /// Rebuild the neighbour list now.
+  void rebuild();
+
+  // ---- checkpoint support ----
+  struct D2State {
+    bool active = false;
+    std::int64_t start_step = 0;
+    std::vector<double> x0, y0;
+  };
+  D2State& d2state() { return d2_; }
+  std::int64_t& step_ref() { return step_; }
+  Stored& stored0_ref() { return stored0_; }
+  std::vector<double>& driven_fx_prev() { return dfx_prev_; }
+  std::vector<double>& driven_fy_prev() { return dfy_prev_; }
+  std::int64_t& last_sample_step() { return last_sample_step_; }
+
+ private:
+  void setup(const std::vector<ParticleSpec>& specs);
+  void initial_forces();
+  double driven_work();
+  bool want_sample(std::int64_t step) const;
+  void d2min_step(StepEvents& ev);
+
+  SimConfig cfg_;
+  bool cell_ = false;
+  ShearCellGeometry geo_;
+  Particles p_;
+  PairList pl_;
+  Domain dom_;
+  BridgeSetup bs_;
+  ForceParams fp_;
+  ForceScratch scratch_;
+  NeighborBuilder nb_;
+  ShearProtocol proto_;
+  CycleStats stats_;
+  Ledger ledger_;
+  Stored stored0_;
+  StepTotals last_tot_;
+  Rng rng_;
+  StageTimers timers_;
+  std::int64_t step_ = 0;
+  std::int64_t end_step_ = -1;  ///< hard step limit (-1: none)
+  std::int64_t last_sample_step_ = 0;
+  int threads_ = 1;
+  bool sample_all_ = false;
+  std::vector<std::int32_t> perm_;
+  std::vector<double> dfx_prev_, dfy_prev_;  ///< previous forces on free driven particles
+  // D²min
+  std::vector<std::int32_t> slot_of_id_;
+  std::vector<std::int32_t> id_of_slot_;
+  std::int64_t d2_steps_ = 0;
+  D2State d2_;
+  std::vector<double> d2_last_;
+};
+
+}  // namespace wetdem
