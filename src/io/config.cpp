@@ -101,6 +101,9 @@ std::vector<KeyDef> make_registry() {
                    "tangential / normal spring constant (6/7: Mindlin, Poisson ratio 0.25)"));
   r.push_back(real("material.eta_t_over_eta_n", 1.0, 0.0, 10.0, false, false, "",
                    "tangential / normal damping rate (paper: ηt = ηn)"));
+  r.push_back(string("material.slip_rule", "scaled", {"scaled", "luding"},
+                     "spring update while sliding: scaled (spring and dashpot scaled to the cap) or luding "
+                     "(LAMMPS: kt ξ = −(F_t + ηt m̄ v_t)); docs/model.md"));
   r.push_back(string("material.mass_scaling", "d2", {"d2", "d3"}, "particle mass ∝ d² (disks) or ∝ d³ (spheres); m(d̄) = 1"));
   // [time]
   r.push_back(real("time.dt", 0.02, 0.0, 0.2, true, false, "τc", "time step (paper 0.02 = 1/50 of a collision)"));

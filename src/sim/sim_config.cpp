@@ -41,6 +41,7 @@ SimConfig resolve(const config::Tree& t) {
   c.kt_over_kn = t.get_real("material.kt_over_kn");
   c.eta_t_over_eta_n = t.get_real("material.eta_t_over_eta_n");
   c.mass_scaling = t.get_string("material.mass_scaling") == "d3" ? MassScaling::d3 : MassScaling::d2;
+  c.slip_rule = t.get_string("material.slip_rule");
   c.dt = t.get_real("time.dt");
   c.t_end = t.get_real("time.t_end");
   c.gravity = t.get_bool("physics.gravity");

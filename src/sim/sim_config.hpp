@@ -23,6 +23,7 @@ struct SimConfig {
   // [material]
   double kn_paper = 4000, restitution = 0.5, mu = 0.25, kt_over_kn = 6.0 / 7.0, eta_t_over_eta_n = 1.0;
   MassScaling mass_scaling = MassScaling::d2;
+  std::string slip_rule = "scaled";
   // [time]
   double dt = 0.02, t_end = 0;
   // [physics]

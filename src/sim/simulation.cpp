@@ -43,7 +43,8 @@ void Simulation::setup(const std::vector<ParticleSpec>& specs) {
 
   // forces
   fp_.normal = {cfg_.kn, cfg_.eta_n};
-  fp_.tangential = {cfg_.kt, cfg_.eta_t, cfg_.mu};
+  fp_.tangential = {cfg_.kt, cfg_.eta_t, cfg_.mu,
+                    cfg_.slip_rule == "luding" ? kernels::SlipRule::luding : kernels::SlipRule::scaled};
   fp_.cap = cfg_.cap;
   fp_.capillary = cfg_.capillary;
   fp_.dt = cfg_.dt;

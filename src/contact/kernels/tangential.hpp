@@ -15,8 +15,15 @@
 //
 // One step: ξ* = ξ + v_t dt, F* = −kt ξ* − ηt m̄ v_t. If |F*| > μ|F_n| the force is
 // capped, F_t = μ|F_n| F*/|F*|, and the spring is shortened to stay consistent with the
-// cap, kt ξ = −(F_t + ηt m̄ v_t) (the standard rule of Luding 2008, LAMMPS and
-// MercuryDPM). The force always decomposes as spring −kt ξ plus dashpot −ηt m̄ v_t.
+// cap. Two rules (config material.slip_rule):
+//  - scaled (default): spring and dashpot are scaled by the same factor s = μ|F_n|/|F*|,
+//    ξ = s ξ*, dashpot force s(−ηt m̄ v_t). The spring is always shortened along its own
+//    direction, and both loss channels (dashpot, slip) stay non-negative;
+//  - luding: kt ξ = −(F_t + ηt m̄ v_t) (Luding 2008; LAMMPS gran/hooke/history,
+//    MercuryDPM). When the dashpot alone exceeds the cap (fast sliding) this stretches
+//    the spring backwards and the slip channel turns negative.
+// Both agree to first order in ηt m̄ v_t / (kt ξ), i.e. in slow sliding; the friction
+// force itself is the same. The force always decomposes as −kt ξ plus the dashpot part.
 //
 // Energy, integrated consistently with velocity Verlet (trapezoid in time, see
 // docs/model.md "energy ledger"): over a step with tangential displacement a = v_t dt,
@@ -28,16 +35,19 @@
 
 namespace wetdem::kernels {
 
+enum class SlipRule : int { scaled = 0, luding = 1 };
+
 struct TangentialParams {
   double kt = 0.0;     ///< tangential spring constant
   double eta_t = 0.0;  ///< tangential damping rate (× reduced mass)
   double mu = 0.0;     ///< Coulomb friction coefficient
+  SlipRule rule = SlipRule::scaled;
 };
 
 struct TangentialResult {
   double force = 0.0;  ///< F_t on particle i along t
   double xi = 0.0;     ///< spring after the step (shortened when sliding)
-  double damp = 0.0;   ///< dashpot part of the force, −ηt m̄ v_t
+  double damp = 0.0;   ///< dashpot part of the force (−ηt m̄ v_t, scaled when sliding by the scaled rule)
   double slip = 0.0;   ///< energy lost to Coulomb slip this step (≥ 0 unless the dashpot alone exceeds the cap)
   bool sliding = false;
 };
@@ -53,7 +63,13 @@ inline TangentialResult tangential_step(double xi_old, double vt, double fn_abs,
   const double cap = p.mu * fn_abs;
   if (std::fabs(f_trial) > cap) {
     r.force = std::copysign(cap, f_trial);
-    r.xi = -(r.force - r.damp) / p.kt;
+    if (p.rule == SlipRule::scaled) {
+      const double s = cap / std::fabs(f_trial);
+      r.xi = s * xi_trial;
+      r.damp *= s;
+    } else {
+      r.xi = -(r.force - r.damp) / p.kt;
+    }
     r.sliding = true;
     r.slip = 0.5 * p.kt * (xi_old + r.xi) * (xi_trial - r.xi);
   } else {

@@ -1,0 +1,95 @@
+#include "support/test_support.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/rng.hpp"
+
+namespace wetdem::test {
+
+config::Tree tree(const std::vector<std::string>& sets) {
+  config::Tree t;
+  for (const auto& s : sets) config::apply_override(s, t);
+  return t;
+}
+
+SimConfig particles_config(const std::vector<std::string>& sets) {
+  std::vector<std::string> all = {"scenario.type=particles", "particles.file=unused.csv", "time.t_end=1"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  return resolve(tree(all));
+}
+
+std::vector<ParticleSpec> random_gas(std::uint64_t seed, std::size_t n, double lx, double ly, double dmin, double dmax,
+                                     double speed, double min_gap) {
+  Rng rng(seed);
+  std::vector<ParticleSpec> out;
+  std::size_t tries = 0;
+  while (out.size() < n) {
+    if (++tries > 1000000) throw std::runtime_error("random_gas: could not place particles; lower the density");
+    ParticleSpec p;
+    p.d = rng.uniform(dmin, dmax);
+    p.x = rng.uniform(0.0, lx);
+    p.y = rng.uniform(0.0, ly);
+    bool ok = true;
+    for (const auto& q : out) {
+      double dx = p.x - q.x, dy = p.y - q.y;
+      dx -= lx * std::nearbyint(dx / lx);
+      dy -= ly * std::nearbyint(dy / ly);
+      const double c = 0.5 * (p.d + q.d) + min_gap;
+      if (dx * dx + dy * dy < c * c) {
+        ok = false;
+        break;
+      }
+    }
+    if (!ok) continue;
+    const double a = rng.uniform(0.0, 2.0 * M_PI);
+    const double s = speed * rng.uniform();
+    p.vx = s * std::cos(a);
+    p.vy = s * std::sin(a);
+    p.w = rng.uniform(-speed, speed);
+    out.push_back(p);
+  }
+  return out;
+}
+
+int run_cli(const std::string& args, std::string* out) {
+  const std::string cmd = std::string(WETDEM_BINARY) + " " + args + " 2>&1";
+  FILE* f = ::popen(cmd.c_str(), "r");
+  if (!f) return -1;
+  std::string s;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) s.append(buf.data(), n);
+  const int st = ::pclose(f);
+  if (out) *out = s;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+std::string temp_dir(const std::string& tag) {
+  namespace fs = std::filesystem;
+  const fs::path p = fs::temp_directory_path() / ("wetdem_test_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream o(path, std::ios::binary);
+  o << text;
+}
+
+}  // namespace wetdem::test

@@ -1,0 +1,36 @@
+#pragma once
+// Shared helpers for the tests: configs in code, small scenarios, running the CLI.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "io/config.hpp"
+#include "sim/sim_config.hpp"
+#include "sim/simulation.hpp"
+#include "state/particles.hpp"
+
+namespace wetdem::test {
+
+/// A config tree from "key=value" assignments on top of the defaults.
+config::Tree tree(const std::vector<std::string>& sets);
+/// Resolved config for the particles scenario (t_end etc. set; file not needed when
+/// constructing Simulation from specs).
+SimConfig particles_config(const std::vector<std::string>& sets = {});
+
+/// A random polydisperse configuration without overlaps at packing fraction `phi`
+/// in a periodic box of width lx and height ly (random sequential addition).
+std::vector<ParticleSpec> random_gas(std::uint64_t seed, std::size_t n, double lx, double ly, double dmin, double dmax,
+                                     double speed, double min_gap = 0.0);
+
+/// Run the wetdem binary with arguments; returns the exit code; output in `out`.
+int run_cli(const std::string& args, std::string* out = nullptr);
+
+/// A fresh empty temporary directory (removed by the test when it wants).
+std::string temp_dir(const std::string& tag);
+
+std::string read_text(const std::string& path);
+void write_text(const std::string& path, const std::string& text);
+
+}  // namespace wetdem::test

@@ -1,0 +1,206 @@
+// The Verlet list against brute force, history across rebuilds and spatial sorting,
+// and the block/spill structure that makes the threaded force pass deterministic.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <utility>
+
+#include "core/rng.hpp"
+#include "neighbor/pair_list.hpp"
+#include "support/test_support.hpp"
+
+using namespace wetdem;
+
+namespace {
+
+std::set<std::pair<std::int32_t, std::int32_t>> brute_force(const Particles& p, const Domain& dom, double extra) {
+  std::set<std::pair<std::int32_t, std::int32_t>> s;
+  for (std::size_t a = 0; a < p.size(); ++a)
+    for (std::size_t b = a + 1; b < p.size(); ++b) {
+      if (p.group[a] != Group::system && p.group[b] != Group::system) continue;
+      double dx = p.x[a] - p.x[b], dy = p.y[a] - p.y[b];
+      dom.min_image(dx, dy);
+      const double c = 0.5 * (p.d[a] + p.d[b]) + extra;
+      if (dx * dx + dy * dy < c * c) s.insert({std::min(p.id[a], p.id[b]), std::max(p.id[a], p.id[b])});
+    }
+  return s;
+}
+
+std::set<std::pair<std::int32_t, std::int32_t>> listed(const Particles& p, const PairList& pl) {
+  std::set<std::pair<std::int32_t, std::int32_t>> s;
+  for (std::size_t q = 0; q < pl.size(); ++q) {
+    EXPECT_LT(pl.i[q], pl.j[q]);
+    const auto a = p.id[pl.i[q]], b = p.id[pl.j[q]];
+    s.insert({std::min(a, b), std::max(a, b)});
+  }
+  return s;
+}
+
+Particles random_particles(std::uint64_t seed, std::size_t n, double lx, double ly, double dmin, double dmax,
+                           std::size_t nfixed) {
+  Rng rng(seed);
+  std::vector<ParticleSpec> specs;
+  for (std::size_t k = 0; k < n + nfixed; ++k) {
+    ParticleSpec s;
+    s.x = rng.uniform(0, lx);
+    s.y = rng.uniform(0, ly);
+    s.d = rng.uniform(dmin, dmax);
+    s.group = k < n ? Group::system : Group::fixed;
+    specs.push_back(s);
+  }
+  return make_particles(specs, MassScaling::d2);
+}
+
+}  // namespace
+
+class VerletVsBruteForce : public ::testing::TestWithParam<std::tuple<bool, double, bool>> {};
+
+TEST_P(VerletVsBruteForce, SamePairs) {
+  const auto [periodic, reach, sort] = GetParam();
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    Particles p = random_particles(seed, 900, 30.0, 24.0, 0.5, 1.5, periodic ? 0 : 60);
+    Domain dom;
+    dom.periodic_x = dom.periodic_y = periodic;
+    dom.xlo = 0;
+    dom.xhi = 30;
+    dom.ylo = 0;
+    dom.yhi = 24;
+    BridgeSetup bs;
+    bs.reach = reach;
+    NeighborBuilder nb(0.3, sort);
+    PairList pl;
+    std::vector<std::int32_t> perm;
+    nb.build(p, dom, bs, pl, perm);
+    EXPECT_EQ(listed(p, pl), brute_force(p, dom, reach + 0.3)) << "seed " << seed;
+    // pairs sorted by (i, j), rows of system particles only
+    for (std::size_t q = 1; q < pl.size(); ++q)
+      EXPECT_TRUE(pl.i[q - 1] < pl.i[q] || (pl.i[q - 1] == pl.i[q] && pl.j[q - 1] < pl.j[q]));
+    for (std::size_t q = 0; q < pl.size(); ++q) EXPECT_EQ(p.group[pl.i[q]], Group::system);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Configurations, VerletVsBruteForce,
+                         ::testing::Values(std::make_tuple(false, 0.0, true), std::make_tuple(false, 0.25, true),
+                                           std::make_tuple(true, 0.0, true), std::make_tuple(true, 0.25, false),
+                                           std::make_tuple(false, 0.0, false)));
+
+TEST(Verlet, RebuildTriggerIsHalfTheSkin) {
+  Particles p = random_particles(7, 100, 20, 20, 0.8, 1.2, 0);
+  Domain dom;
+  BridgeSetup bs;
+  NeighborBuilder nb(0.4, true);
+  PairList pl;
+  std::vector<std::int32_t> perm;
+  nb.build(p, dom, bs, pl, perm);
+  EXPECT_FALSE(nb.needs_rebuild(p));
+  p.x[5] += 0.199;
+  EXPECT_FALSE(nb.needs_rebuild(p));
+  p.x[5] += 0.002;
+  EXPECT_TRUE(nb.needs_rebuild(p));
+}
+
+TEST(Verlet, HistorySurvivesRebuildAndSort) {
+  Particles p = random_particles(11, 600, 25, 25, 0.8, 1.2, 0);
+  Domain dom;
+  BridgeSetup bs;
+  bs.reach = 0.2;
+  NeighborBuilder nb(0.3, true);
+  PairList pl;
+  std::vector<std::int32_t> perm;
+  nb.build(p, dom, bs, pl, perm);
+  // mark some pairs as contacts / bridges with history keyed by the particle ids
+  std::map<std::pair<int, int>, std::tuple<double, double, double, std::uint8_t>> expect;
+  for (std::size_t q = 0; q < pl.size(); q += 3) {
+    const std::uint8_t fl = (q % 2) ? pairflag::contact : (pairflag::contact | pairflag::bridge);
+    pl.flags[q] |= fl;
+    pl.xi[q] = 0.001 * static_cast<double>(q);
+    pl.fdn[q] = -0.5 * static_cast<double>(q);
+    pl.fdt[q] = 0.25 * static_cast<double>(q);
+    const int a = p.id[pl.i[q]], b = p.id[pl.j[q]];
+    expect[{std::min(a, b), std::max(a, b)}] = {pl.xi[q], pl.fdn[q], pl.fdt[q], fl};
+  }
+  // scramble the particle order so the sort has work to do, then rebuild
+  std::vector<std::int32_t> rev(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) rev[k] = static_cast<std::int32_t>(p.size() - 1 - k);
+  // keep the pair list consistent with the reversed order (as the simulation would)
+  p.permute(rev);
+  for (std::size_t q = 0; q < pl.size(); ++q) {
+    const auto a = static_cast<std::int32_t>(p.size() - 1 - static_cast<std::size_t>(pl.i[q]));
+    const auto b = static_cast<std::int32_t>(p.size() - 1 - static_cast<std::size_t>(pl.j[q]));
+    pl.i[q] = a;
+    pl.j[q] = b;
+  }
+  nb.build(p, dom, bs, pl, perm);
+  EXPECT_FALSE(perm.empty());  // a real re-ordering happened
+  std::size_t found = 0;
+  for (std::size_t q = 0; q < pl.size(); ++q) {
+    const int a = p.id[pl.i[q]], b = p.id[pl.j[q]];
+    auto it = expect.find({std::min(a, b), std::max(a, b)});
+    if (it == expect.end()) {
+      EXPECT_EQ(pl.flags[q] & (pairflag::contact | pairflag::bridge), 0);
+      EXPECT_EQ(pl.xi[q], 0.0);
+      continue;
+    }
+    ++found;
+    EXPECT_EQ(pl.xi[q], std::get<0>(it->second));
+    EXPECT_EQ(pl.fdn[q], std::get<1>(it->second));
+    EXPECT_EQ(pl.fdt[q], std::get<2>(it->second));
+    EXPECT_EQ(pl.flags[q] & (pairflag::contact | pairflag::bridge), std::get<3>(it->second));
+  }
+  EXPECT_EQ(found, expect.size());
+}
+
+TEST(Verlet, LostHistoryIsAnError) {
+  // a touching pair whose particles jumped apart (more than the skin in one step)
+  Particles p = random_particles(3, 2, 1, 1, 1, 1, 0);
+  p.x[0] = 0;
+  p.y[0] = 0;
+  p.x[1] = 0.99;
+  p.y[1] = 0;
+  Domain dom;
+  BridgeSetup bs;
+  NeighborBuilder nb(0.3, true);
+  PairList pl;
+  std::vector<std::int32_t> perm;
+  nb.build(p, dom, bs, pl, perm);
+  ASSERT_EQ(pl.size(), 1u);
+  pl.flags[0] |= pairflag::contact;
+  p.x[1] = 5.0;
+  EXPECT_THROW(nb.build(p, dom, bs, pl, perm), RuntimeError);
+}
+
+TEST(Blocks, SpillSlotsCoverCrossBlockPairsInOrder) {
+  Particles p = random_particles(5, 9000, 120, 80, 0.8, 1.2, 0);
+  Domain dom;
+  BridgeSetup bs;
+  NeighborBuilder nb(0.3, true);
+  PairList pl;
+  std::vector<std::int32_t> perm;
+  nb.build(p, dom, bs, pl, perm);
+  const std::int32_t B = PairList::kBlockRows;
+  ASSERT_GT(pl.n_blocks(), 2u);
+  std::int32_t nspill = 0;
+  for (std::size_t q = 0; q < pl.size(); ++q) {
+    const bool cross = pl.i[q] / B != pl.j[q] / B;
+    EXPECT_EQ(pl.spill_slot[q] >= 0, cross);
+    if (cross) {
+      EXPECT_EQ(pl.spill_slot[q], nspill);
+      EXPECT_EQ(pl.spill_target[static_cast<std::size_t>(nspill)], pl.j[q]);
+      ++nspill;
+    }
+  }
+  EXPECT_EQ(nspill, pl.n_spill);
+  // spill order: by target, then by slot; grouped by target block
+  for (std::size_t k = 1; k < pl.spill_order.size(); ++k) {
+    const auto a = pl.spill_order[k - 1], b = pl.spill_order[k];
+    EXPECT_TRUE(pl.spill_target[a] < pl.spill_target[b] || (pl.spill_target[a] == pl.spill_target[b] && a < b));
+  }
+  for (std::size_t b = 0; b < pl.n_blocks(); ++b)
+    for (std::int32_t s = pl.spill_block_begin[b]; s < pl.spill_block_begin[b + 1]; ++s)
+      EXPECT_EQ(pl.spill_target[pl.spill_order[s]] / B, static_cast<std::int32_t>(b));
+  // spatial sort: every row block is a compact band, so few pairs cross blocks
+  EXPECT_LT(static_cast<double>(pl.n_spill), 0.15 * static_cast<double>(pl.size()));
+}

@@ -1,0 +1,129 @@
+// Conservation: with e = 1 and μ = 0 a dense random gas conserves energy, with an error
+// that falls as dt²; total linear momentum is conserved to round-off; a wet pack
+// (e = 1, μ = 0) conserves E_kin + E_el + e_cap + e_cap_overlap + e_bb, with an error
+// that falls at least linearly with dt (bridge rupture happens at a step, not at S_max).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "support/test_support.hpp"
+
+using namespace wetdem;
+
+namespace {
+
+constexpr double kLx = 30.0, kLy = 30.0;
+
+SimConfig gas_config(double dt, double t_end, bool wet) {
+  return test::particles_config({wet ? "capillary.enabled=true" : "capillary.enabled=false", "material.restitution=1",
+                                 "material.mu=0", fmt::format("time.dt={}", dt), fmt::format("time.t_end={}", t_end),
+                                 "domain.periodic_x=true", "domain.periodic_y=true", "domain.xlo=0",
+                                 fmt::format("domain.xhi={}", kLx), "domain.ylo=0", fmt::format("domain.yhi={}", kLy)});
+}
+
+struct Drift {
+  double max_rel = 0, end_rel = 0;
+  std::int64_t ruptures = 0, formed = 0;
+};
+
+// Run for t_end; return the largest and the final relative deviation of the energy
+// (kinetic + elastic [+ capillary + rupture loss]) from its initial value.
+Drift energy_drift(double dt, double t_end, bool wet, std::uint64_t seed) {
+  // ~φ = 0.55: 500 polydisperse disks in a 30 x 30 box
+  const auto specs = test::random_gas(seed, 640, kLx, kLy, 0.8, 1.2, 0.2);
+  Simulation sim(gas_config(dt, t_end, wet), specs);
+  auto energy = [&] {
+    const Stored s = sim.stored();
+    return s.e_kin() + s.e_el() + s.e_capillary() + sim.ledger().e_bb;
+  };
+  const double e0 = energy();
+  Drift d;
+  const std::int64_t every = std::max<std::int64_t>(1, std::llround(1.0 / dt));
+  while (!sim.finished()) {
+    sim.step();
+    if (sim.step_count() % every == 0) d.max_rel = std::max(d.max_rel, std::fabs(energy() - e0) / e0);
+  }
+  d.end_rel = std::fabs(energy() - e0) / e0;
+  d.ruptures = sim.ledger().ruptured;
+  d.formed = sim.ledger().formed;
+  return d;
+}
+
+}  // namespace
+
+TEST(DryGas, EnergyDriftIsSmallAndFallsAsDtSquared) {
+  // 1e5 steps at the paper's dt = 0.02, then the same time at dt/2 and dt/4
+  const double T = 2000.0;
+  const Drift a = energy_drift(0.02, T, false, 42);
+  const Drift b = energy_drift(0.01, T, false, 42);
+  const Drift c = energy_drift(0.005, T, false, 42);
+  std::printf("dry gas, e = 1, mu = 0: max |dE|/E over %g: dt 0.02 -> %.3e, 0.01 -> %.3e, 0.005 -> %.3e "
+              "(end: %.3e, %.3e, %.3e)\n", T, a.max_rel, b.max_rel, c.max_rel, a.end_rel, b.end_rel, c.end_rel);
+  EXPECT_LT(a.max_rel, 1e-3);
+  // second order: halving dt divides the error by ~4 (allow 3..5.5)
+  EXPECT_GT(a.max_rel / b.max_rel, 3.0);
+  EXPECT_LT(a.max_rel / b.max_rel, 5.5);
+  EXPECT_GT(b.max_rel / c.max_rel, 3.0);
+  EXPECT_LT(b.max_rel / c.max_rel, 5.5);
+}
+
+TEST(DryGas, MomentumIsConservedToRoundOff) {
+  const auto specs = test::random_gas(7, 640, kLx, kLy, 0.8, 1.2, 0.2);
+  SimConfig c = test::particles_config({"capillary.enabled=false", "time.t_end=200", "domain.periodic_x=true",
+                                        "domain.periodic_y=true", "domain.xlo=0", "domain.xhi=30", "domain.ylo=0",
+                                        "domain.yhi=30"});  // e = 0.5, μ = 0.25: dissipative, momentum still conserved
+  Simulation sim(c, specs);
+  auto momentum = [&](double& px, double& py, double& scale) {
+    const auto& p = sim.particles();
+    px = py = scale = 0;
+    for (std::size_t k = 0; k < p.n_system; ++k) {
+      px += p.m[k] * p.vx[k];
+      py += p.m[k] * p.vy[k];
+      scale += p.m[k] * std::hypot(p.vx[k], p.vy[k]);
+    }
+  };
+  double px0, py0, s0;
+  momentum(px0, py0, s0);
+  while (!sim.finished()) sim.step();
+  double px1, py1, s1;
+  momentum(px1, py1, s1);
+  std::printf("momentum: initial (%.3e, %.3e), final (%.3e, %.3e), scale %.3e, contacts %lld\n", px0, py0, px1, py1, s0,
+              static_cast<long long>(sim.stored().n_contacts));
+  EXPECT_LT(std::fabs(px1 - px0) / s0, 1e-13);
+  EXPECT_LT(std::fabs(py1 - py0) / s0, 1e-13);
+  EXPECT_LT(sim.stored().e_kin(), 0.5 * (s0 * s0));  // it did dissipate (the test is not trivial)
+}
+
+TEST(WetGas, EnergyWithBridgesIsConserved) {
+  // 1e5 steps at dt = 0.02 of a dense wet gas with many formations and ruptures
+  const Drift a = energy_drift(0.02, 2000.0, true, 43);
+  std::printf("wet gas, e = 1, mu = 0, 1e5 steps at dt = 0.02: max |dE|/E = %.3e (end %.3e), %lld ruptures, %lld formed\n",
+              a.max_rel, a.end_rel, static_cast<long long>(a.ruptures), static_cast<long long>(a.formed));
+  ASSERT_GT(a.ruptures, 100);  // the test exercises many ruptures
+  EXPECT_LT(a.max_rel, 1e-3);
+}
+
+TEST(WetGas, EnergyErrorFallsAtLeastLinearlyWithDt) {
+  // A bridge ruptures at the first step past S_max, so each rupture carries an energy
+  // error of order F_c(S_max) v dt with a random sign: the total error is a random walk
+  // whose size ∝ dt. Its root mean square over seeds is compared across dt.
+  const double T = 500.0;
+  double rms[3] = {0, 0, 0};
+  const double dts[3] = {0.02, 0.01, 0.005};
+  std::int64_t ruptures = 0;
+  const int seeds = 4;
+  for (int s = 0; s < seeds; ++s)
+    for (int k = 0; k < 3; ++k) {
+      const Drift d = energy_drift(dts[k], T, true, 100 + static_cast<std::uint64_t>(s));
+      rms[k] += d.max_rel * d.max_rel / seeds;
+      if (k == 0) ruptures += d.ruptures;
+    }
+  for (double& r : rms) r = std::sqrt(r);
+  std::printf("wet gas over %g (4 seeds, %lld ruptures at dt 0.02): rms max |dE|/E: dt 0.02 -> %.3e, 0.01 -> %.3e, "
+              "0.005 -> %.3e; ratios %.2f, %.2f\n", T, static_cast<long long>(ruptures), rms[0], rms[1], rms[2],
+              rms[0] / rms[1], rms[1] / rms[2]);
+  EXPECT_GT(rms[0] / rms[1], 1.5);
+  EXPECT_GT(rms[1] / rms[2], 1.5);
+  EXPECT_GT(rms[0] / rms[2], 3.0);  // a quarter of the step: at least linear overall
+}
