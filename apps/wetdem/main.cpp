@@ -72,11 +72,9 @@ int main(int argc, char** argv) {
   plot->add_option("dir", dir, "run or sweep output directory")->required();
   auto* render = app.add_subcommand("render", "draw pictures of the pack (PNG) and a movie of a cycle (MP4)");
   render->add_option("dir", dir, "run output directory with snapshots")->required();
-  std::vector<std::string> extra;
-  plot->add_option("args", extra, "extra arguments for the script");
-  render->add_option("args", extra, "extra arguments for the script");
-  plot->allow_extras();
-  render->allow_extras();
+  // everything after DIR goes to the script unchanged (options included, in order)
+  plot->prefix_command();
+  render->prefix_command();
 
   try {
     app.parse(argc, argv);
@@ -107,8 +105,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (sweep->parsed()) return wetdem::sweep::run_sweep(sweep_file, out_dir, jobs, quiet, argv[0]);
-    if (plot->parsed()) return wetdem::tools::run_python("plot_paper.py", dir, extra, argv[0]);
-    if (render->parsed()) return wetdem::tools::run_python("render.py", dir, extra, argv[0]);
+    if (plot->parsed()) return wetdem::tools::run_python("plot_paper.py", dir, plot->remaining(), argv[0]);
+    if (render->parsed()) return wetdem::tools::run_python("render.py", dir, render->remaining(), argv[0]);
   } catch (const wetdem::InputError& e) {
     std::fprintf(stderr, "wetdem: error: %s\n", e.what());
     return 2;

@@ -1,3 +1,5 @@
+// Snapshot writers (ParaView .vtp/.pvd, LAMMPS dump): see snapshot.hpp for the files,
+// the fields and why they are written this way.
 #include "io/snapshot.hpp"
 
 #include <fmt/format.h>
@@ -113,9 +115,14 @@ std::string contacts_vtp(const Simulation& sim, const SnapshotData& d) {
   std::vector<const SnapshotData::Edge*> e;
   for (const auto& x : d.edges) {
     // a pair across a periodic boundary would draw a line through the box: leave it out
+    // (it is still counted in the particles' n_contacts, n_bridges and fn_total). Only the
+    // minimum image tells such a pair: a fixed distance cut would drop real contacts of
+    // large particles.
     const double dx = p.x[static_cast<std::size_t>(x.i)] - p.x[static_cast<std::size_t>(x.j)];
     const double dy = p.y[static_cast<std::size_t>(x.i)] - p.y[static_cast<std::size_t>(x.j)];
-    if (std::fabs(dx) > 3.0 || std::fabs(dy) > 3.0) continue;
+    double mx = dx, my = dy;
+    sim.domain().min_image(mx, my);
+    if (mx != dx || my != dy) continue;
     e.push_back(&x);
   }
   const std::size_t m = e.size();

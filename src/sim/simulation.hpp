@@ -93,7 +93,8 @@ class Simulation {
   const StepTotals& last_totals() const { return last_tot_; }
   Phase phase() const { return cell_ ? proto_.phase() : Phase::free; }
   double alpha() const { return cell_ ? proto_.alpha_at(step_) : 0.0; }
-  std::int64_t cycle() const { return cell_ ? proto_.cycle_of(step_ + 1) : 0; }
+  /// Cycle (1-based) of the step just completed (0 while compressing).
+  std::int64_t cycle() const { return cell_ ? proto_.cycle_of(step_) : 0; }
   /// The current sample (pressures and counts) from the last force pass' virial.
   Sample make_sample(const StepTotals& t) const;
   /// Per-particle D²min of the last completed interval, indexed by system slot (id order).

@@ -28,7 +28,7 @@ int run_python(const std::string& script, const std::string& dir, const std::vec
   const pid_t pid = ::fork();
   if (pid < 0) throw RuntimeError("fork failed");
   if (pid == 0) {
-    ::execv(py, av.data());
+    ::execvp(py, av.data());
     ::_exit(127);
   }
   int status = 0;

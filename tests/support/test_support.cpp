@@ -59,6 +59,24 @@ std::vector<ParticleSpec> random_gas(std::uint64_t seed, std::size_t n, double l
   return out;
 }
 
+std::vector<ParticleSpec> lattice_pack(std::uint64_t seed, int nx, int ny, double a, double dmin, double dmax,
+                                       double speed) {
+  Rng rng(seed);
+  std::vector<ParticleSpec> out;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      ParticleSpec p;
+      p.x = (i + 0.5 * (j % 2)) * a;
+      p.y = j * a * std::sqrt(3.0) / 2.0;
+      p.d = rng.uniform(dmin, dmax);
+      const double ang = rng.uniform(0.0, 2.0 * M_PI), v = speed * rng.uniform();
+      p.vx = v * std::cos(ang);
+      p.vy = v * std::sin(ang);
+      out.push_back(p);
+    }
+  return out;
+}
+
 int run_cli(const std::string& args, std::string* out) {
   const std::string cmd = std::string(WETDEM_BINARY) + " " + args + " 2>&1";
   FILE* f = ::popen(cmd.c_str(), "r");
@@ -85,6 +103,32 @@ std::string read_text(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+std::size_t Csv::col(const std::string& name) const {
+  for (std::size_t k = 0; k < header.size(); ++k)
+    if (header[k] == name) return k;
+  throw std::runtime_error("CSV has no column '" + name + "'");
+}
+
+Csv read_csv(const std::string& path) {
+  Csv c;
+  std::istringstream in(read_text(path));
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::size_t a = 0;
+    for (std::size_t k = 0; k <= line.size(); ++k)
+      if (k == line.size() || line[k] == ',') {
+        f.push_back(line.substr(a, k - a));
+        a = k + 1;
+      }
+    if (first) c.header = f;
+    else c.rows.push_back(f);
+    first = false;
+  }
+  return c;
 }
 
 void write_text(const std::string& path, const std::string& text) {

@@ -24,6 +24,12 @@ SimConfig particles_config(const std::vector<std::string>& sets = {});
 std::vector<ParticleSpec> random_gas(std::uint64_t seed, std::size_t n, double lx, double ly, double dmin, double dmax,
                                      double speed, double min_gap = 0.0);
 
+/// A dense pack: a periodic triangular lattice (nx × ny sites, spacing a) of disks with
+/// diameters uniform in [dmin, dmax] (dmax < a: no overlaps), random velocities up to
+/// `speed`. Box: [0, nx a) × [0, ny a √3/2).
+std::vector<ParticleSpec> lattice_pack(std::uint64_t seed, int nx, int ny, double a, double dmin, double dmax,
+                                       double speed);
+
 /// Run the wetdem binary with arguments; returns the exit code; output in `out`.
 int run_cli(const std::string& args, std::string* out = nullptr);
 
@@ -31,6 +37,16 @@ int run_cli(const std::string& args, std::string* out = nullptr);
 std::string temp_dir(const std::string& tag);
 
 std::string read_text(const std::string& path);
+
+/// A CSV file as named columns of strings (header row first).
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t col(const std::string& name) const;  ///< throws if missing
+  double num(std::size_t row, const std::string& name) const { return std::stod(rows[row][col(name)]); }
+  const std::string& str(std::size_t row, const std::string& name) const { return rows[row][col(name)]; }
+};
+Csv read_csv(const std::string& path);
 void write_text(const std::string& path, const std::string& text);
 
 }  // namespace wetdem::test

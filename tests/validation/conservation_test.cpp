@@ -1,7 +1,7 @@
 // Conservation: with e = 1 and μ = 0 a dense random gas conserves energy, with an error
-// that falls as dt²; total linear momentum is conserved to round-off; a wet pack
+// that falls as dt²; total linear momentum is conserved to round-off; a dense wet pack
 // (e = 1, μ = 0) conserves E_kin + E_el + e_cap + e_cap_overlap + e_bb, with an error
-// that falls at least linearly with dt (bridge rupture happens at a step, not at S_max).
+// that falls at least linearly with dt (bridges form and rupture at steps).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -95,35 +95,70 @@ TEST(DryGas, MomentumIsConservedToRoundOff) {
   EXPECT_LT(sim.stored().e_kin(), 0.5 * (s0 * s0));  // it did dissipate (the test is not trivial)
 }
 
-TEST(WetGas, EnergyWithBridgesIsConserved) {
-  // 1e5 steps at dt = 0.02 of a dense wet gas with many formations and ruptures
-  const Drift a = energy_drift(0.02, 2000.0, true, 43);
-  std::printf("wet gas, e = 1, mu = 0, 1e5 steps at dt = 0.02: max |dE|/E = %.3e (end %.3e), %lld ruptures, %lld formed\n",
-              a.max_rel, a.end_rel, static_cast<long long>(a.ruptures), static_cast<long long>(a.formed));
-  ASSERT_GT(a.ruptures, 100);  // the test exercises many ruptures
-  EXPECT_LT(a.max_rel, 1e-3);
+namespace {
+
+// Dense wet pack: 30 × 26 triangular lattice of spacing 1.1, d ∈ [0.8, 1.0] (φ ≈ 0.67),
+// periodic, speeds up to 0.3, e = 1, μ = 0, capillary on (d̄ = 0.5 mm).
+Drift wet_pack_drift(double dt, double t_end, std::uint64_t seed, double* end_signed = nullptr) {
+  const int nx = 30, ny = 26;
+  const double a = 1.1, lx = nx * a, ly = ny * a * std::sqrt(3.0) / 2.0;
+  const auto specs = test::lattice_pack(seed, nx, ny, a, 0.8, 1.0, 0.3);
+  SimConfig c = test::particles_config({"capillary.enabled=true", "material.restitution=1", "material.mu=0",
+                                        fmt::format("time.dt={}", dt), fmt::format("time.t_end={}", t_end),
+                                        "domain.periodic_x=true", "domain.periodic_y=true", "domain.xlo=0",
+                                        fmt::format("domain.xhi={}", lx), "domain.ylo=0", fmt::format("domain.yhi={}", ly)});
+  Simulation sim(c, specs);
+  auto energy = [&] {
+    const Stored s = sim.stored();
+    return s.e_kin() + s.e_el() + s.e_capillary() + sim.ledger().e_bb;
+  };
+  const double e0 = energy();
+  Drift d;
+  while (!sim.finished()) {
+    sim.step();
+    if (sim.step_count() % 50 == 0) d.max_rel = std::max(d.max_rel, std::fabs(energy() - e0) / e0);
+  }
+  d.end_rel = std::fabs(energy() - e0) / e0;
+  if (end_signed) *end_signed = (energy() - e0) / e0;
+  d.ruptures = sim.ledger().ruptured;
+  d.formed = sim.ledger().formed;
+  return d;
 }
 
-TEST(WetGas, EnergyErrorFallsAtLeastLinearlyWithDt) {
-  // A bridge ruptures at the first step past S_max, so each rupture carries an energy
-  // error of order F_c(S_max) v dt with a random sign: the total error is a random walk
-  // whose size ∝ dt. Its root mean square over seeds is compared across dt.
+}  // namespace
+
+TEST(WetPack, EnergyWithBridgesIsConservedOver1e5Steps) {
+  // 1e5 steps at dt = 0.02, several seeds: E_kin + E_el + e_cap + e_cap_overlap + e_bb
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Drift a = wet_pack_drift(0.02, 2000.0, seed);
+    std::printf("wet pack seed %llu, 1e5 steps at dt = 0.02: max |dE|/E = %.3e (end %.3e), %lld formed, %lld ruptured\n",
+                static_cast<unsigned long long>(seed), a.max_rel, a.end_rel, static_cast<long long>(a.formed),
+                static_cast<long long>(a.ruptures));
+    ASSERT_GT(a.ruptures, 500);  // many formations and ruptures are exercised
+    EXPECT_LT(a.max_rel, 1e-3);
+  }
+}
+
+TEST(WetPack, EnergyErrorFallsAtLeastLinearlyWithDt) {
+  // A bridge forms at the first step the surfaces touch, with the full force F_c(0), and
+  // ruptures at the first step past S_max. Each event therefore carries an energy error
+  // of order F_c v dt of random sign (the trapezoid of a force that jumps inside a step):
+  // the total is a random walk whose size ∝ dt. Its root mean square over seeds is
+  // compared across dt (different dt give different chaotic trajectories).
   const double T = 500.0;
-  double rms[3] = {0, 0, 0};
   const double dts[3] = {0.02, 0.01, 0.005};
-  std::int64_t ruptures = 0;
-  const int seeds = 4;
+  double rms[3] = {0, 0, 0};
+  const int seeds = 6;
   for (int s = 0; s < seeds; ++s)
     for (int k = 0; k < 3; ++k) {
-      const Drift d = energy_drift(dts[k], T, true, 100 + static_cast<std::uint64_t>(s));
+      const Drift d = wet_pack_drift(dts[k], T, 200 + static_cast<std::uint64_t>(s));
       rms[k] += d.max_rel * d.max_rel / seeds;
-      if (k == 0) ruptures += d.ruptures;
     }
   for (double& r : rms) r = std::sqrt(r);
-  std::printf("wet gas over %g (4 seeds, %lld ruptures at dt 0.02): rms max |dE|/E: dt 0.02 -> %.3e, 0.01 -> %.3e, "
-              "0.005 -> %.3e; ratios %.2f, %.2f\n", T, static_cast<long long>(ruptures), rms[0], rms[1], rms[2],
-              rms[0] / rms[1], rms[1] / rms[2]);
-  EXPECT_GT(rms[0] / rms[1], 1.5);
-  EXPECT_GT(rms[1] / rms[2], 1.5);
-  EXPECT_GT(rms[0] / rms[2], 3.0);  // a quarter of the step: at least linear overall
+  std::printf("wet pack over %g (rms over %d seeds of max |dE|/E): dt 0.02 -> %.3e, 0.01 -> %.3e, 0.005 -> %.3e; "
+              "ratios %.2f, %.2f (first order: 2, 2)\n", T, seeds, rms[0], rms[1], rms[2], rms[0] / rms[1], rms[1] / rms[2]);
+  EXPECT_LT(rms[0], 1e-3);
+  EXPECT_GT(rms[0] / rms[1], 1.4);
+  EXPECT_GT(rms[1] / rms[2], 1.4);
+  EXPECT_GT(rms[0] / rms[2], 3.0);
 }
