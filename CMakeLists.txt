@@ -29,15 +29,21 @@ if(WETDEM_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif()
 if(WETDEM_MPI)
-  find_package(MPI COMPONENTS C)
-  if(NOT MPI_FOUND)
-    message(STATUS "MPI not found: building without the MPI sweep driver")
+  # The project enables only CXX, so ask for the CXX component: FindMPI's C component
+  # needs the C language enabled and otherwise reports "MPI not found". The sweep uses
+  # the C API (mpi.h) from C++; skip the deprecated C++ bindings.
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    message(STATUS "MPI found (MPI ${MPI_CXX_VERSION}): building the MPI sweep driver")
+  else()
+    message(STATUS "MPI not found: building without the MPI sweep driver (apt install libopenmpi-dev to get it)")
     set(WETDEM_MPI OFF)
   endif()
 endif()
 
 add_library(wetdem_warnings INTERFACE)
-target_compile_options(wetdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter -Wno-restrict)
+target_compile_options(wetdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 add_library(wetdem_flags INTERFACE)
 if(WETDEM_NATIVE AND NOT WETDEM_FUZZ)

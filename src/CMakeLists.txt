@@ -17,6 +17,11 @@ add_library(wetdem_core STATIC
   sim/checkpoint.cpp
   sim/runner.cpp
   sweep/sweep.cpp
+  sweep/sweep_plan.cpp
+  sweep/run_state.cpp
+  sweep/sweep_table.cpp
+  sweep/executor.cpp
+  sweep/mpi_session.cpp
   tools/tools.cpp
 )
 target_include_directories(wetdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -24,4 +29,9 @@ target_compile_definitions(wetdem_core PUBLIC WETDEM_VERSION="${PROJECT_VERSION}
 target_link_libraries(wetdem_core PUBLIC fmt::fmt tomlplusplus::tomlplusplus wetdem_flags PRIVATE wetdem_warnings)
 if(WETDEM_OPENMP)
   target_link_libraries(wetdem_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
+# MPI only for the sweep driver (sweep/mpi_session.cpp): C API, used from C++.
+if(WETDEM_MPI)
+  target_link_libraries(wetdem_core PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(wetdem_core PRIVATE WETDEM_HAVE_MPI=1)
 endif()

@@ -1,0 +1,216 @@
+#!/usr/bin/env python3
+"""wetdem plot DIR [options]: the paper's figures (PNG and PDF) from a sweep or a run.
+
+Why a script: the simulator writes CSV/JSON only; this turns a sweep directory (sweep.csv
+from `wetdem sweep`, with its run directories) or a single run directory into the
+figures of Kovalcinova, Kondic et al. with Debian's numpy + matplotlib, headless.
+
+  DIR is a sweep (has sweep.csv):
+    fig3_pressure_cycles   P_cf over the cycles of one run (wet, P_init nearest 0.2; --fig3-run)
+    fig4_ediss_vs_pcf      E_diss vs P_cf, dry and wet, mean ± s.e., linear fits in the legend
+    fig5_ebb_el_vs_pcf     E_bb and E_l vs P_cf (wet), fits and their crossover
+    fig6_alpha             E_bb and D²min vs α, lowest and highest P_init (wet), twin axes
+    fig7_d2min_vs_pcf      D²min vs P_cf
+    fig_budget_channels    dissipation per channel (stacked) vs P_cf, wet and dry
+    fig_shear_rate         E_diss vs P_cf per shear period (only when T varies; the other
+                           figures then go to figures/T=<T>/ per period)
+  DIR is a run (has cycles.csv): fig3_pressure_cycles and fig6_alpha of that run.
+
+Output: DIR/figures/ (or --out), NAME.png and NAME.pdf, and fits.json with every fit
+(slope, intercept, their standard errors). Energies are per cycle per system particle;
+--totals gives per-cycle totals. A figure whose data is missing is skipped with a message.
+Exit status: 0 when at least one figure was drawn, 1 when none could be, 2 for bad usage.
+"""
+import argparse
+import json
+import os
+import sys
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import numpy as np  # noqa: E402
+
+from wetdem_plot import figures as FIG  # noqa: E402
+from wetdem_plot.data import DataError, Run, Sweep, is_run_dir, is_sweep_dir, truthy  # noqa: E402
+
+ALL = ["fig3_pressure_cycles", "fig4_ediss_vs_pcf", "fig5_ebb_el_vs_pcf", "fig6_alpha", "fig7_d2min_vs_pcf",
+       "fig_budget_channels", "fig_shear_rate"]
+
+
+def _num(t, col, default=np.nan):
+    return t[col].astype(float) if col in t else np.full(len(t), default)
+
+
+def _label(t, k):
+    wet = truthy(t["capillary.enabled"][k:k + 1])[0] if "capillary.enabled" in t else True
+    p = _num(t, "protocol.p_init")[k]
+    pcf = _num(t, "p_cf_mean")[k]
+    s = f"{'wet' if wet else 'dry'}, $P_{{\\rm init}}$ = {p:g}"
+    return s + (f" ($P_{{\\rm cf}}$ = {pcf:.3g})" if np.isfinite(pcf) else "")
+
+
+def choose_fig3_run(sweep, name):
+    t = sweep.table
+    if name:
+        return sweep.run(name)
+    cands = [k for k in range(len(t)) if is_run_dir(os.path.join(sweep.path, t["dir"][k]))]
+    if not cands:
+        return None
+    wet = truthy(t["capillary.enabled"]) if "capillary.enabled" in t else np.ones(len(t), bool)
+    done = t["status"] == "complete" if "status" in t else np.ones(len(t), bool)
+    p = _num(t, "protocol.p_init", 0.2)
+    # the paper's Fig. 3: wet, P_init ≈ 0.2; prefer complete runs
+    best = min(cands, key=lambda k: (not wet[k], not done[k], abs(p[k] - 0.2) if np.isfinite(p[k]) else 1e9, k))
+    return sweep.run(t["dir"][best]), best
+
+
+def fig6_groups(sweep, t):
+    """(title, runs) for the lowest and the highest P_init among the complete wet runs."""
+    if len(t) == 0:
+        return []
+    wet = truthy(t["capillary.enabled"]) if "capillary.enabled" in t else np.ones(len(t), bool)
+    sub = t.where(wet) if wet.any() else t
+    p = _num(sub, "protocol.p_init")
+    if not np.isfinite(p).any():
+        return [("all", "all runs", [sweep.run(d) for d in sub["dir"]])]
+    groups = []
+    for val in sorted({float(np.nanmin(p)), float(np.nanmax(p))}):
+        m = p == val
+        ks = np.flatnonzero(m)
+        pcf = float(np.nanmean(_num(sub, "p_cf_mean")[m]))
+        kind = "wet" if wet.any() else "dry"
+        title = f"{kind}, $P_{{\\rm init}}$ = {val:g}" + (f" ($P_{{\\rm cf}}$ = {pcf:.3g})" if np.isfinite(pcf) else "")
+        groups.append((f"{kind} p_init={val:g}", title, [sweep.run(sub["dir"][k]) for k in ks]))
+    return groups
+
+
+def draw_fig3(sweep, ctx, fig3_run):
+    pick = choose_fig3_run(sweep, fig3_run)
+    if pick is None:
+        return ctx.skip("fig3_pressure_cycles", "no run directory with cycles.csv yet")
+    run, k = pick if isinstance(pick, tuple) else (pick, None)
+    title = (_label(sweep.table, k) + f": {run.name}") if k is not None else run.name
+    ctx.log(f"fig3_pressure_cycles: run {run.name}")
+    return FIG.fig3_pressure_cycles(run, ctx, title)
+
+
+def plot_sweep_subset(sweep, t, ctx, only, fig3_run):
+    out = []
+    want = lambda n: n in only  # noqa: E731
+    if len(t) == 0:
+        ctx.log("no complete runs in sweep.csv: only Fig. 3 (one run) can be drawn")
+    if want("fig3_pressure_cycles"):
+        out += draw_fig3(sweep, ctx, fig3_run)
+    if len(t) > 0:
+        if want("fig4_ediss_vs_pcf"):
+            out += FIG.fig4_ediss_vs_pcf(t, ctx)
+        if want("fig5_ebb_el_vs_pcf"):
+            out += FIG.fig5_ebb_el_vs_pcf(t, ctx)
+        if want("fig6_alpha"):
+            out += FIG.fig6_alpha(fig6_groups(sweep, t), ctx)
+        if want("fig7_d2min_vs_pcf"):
+            out += FIG.fig7_d2min_vs_pcf(t, ctx)
+        if want("fig_budget_channels"):
+            out += FIG.fig_budget_channels(t, ctx)
+    return out
+
+
+def write_fits(ctx):
+    os.makedirs(ctx.outdir, exist_ok=True)
+    p = os.path.join(ctx.outdir, "fits.json")
+
+    def clean(o):
+        if isinstance(o, dict):
+            return {k: clean(v) for k, v in o.items()}
+        if isinstance(o, float) and not np.isfinite(o):
+            return None
+        return o
+
+    with open(p, "w") as f:
+        json.dump(clean(ctx.fits), f, indent=2, sort_keys=True)
+        f.write("\n")
+    return p
+
+
+def log_fits(ctx, prefix=""):
+    for fig, rec in ctx.fits.items():
+        if not isinstance(rec, dict):
+            continue
+        for series, f in rec.items():
+            if isinstance(f, dict) and "slope" in f:
+                ctx.log(f"{prefix}{fig} {series}: slope {f['slope']:.6g} ± {f['slope_stderr']:.3g}, "
+                        f"intercept {f['intercept']:.6g} ± {f['intercept_stderr']:.3g} (n = {f['n']})")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="wetdem plot", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("dir", help="sweep directory (sweep.csv) or run directory (cycles.csv)")
+    ap.add_argument("--out", help="output folder (default DIR/figures)")
+    ap.add_argument("--totals", action="store_true", help="energies as totals per cycle, not per system particle")
+    ap.add_argument("--only", help="comma-separated figure names (default: all): " + ", ".join(ALL))
+    ap.add_argument("--fig3-run", help="run directory name (in the sweep) for Fig. 3")
+    ap.add_argument("--formats", default="png,pdf", help="comma-separated file types (default png,pdf)")
+    ap.add_argument("-q", "--quiet", action="store_true", help="no messages")
+    a = ap.parse_args(argv)
+    only = set(ALL if not a.only else [s.strip() for s in a.only.split(",") if s.strip()])
+    bad = only - set(ALL)
+    if bad:
+        ap.error(f"unknown figure(s) {', '.join(sorted(bad))}; allowed: {', '.join(ALL)}")
+    if not os.path.isdir(a.dir):
+        ap.error(f"'{a.dir}' is not a directory")
+    outdir = a.out or os.path.join(a.dir, "figures")
+    formats = tuple(s.strip() for s in a.formats.split(",") if s.strip())
+    log = (lambda s: None) if a.quiet else (lambda s: print(s, flush=True))
+    ctx = FIG.Context(outdir, totals=a.totals, formats=formats, log=log)
+    written = []
+    try:
+        if is_sweep_dir(a.dir):
+            sweep = Sweep(a.dir)
+            t = sweep.complete()
+            periods = np.unique(_num(t, "protocol.period")[np.isfinite(_num(t, "protocol.period"))]) if len(t) else []
+            if len(periods) > 1:
+                ctx.fits["by_period"] = {}
+                for T in periods:
+                    sub = FIG.Context(os.path.join(outdir, f"T={T:g}"), a.totals, formats, log)
+                    st = t.where(_num(t, "protocol.period") == T)
+                    log(f"-- shear period T = {T:g}: {len(st)} complete runs")
+                    written += plot_sweep_subset(sweep, st, sub, only - {"fig3_pressure_cycles"}, None)
+                    write_fits(sub)
+                    ctx.fits["by_period"][f"{T:g}"] = {k: v for k, v in sub.fits.items() if k not in ("units", "x")}
+                    log_fits(sub, f"T={T:g} ")
+                if "fig3_pressure_cycles" in only:
+                    written += draw_fig3(sweep, ctx, a.fig3_run)
+                if "fig_shear_rate" in only:
+                    written += FIG.fig_shear_rate(t, ctx)
+            else:
+                written += plot_sweep_subset(sweep, t, ctx, only, a.fig3_run)
+                if a.only and "fig_shear_rate" in only:
+                    ctx.skip("fig_shear_rate", "the sweep has one shear period (protocol.period) only")
+                log_fits(ctx)
+        elif is_run_dir(a.dir):
+            run = Run(a.dir)
+            if "fig3_pressure_cycles" in only:
+                written += FIG.fig3_pressure_cycles(run, ctx)
+            if "fig6_alpha" in only:
+                written += FIG.fig6_alpha([(run.name, run.name, [run])], ctx)
+            rest = sorted(only - {"fig3_pressure_cycles", "fig6_alpha"})
+            if rest:
+                log(f"a run directory: {', '.join(rest)} need a sweep directory (sweep.csv)")
+        else:
+            print(f"wetdem plot: '{a.dir}' holds neither sweep.csv (a sweep) nor cycles.csv (a run)", file=sys.stderr)
+            return 2
+    except DataError as e:
+        print(f"wetdem plot: {e}", file=sys.stderr)
+        return 1
+    fits = write_fits(ctx)
+    log(f"wrote {FIG.shown(fits)}")
+    if not written:
+        print("wetdem plot: no figure could be drawn (see the messages above)", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

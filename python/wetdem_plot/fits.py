@@ -1,0 +1,55 @@
+"""Straight-line fits for the figures (paper Figs. 4, 5, 7: "consistent with linear").
+
+Ordinary least squares on the run means (unweighted: the paper fits the points, and the
+per-run standard errors are over few cycles), with the standard errors of slope and
+intercept from the residuals. A fit needs at least two distinct x values.
+"""
+import math
+
+import numpy as np
+
+
+def linear_fit(x, y):
+    """dict(slope, intercept, slope_stderr, intercept_stderr, n, r2) or None."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    x, y = x[ok], y[ok]
+    n = len(x)
+    if n < 2 or np.ptp(x) == 0:
+        return None
+    xm, ym = x.mean(), y.mean()
+    sxx = float(((x - xm) ** 2).sum())
+    slope = float(((x - xm) * (y - ym)).sum() / sxx)
+    intercept = float(ym - slope * xm)
+    res = y - (intercept + slope * x)
+    ss_res = float((res ** 2).sum())
+    ss_tot = float(((y - ym) ** 2).sum())
+    if n > 2:
+        s2 = ss_res / (n - 2)
+        se_slope = math.sqrt(s2 / sxx)
+        se_int = math.sqrt(s2 * (1.0 / n + xm * xm / sxx))
+    else:
+        se_slope = se_int = float("nan")
+    r2 = 1.0 - ss_res / ss_tot if ss_tot > 0 else 1.0
+    return {"slope": slope, "intercept": intercept, "slope_stderr": se_slope, "intercept_stderr": se_int, "n": n, "r2": r2}
+
+
+def crossover(f1, f2):
+    """x where two fitted lines cross (None if parallel or a fit is missing)."""
+    if not f1 or not f2 or f1["slope"] == f2["slope"]:
+        return None
+    return (f2["intercept"] - f1["intercept"]) / (f1["slope"] - f2["slope"])
+
+
+def fmt(v):
+    """A number for a legend: 3 significant digits."""
+    if v is None or not np.isfinite(v):
+        return "nan"
+    return f"{v:.3g}"
+
+
+def label(name, f):
+    if not f:
+        return name
+    return f"{name}: slope {fmt(f['slope'])}, intercept {fmt(f['intercept'])}"
