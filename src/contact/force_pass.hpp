@@ -1,8 +1,13 @@
 #pragma once
-// The force pass: one loop over the pair list that evaluates the contact kernels
-// (normal, tangential, capillary) for every listed pair, scatters forces and torques in
-// a fixed order (see PairList), updates the per-pair history, and returns what this
-// step dissipated, channel by channel, for the energy ledger.
+// The force pass evaluates the contact kernels (normal, tangential, capillary) for every
+// listed pair, updates the per-pair history, scatters forces and torques in a fixed order
+// (see PairList), and returns what this step dissipated, channel by channel, for the
+// energy ledger. Per block of rows it runs two phases:
+//   kernel   a branch-free loop over the block's pairs (the compiler vectorises it: the
+//            kernels are inline and written with selects), writing each pair's force and
+//            torques to scratch arrays;
+//   scatter  a plain loop adding them to the particles, in pair order.
+// Contributions to particles of other blocks are added afterwards, in pair order.
 //
 // Energy accounting (docs/model.md): velocity Verlet changes the kinetic energy by the
 // trapezoid work ½(F_old + F_new)·Δr of every force. The dashpot losses are therefore
@@ -28,7 +33,11 @@ struct ForceParams {
   bool capillary = false;
   double dt = 0.02;
   double gravity = 0.0;  ///< g in simulation units acting along −y on system particles (0: off)
+  bool simd = true;      ///< use the AVX-512 pair kernel when compiled in (bit-identical per pair)
 };
+
+/// True when the AVX-512 pair kernel is compiled in.
+bool simd_kernel_available();
 
 /// What one force pass dissipated and counted (summed over blocks in block order).
 struct StepTotals {
@@ -43,9 +52,19 @@ struct StepTotals {
   }
 };
 
-/// Scratch space of the force pass, sized at rebuilds (no allocation in the step loop).
+/// Scratch space of the force pass, sized at rebuilds (no allocation in the step loop):
+/// the force on i and the two torques of every pair, written by the kernel phase and
+/// read by the scatter phase.
+/// What the pair kernel reads of a particle, packed in one cache line so the AVX-512
+/// kernel loads eight particles with eight vector loads and transposes them in registers
+/// (on this hardware much faster than one gather per field).
+struct alignas(64) HotParticle {
+  double x, y, vx, vy, w, r, pad0, pad1;
+};
+
 struct ForceScratch {
-  std::vector<double> spill_fx, spill_fy, spill_tq;
+  std::vector<HotParticle> hot;  ///< packed at the start of every pass
+  std::vector<double> pfx, pfy, ptqi, ptqj;
   std::vector<StepTotals> block_totals;
   void resize(const PairList& pl);
 };

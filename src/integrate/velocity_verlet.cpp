@@ -13,6 +13,8 @@ void half_kick(Particles& p, double dt) {
   const double* __restrict tq = p.tq.data();
   const double* __restrict im = p.inv_m.data();
   const double* __restrict ii = p.inv_I.data();
+  // omp simd: the arrays never alias (SoA), so no runtime alias checks are needed
+#pragma omp simd
   for (std::size_t k = 0; k < n; ++k) {
     vx[k] += h * fx[k] * im[k];
     vy[k] += h * fy[k] * im[k];
@@ -26,6 +28,7 @@ void drift(Particles& p, double dt) {
   double* __restrict y = p.y.data();
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
+#pragma omp simd
   for (std::size_t k = 0; k < n; ++k) {
     x[k] += dt * vx[k];
     y[k] += dt * vy[k];

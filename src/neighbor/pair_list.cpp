@@ -14,12 +14,13 @@ namespace wetdem {
 
 void PairList::clear() {
   for (auto* v : {&i, &j}) v->clear();
-  for (auto* v : {&dsum_half, &m_red, &cap_d, &cap_f0, &cap_k, &s_max, &xi, &fdn, &fdt}) v->clear();
+  for (auto* v : {&dsum_half, &m_red, &cap_d, &cap_f0, &cap_k, &s_max, &ec_smax, &xi, &fdn, &fdt}) v->clear();
   flags.clear();
   block_pair_begin.clear();
   spill_slot.clear();
   spill_order.clear();
   spill_target.clear();
+  spill_pair.clear();
   spill_block_begin.clear();
   n_spill = 0;
 }
@@ -32,12 +33,15 @@ bool NeighborBuilder::needs_rebuild(const Particles& p) const {
   const double* y = p.y.data();
   const double* rx = ref_x_.data();
   const double* ry = ref_y_.data();
-  double mx = 0.0;
+  // count the particles beyond skin/2 (a NaN counts too: !(d² <= lim)); branch-free so
+  // the loop vectorises
+  std::size_t far = 0;
+#pragma omp simd reduction(+ : far)
   for (std::size_t k = 0; k < n; ++k) {
     const double dx = x[k] - rx[k], dy = y[k] - ry[k];
-    mx = std::max(mx, dx * dx + dy * dy);
+    far += !(dx * dx + dy * dy <= lim) ? 1 : 0;
   }
-  return !(mx <= lim);  // NaN positions also force a rebuild (and are caught by health checks)
+  return far != 0;
 }
 
 void build_blocks(PairList& pl, std::size_t n_particles) {
@@ -55,11 +59,13 @@ void build_blocks(PairList& pl, std::size_t n_particles) {
   pl.block_pair_begin[nb] = static_cast<std::int32_t>(np);
   pl.spill_slot.assign(np, -1);
   pl.spill_target.clear();
+  pl.spill_pair.clear();
   std::int32_t ns = 0;
   for (std::size_t q = 0; q < np; ++q) {
     if (pl.i[q] / B != pl.j[q] / B) {
       pl.spill_slot[q] = ns++;
       pl.spill_target.push_back(pl.j[q]);
+      pl.spill_pair.push_back(static_cast<std::int32_t>(q));
     }
   }
   pl.n_spill = ns;
@@ -132,15 +138,24 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, const BridgeSetup& 
     build_blocks(pl, 0);
     return;
   }
-  if (!std::isfinite(xmin) || !std::isfinite(xmax) || !std::isfinite(ymin) || !std::isfinite(ymax))
-    throw RuntimeError("neighbour build: a particle position is not finite (NaN or Inf)");
+  // std::min/max skip NaN: test every position (a NaN would otherwise pass unnoticed)
+  for (std::size_t k = 0; k < n; ++k)
+    if (!std::isfinite(p.x[k]) || !std::isfinite(p.y[k]))
+      throw RuntimeError(fmt::format("neighbour build: particle id {} has a non-finite position ({}, {}): the "
+                                     "integration blew up; reduce time.dt", p.id[k], p.x[k], p.y[k]));
   const double extra = bs.reach + skin_;
   const double cell = dmax + extra;  // ≥ the largest list cutoff (di+dj)/2 + reach + skin
   double x0 = xmin, y0 = ymin, lx = xmax - xmin, ly = ymax - ymin;
   if (dom.periodic_x) { x0 = dom.xlo; lx = dom.lx(); }
   if (dom.periodic_y) { y0 = dom.ylo; ly = dom.ly(); }
-  std::int64_t ncx = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(lx / cell)));
-  std::int64_t ncy = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(ly / cell)));
+  // bound the extent before any cast to an integer (a runaway particle could be at 1e300)
+  const double cells_x = std::floor(lx / cell), cells_y = std::floor(ly / cell);
+  if (!(cells_x * cells_y <= 64.0 * static_cast<double>(n) + 1e6))
+    throw RuntimeError(fmt::format("neighbour build: particles spread over [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}], "
+                                   "far larger than the pack: a particle has escaped (see the health checks)",
+                                   xmin, xmax, ymin, ymax));
+  std::int64_t ncx = std::max<std::int64_t>(1, static_cast<std::int64_t>(cells_x));
+  std::int64_t ncy = std::max<std::int64_t>(1, static_cast<std::int64_t>(cells_y));
   if (static_cast<double>(ncx) * static_cast<double>(ncy) > 64.0 * static_cast<double>(n) + 1e6)
     throw RuntimeError(fmt::format("neighbour build: particles spread over [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}], "
                                    "far larger than the pack: a particle has escaped (see the health checks)",
@@ -236,6 +251,7 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, const BridgeSetup& 
   nl.cap_f0.assign(np, 0.0);
   nl.cap_k.assign(np, 0.0);
   nl.s_max.assign(np, 0.0);
+  nl.ec_smax.assign(np, 0.0);
   nl.xi.assign(np, 0.0);
   nl.fdn.assign(np, 0.0);
   nl.fdt.assign(np, 0.0);
@@ -248,11 +264,13 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, const BridgeSetup& 
     const double dr = capillary::reduced_diameter(da, db);
     nl.cap_d[q] = dr;
     const bool wallpair = p.group[b] != Group::system;
+    if (wallpair) nl.flags[q] = pairflag::wall;
     if (bs.enabled && (!wallpair || bs.wall_bridges)) {
-      nl.flags[q] = pairflag::bridge_allowed;
+      nl.flags[q] |= pairflag::bridge_allowed;
       nl.cap_f0[q] = capillary::force_at_contact(dr, bs.params);
       nl.cap_k[q] = capillary::separation_scale(dr, bs.params);
       nl.s_max[q] = capillary::s_max(dr, bs.params);
+      nl.ec_smax[q] = capillary::energy(nl.s_max[q], dr, bs.params);
     }
   }
 

@@ -32,6 +32,7 @@ namespace pairflag {
 inline constexpr std::uint8_t contact = 1;         ///< touching at the last force evaluation
 inline constexpr std::uint8_t bridge = 2;          ///< a capillary bridge exists
 inline constexpr std::uint8_t bridge_allowed = 4;  ///< this pair may form a bridge (constant)
+inline constexpr std::uint8_t wall = 8;            ///< j is not a system particle (constant)
 }  // namespace pairflag
 
 /// Per-pair capillary constants (depend on the pair's reduced diameter only).
@@ -54,6 +55,7 @@ struct PairList {
   std::vector<double> cap_f0;     ///< π d σ cosθ (force at contact), 0 if no bridge allowed
   std::vector<double> cap_k;      ///< sqrt(d / 2V)
   std::vector<double> s_max;      ///< rupture distance
+  std::vector<double> ec_smax;    ///< E_c(S_max): the energy a rupture dissipates
   // history
   std::vector<double> xi;   ///< tangential spring
   std::vector<double> fdn;  ///< normal dashpot force of the last step
@@ -65,6 +67,7 @@ struct PairList {
   std::vector<std::int32_t> spill_slot;        ///< per pair: slot for the j contribution, or -1
   std::vector<std::int32_t> spill_order;       ///< slots sorted by (target particle, slot)
   std::vector<std::int32_t> spill_target;      ///< target particle of each slot
+  std::vector<std::int32_t> spill_pair;        ///< pair of each slot
   std::vector<std::int32_t> spill_block_begin; ///< into spill_order, per target block (n_blocks_all + 1)
   std::int32_t n_spill = 0;
 

@@ -137,7 +137,10 @@ double Simulation::driven_work() {
 }
 
 bool Simulation::want_sample(std::int64_t step) const {
-  return sample_all_ || step % cfg_.sample_every == 0 || step % cfg_.output_every == 0;
+  // the shear cell samples for its statistics and phase tests; otherwise a sample is
+  // only needed for a timeseries row (or the last step)
+  if (sample_all_ || step % cfg_.output_every == 0 || step == end_step_) return true;
+  return cell_ && step % cfg_.sample_every == 0;
 }
 
 bool Simulation::finished() const {
@@ -311,10 +314,10 @@ void Simulation::check_health() const {
       const double ybot = proto_.walls[0].base + h * shape, ytop = proto_.walls[1].base + h * shape;
       if (std::fabs(p_.x[k]) > hl + wd || p_.y[k] < ybot - wd || p_.y[k] > ytop + wd)
         throw HealthError(fmt::format("step {} (t = {:.6g}, phase {}): particle id {} left the cell at ({:.4g}, {:.4g}) "
-                                      "(walls: bottom y = {:.4g}, top y = {:.4g} at that x, sides x = ±{:.4g}); the "
+                                      "(limits: bottom y = {:.4g}, top y = {:.4g} at that x, sides x = ±{:.4g}); the "
                                       "confinement is too weak or the time step too large: raise protocol.p_init "
                                       "or lower time.dt",
-                                      step_, t, phase_name(proto_.phase()), p_.id[k], p_.x[k], p_.y[k], ybot, ytop, hl + 0.5 * wd));
+                                      step_, t, phase_name(proto_.phase()), p_.id[k], p_.x[k], p_.y[k], ybot - wd, ytop + wd, hl + wd));
     }
   }
 }

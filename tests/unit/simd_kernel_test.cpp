@@ -1,0 +1,83 @@
+// The AVX-512 pair kernel must give, pair by pair, bit-identical forces, torques and
+// history to the scalar reference kernel (same operations in the same order), for every
+// variant (periodic or not, wet or dry, sampling the virial, both slip rules), in a
+// state with touching, sliding, bridged, rupturing and forming pairs. The loss totals are
+// summed in another order (per lane), so they agree to rounding.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "contact/force_pass.hpp"
+#include "support/test_support.hpp"
+
+using namespace wetdem;
+
+namespace {
+
+void compare(bool periodic, bool wet, bool sample, const char* rule) {
+  const double L = 40.0;
+  // a dense, fast gas: plenty of overlaps, slides, bridges forming and breaking
+  const auto specs = test::random_gas(periodic ? 11 : 12, 1000, L, L, 0.8, 1.2, 0.6);
+  std::vector<std::string> sets = {wet ? "capillary.enabled=true" : "capillary.enabled=false",
+                                   fmt::format("material.slip_rule={}", rule), "time.t_end=10"};
+  if (periodic)
+    for (const char* s : {"domain.periodic_x=true", "domain.periodic_y=true", "domain.xlo=0", "domain.xhi=40", "domain.ylo=0", "domain.yhi=40"})
+      sets.push_back(s);
+  SimConfig c = test::particles_config(sets);
+  Simulation sim(c, specs);
+  for (int k = 0; k < 300; ++k) sim.step();  // develop contacts, springs and bridges
+  Particles pa = sim.particles(), pb = sim.particles();
+  PairList la = sim.pairs(), lb = sim.pairs();
+  ForceParams fa = sim.force_params(), fb = sim.force_params();
+  fa.simd = false;
+  fb.simd = true;
+  ForceScratch sa, sb;
+  const StepTotals ta = force_pass(pa, la, sim.domain(), fa, sa, sample, 1);
+  const StepTotals tb = force_pass(pb, lb, sim.domain(), fb, sb, sample, 1);
+  ASSERT_GT(la.size(), 1000u);
+  std::size_t touching = 0, bridged = 0;
+  for (std::size_t q = 0; q < la.size(); ++q) {
+    touching += la.flags[q] & pairflag::contact;
+    bridged += (la.flags[q] & pairflag::bridge) ? 1 : 0;
+  }
+  EXPECT_GT(touching, 100u);
+  if (wet) {
+    EXPECT_GT(bridged, 100u);
+  }
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  };
+  EXPECT_TRUE(same(pa.fx, pb.fx));
+  EXPECT_TRUE(same(pa.fy, pb.fy));
+  EXPECT_TRUE(same(pa.tq, pb.tq));
+  EXPECT_TRUE(same(la.xi, lb.xi));
+  EXPECT_TRUE(same(la.fdn, lb.fdn));
+  EXPECT_TRUE(same(la.fdt, lb.fdt));
+  EXPECT_EQ(la.flags, lb.flags);
+  EXPECT_EQ(ta.formed, tb.formed);
+  EXPECT_EQ(ta.ruptured, tb.ruptured);
+  auto near = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * (std::fabs(a) + std::fabs(b)) + 1e-300; };
+  EXPECT_TRUE(near(ta.damp_n, tb.damp_n)) << ta.damp_n << " " << tb.damp_n;
+  EXPECT_TRUE(near(ta.damp_t, tb.damp_t));
+  EXPECT_TRUE(near(ta.slip, tb.slip));
+  EXPECT_TRUE(near(ta.e_bb, tb.e_bb));
+  if (sample) {
+    EXPECT_TRUE(near(ta.vxx, tb.vxx));
+    EXPECT_TRUE(near(ta.vyy, tb.vyy));
+    EXPECT_TRUE(near(ta.vxy, tb.vxy));
+  }
+}
+
+}  // namespace
+
+TEST(SimdKernel, BitIdenticalToTheScalarReference) {
+  if (!simd_kernel_available()) GTEST_SKIP() << "built without AVX-512";
+  for (bool periodic : {false, true})
+    for (bool wet : {false, true})
+      for (bool sample : {false, true})
+        for (const char* rule : {"scaled", "luding"}) {
+          SCOPED_TRACE(fmt::format("periodic {} wet {} sample {} rule {}", periodic, wet, sample, rule));
+          compare(periodic, wet, sample, rule);
+        }
+}
