@@ -57,6 +57,8 @@ int main(int argc, char** argv) {
 
   auto* cfg = app.add_subcommand("config", "print the fully resolved config, every default included, with comments");
   cfg->add_option("config", cfg_file, "config file (TOML)");
+  bool markdown = false;
+  cfg->add_flag("--markdown", markdown, "print the reference of every key as a Markdown table (docs/config.md)");
   cfg->add_option("--set", sets, "override a key (repeatable)");
 
   std::string sweep_file;
@@ -97,6 +99,10 @@ int main(int argc, char** argv) {
       }
       opt.out_dir = out_dir;
       return wetdem::run_simulation(make_tree(cfg_file, sets), opt);
+    }
+    if (cfg->parsed() && markdown) {
+      std::fputs(wetdem::config::reference_markdown().c_str(), stdout);
+      return 0;
     }
     if (cfg->parsed()) {
       const auto tree = make_tree(cfg_file, sets);

@@ -1,5 +1,6 @@
 #include "diag/energy.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "contact/kernels/capillary.hpp"
@@ -34,6 +35,7 @@ Stored stored_energies(const Particles& p, const PairList& pl, const Domain& dom
     if (f & pairflag::contact) {
       ++s.n_contacts;
       s.e_el_n += 0.5 * fp.normal.kn * ov * ov;
+      s.max_overlap = std::max(s.max_overlap, ov / std::min(p.d[i], p.d[j]));
       s.e_el_t += 0.5 * fp.tangential.kt * pl.xi[q] * pl.xi[q];
     }
     if (f & pairflag::bridge) {

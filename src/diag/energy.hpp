@@ -18,6 +18,7 @@ struct Stored {
   double e_cap_overlap = 0;               ///< Σ F_c(0) S over bridges with S < 0 (≤ 0)
   double e_grav = 0;                      ///< Σ m g y (0 without gravity)
   std::int64_t n_contacts = 0, n_bridges = 0;
+  double max_overlap = 0;  ///< largest overlap over the smaller diameter of its pair
   double e_kin() const { return e_kin_trans + e_kin_rot; }
   double e_el() const { return e_el_n + e_el_t; }
   double e_capillary() const { return e_cap + e_cap_overlap; }

@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -175,7 +178,8 @@ std::vector<KeyDef> make_registry() {
   r.push_back(integer("checkpoint.every", 500000, 0, 9.2e18, "steps", "steps between checkpoints (0 = only at the end and on signals)"));
   // [health]
   r.push_back(integer("health.check_every", 100, 1, 1e9, "steps", "steps between numerical health checks"));
-  r.push_back(real("health.max_overlap", 0.25, 0.0, 1.0, true, false, "d", "stop if an overlap exceeds this fraction of the smaller diameter"));
+  r.push_back(real("health.max_overlap", 0.4, 0.0, 1.0, true, false, "d",
+                   "stop if an overlap exceeds this fraction of the smaller diameter (wet packs at P_init = 0.4 reach 0.35)"));
   return r;
 }
 
@@ -201,10 +205,183 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+std::vector<std::string> sections() {
+  std::vector<std::string> out;
+  for (const auto& k : registry()) {
+    const std::string sec = k.key.substr(0, k.key.find('.'));
+    if (std::find(out.begin(), out.end(), sec) == out.end()) out.push_back(sec);
+  }
+  return out;
+}
+
+bool is_section(const std::string& s) {
+  const auto all = sections();
+  return std::find(all.begin(), all.end(), s) != all.end();
+}
+
+std::string section_list() {
+  std::string out;
+  for (const auto& s : sections()) out += (out.empty() ? "" : ", ") + ("[" + s + "]");
+  return out;
+}
+
+std::string suggest_section(const std::string& s) {
+  if (s.size() > 64) return "";
+  std::size_t best = 1000;
+  std::string out;
+  for (const auto& c : sections()) {
+    const std::size_t d = edit_distance(s, c);
+    if (d < best) {
+      best = d;
+      out = c;
+    }
+  }
+  return best <= 3 ? out : "";
+}
+
+/// Where TOML text has a non-ASCII byte outside strings and comments (where TOML 1.0
+/// never allows one): 0 if nowhere, else the 1-based line (and `column`). Reliable for a
+/// document that is valid TOML once its non-ASCII bytes are masked (see safe_parse).
+std::size_t non_ascii_outside_strings(const std::string& t, std::size_t& column) {
+  std::size_t line = 1, line_start = 0;
+  std::size_t k = 0;
+  const std::size_t n = t.size();
+  auto starts = [&](std::size_t at, const char* s) { return t.compare(at, std::strlen(s), s) == 0; };
+  while (k < n) {
+    const char c = t[k];
+    if (c == '\n') {
+      ++line;
+      line_start = ++k;
+    } else if (c == '#') {
+      while (k < n && t[k] != '\n') ++k;
+    } else if (starts(k, "\"\"\"") || starts(k, "'''")) {
+      const bool basic = c == '"';
+      const char* close = basic ? "\"\"\"" : "'''";
+      k += 3;
+      while (k < n && !starts(k, close)) {
+        if (basic && t[k] == '\\') ++k;  // an escape: the next character cannot close
+        if (k < n && t[k] == '\n') {
+          ++line;
+          line_start = k + 1;
+        }
+        ++k;
+      }
+      k += 3;
+    } else if (c == '"' || c == '\'') {
+      ++k;
+      while (k < n && t[k] != c && t[k] != '\n') {
+        if (c == '"' && t[k] == '\\' && k + 1 < n && t[k + 1] != '\n') ++k;
+        ++k;
+      }
+      if (k < n && t[k] == c) ++k;
+    } else if (static_cast<unsigned char>(c) >= 0x80) {
+      column = k - line_start + 1;
+      return line;
+    } else {
+      ++k;
+    }
+  }
+  return 0;
+}
+
+/// Offset of the first byte of a 1-based line.
+std::size_t line_offset(const std::string& t, std::size_t line) {
+  std::size_t off = 0;
+  for (std::size_t l = 1; l < line; ++l) off = t.find('\n', off) + 1;
+  return off;
+}
+
+/// Offset of the first byte that is not part of a valid UTF-8 sequence, or npos.
+std::size_t invalid_utf8_at(const std::string& t) {
+  for (std::size_t k = 0; k < t.size();) {
+    const auto b = static_cast<unsigned char>(t[k]);
+    const std::size_t len = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xE ? 3 : (b >> 3) == 0x1E ? 4 : 0;
+    bool ok = len > 0 && k + len <= t.size() && !(len == 2 && b < 0xC2) && b <= 0xF4;
+    for (std::size_t q = 1; ok && q < len; ++q) ok = (static_cast<unsigned char>(t[k + q]) & 0xC0) == 0x80;
+    if (ok && len >= 3) {
+      const auto b1 = static_cast<unsigned char>(t[k + 1]);
+      ok = !(b == 0xE0 && b1 < 0xA0) && !(b == 0xED && b1 > 0x9F) &&  // overlong, surrogates
+           !(b == 0xF0 && b1 < 0x90) && !(b == 0xF4 && b1 > 0x8F);   // overlong, beyond U+10FFFF
+    }
+    if (!ok) return k;
+    k += len;
+  }
+  return std::string::npos;
+}
+
+/// Not all of toml++ 3.3 can be given a non-ASCII character: it reaches TOML_UNREACHABLE
+/// (undefined behaviour; found by tests/fuzz/fuzz_config) when it tests one for whitespace,
+/// which it does while scanning a malformed value or key, e.g. `x = 1é` or `v = 0.1z'é'`.
+/// Valid TOML has non-ASCII characters only inside strings and comments, where toml++ does
+/// not do that. So a text with non-ASCII bytes is first parsed with them masked as 'x'
+/// (which finds every syntax error, at the same line and column), then checked for
+/// non-ASCII outside strings and comments, and only then parsed as it is.
+toml::table safe_parse(const std::string& text, const std::string& source_name) {
+  const bool ascii = std::none_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) >= 0x80; });
+  if (!ascii) {
+    // invalid UTF-8 first (where toml++ would say so too, had it got that far)
+    if (const std::size_t bad = invalid_utf8_at(text); bad != std::string::npos) {
+      const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n'));
+      throw InputError(fmt::format("{}:{}:{}: malformed TOML: invalid UTF-8 (byte 0x{:02X}); is this a text file in UTF-8?",
+                                   source_name, line, bad - line_offset(text, line) + 1, static_cast<unsigned char>(text[bad])));
+    }
+    std::string masked = text;
+    for (char& c : masked)
+      if (static_cast<unsigned char>(c) >= 0x80) c = 'x';
+    try {
+      (void)toml::parse(masked, source_name);
+    } catch (const toml::parse_error& e) {
+      const std::size_t el = e.source().begin.line, ec = e.source().begin.column;
+      std::string what(e.description());
+      const std::size_t at = el > 0 && ec > 0 ? line_offset(text, el) + ec - 1 : text.size();
+      const auto x = what.find("'x'");
+      if (at < text.size() && static_cast<unsigned char>(text[at]) >= 0x80 && x != std::string::npos)
+        what.replace(x, 3, "a non-ASCII character");
+      throw InputError(fmt::format("{}:{}:{}: malformed TOML: {}", source_name, el, ec, what));
+    }
+    std::size_t column = 0;
+    if (const std::size_t nl = non_ascii_outside_strings(text, column))
+      throw InputError(fmt::format("{}:{}:{}: malformed TOML: a non-ASCII character (byte 0x{:02X}) outside a \"string\" or "
+                                   "a # comment (TOML allows them nowhere else; is this a text file in UTF-8?)", source_name,
+                                   nl, column, static_cast<unsigned char>(text[line_offset(text, nl) + column - 1])));
+  }
+  return toml::parse(text, source_name);
+}
+
+/// "unknown key" with a suggestion, or else the keys of its section (or the sections).
+InputError unknown_key(const std::string& origin, const std::string& key) {
+  const std::string s = suggest(key);
+  if (!s.empty()) return InputError(fmt::format("{}: unknown key '{}' (did you mean '{}'?)", origin, key, s));
+  const auto dot = key.find('.');
+  const std::string sec = dot == std::string::npos ? key : key.substr(0, dot);
+  if (dot == std::string::npos || !is_section(sec))
+    return InputError(fmt::format("{}: unknown key '{}'; keys are section.name, the sections are {}", origin, key, section_list()));
+  std::string names;
+  for (const auto& k : registry())
+    if (k.key.compare(0, sec.size() + 1, sec + ".") == 0) names += (names.empty() ? "" : ", ") + k.key.substr(sec.size() + 1);
+  return InputError(fmt::format("{}: unknown key '{}'; the keys of [{}] are {} (`wetdem config` lists every key)", origin, key, sec,
+                                names));
+}
+
+/// What a TOML value is, for messages: `the string "abc"`, `the number 3`, `an array`.
+std::string describe(const toml::node& n) {
+  if (auto v = n.value_exact<std::string>()) {
+    std::string s = *v;
+    if (s.size() > 40) s = s.substr(0, 40) + "...";
+    return fmt::format("the string \"{}\"", s);
+  }
+  if (auto v = n.value_exact<std::int64_t>()) return fmt::format("the whole number {}", *v);
+  if (auto v = n.value_exact<double>()) return fmt::format("the number {}", *v);
+  if (auto v = n.value_exact<bool>()) return fmt::format("the boolean {}", *v ? "true" : "false");
+  if (n.is_array()) return "an array";
+  if (n.is_table()) return "a table (a [section.subsection] or an inline { ... })";
+  return "a date or time";
+}
+
 Value from_node(const toml::node& n, const KeyDef& k, const std::string& origin) {
-  auto bad_type = [&](const char* got) {
+  auto bad_type = [&](const char*) {
     return InputError(fmt::format("{}: key '{}' must be {} (allowed: {}), got {}", origin, k.key, type_name(k.type),
-                                  allowed(k), got));
+                                  allowed(k), describe(n)));
   };
   switch (k.type) {
     case Type::boolean:
@@ -272,10 +449,21 @@ std::string value_to_string(const Value& v) {
   if (std::holds_alternative<std::int64_t>(v)) return fmt::format("{}", std::get<std::int64_t>(v));
   if (std::holds_alternative<double>(v)) return fmt_real(std::get<double>(v));
   if (std::holds_alternative<std::string>(v)) {
+    // a TOML basic string: quote, backslash and control characters (but tab) escaped, so
+    // that the rendered config parses back (a checkpoint resumes from it)
     std::string out = "\"";
     for (char c : std::get<std::string>(v)) {
-      if (c == '"' || c == '\\') out += '\\';
-      out += c;
+      const auto u = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        out += '\\';
+        out += c;
+      } else if (c == '\n') {
+        out += "\\n";
+      } else if ((u < 0x20 && c != '\t') || u == 0x7f) {
+        out += fmt::format("\\u{:04X}", static_cast<unsigned>(u));
+      } else {
+        out += c;
+      }
     }
     return out + "\"";
   }
@@ -285,8 +473,7 @@ std::string value_to_string(const Value& v) {
 void Tree::set(const std::string& key, Value v, const std::string& origin) {
   const KeyDef* k = find_key(key);
   if (!k) {
-    const std::string s = suggest(key);
-    throw InputError(fmt::format("{}: unknown key '{}'{}", origin, key, s.empty() ? "" : " (did you mean '" + s + "'?)"));
+    throw unknown_key(origin, key);
   }
   if (k->type == Type::real || k->type == Type::integer) {
     const double x = k->type == Type::real ? std::get<double>(v) : static_cast<double>(std::get<std::int64_t>(v));
@@ -328,7 +515,7 @@ std::string Tree::origin(const std::string& key) const {
 void parse_toml(const std::string& text, const std::string& source_name, Tree& tree) {
   toml::table tbl;
   try {
-    tbl = toml::parse(text, source_name);
+    tbl = safe_parse(text, source_name);
   } catch (const toml::parse_error& e) {
     throw InputError(fmt::format("{}:{}:{}: malformed TOML: {}", source_name, e.source().begin.line,
                                  e.source().begin.column, e.description()));
@@ -336,15 +523,26 @@ void parse_toml(const std::string& text, const std::string& source_name, Tree& t
   for (auto&& [sk, sn] : tbl) {
     const std::string sec(sk.str());
     const std::string org = where(sn.source(), source_name);
-    if (!sn.is_table())
-      throw InputError(fmt::format("{}: '{}' must be a [section] table; keys live in sections such as [material]", org, sec));
+    if (!sn.is_table()) {
+      const std::string s = suggest(sec);
+      if (sn.is_array_of_tables())
+        throw InputError(fmt::format("{}: [[{}]] is an array of tables; wetdem sections are plain tables: write [{}]", org, sec, sec));
+      throw InputError(fmt::format("{}: key '{}' is outside any [section]; every key belongs to a section{}", org, sec,
+                                   s.empty() ? " such as [time] or [material]"
+                                             : fmt::format(" (did you mean '{}', i.e. [{}] {} = ...?)", s, s.substr(0, s.find('.')),
+                                                           s.substr(s.find('.') + 1))));
+    }
+    if (!is_section(sec)) {
+      const std::string s = suggest_section(sec);
+      throw InputError(fmt::format("{}: unknown section [{}]{}; the sections are {}", org, sec,
+                                   s.empty() ? "" : " (did you mean [" + s + "]?)", section_list()));
+    }
     for (auto&& [kk, kn] : *sn.as_table()) {
       const std::string key = sec + "." + std::string(kk.str());
       const std::string o = where(kn.source(), source_name);
       const KeyDef* k = find_key(key);
       if (!k) {
-        const std::string s = suggest(key);
-        throw InputError(fmt::format("{}: unknown key '{}'{}", o, key, s.empty() ? "" : " (did you mean '" + s + "'?)"));
+        throw unknown_key(o, key);
       }
       tree.set(key, from_node(kn, *k, o), o);
     }
@@ -352,8 +550,11 @@ void parse_toml(const std::string& text, const std::string& source_name, Tree& t
 }
 
 void parse_file(const std::string& path, Tree& tree) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(fmt::format("config file '{}' is a directory; give a TOML file", path));
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("cannot read config file '{}'", path));
+  if (!in) throw InputError(fmt::format("cannot read config file '{}': {}", path, std::strerror(errno)));
   std::stringstream ss;
   ss << in.rdbuf();
   const auto slash = path.find_last_of('/');
@@ -376,18 +577,21 @@ void apply_override(const std::string& assignment, Tree& tree) {
   const KeyDef* k = find_key(key);
   const std::string origin = "--set " + key;
   if (!k) {
-    const std::string s = suggest(key);
-    throw InputError(fmt::format("{}: unknown key '{}'{}", origin, key, s.empty() ? "" : " (did you mean '" + s + "'?)"));
+    throw unknown_key(origin, key);
   }
   toml::table t;
   bool parsed = false;
   try {
-    t = toml::parse("v = " + val);
+    t = safe_parse("v = " + val, "--set");
     parsed = true;
-  } catch (const toml::parse_error&) {
+  } catch (const toml::parse_error&) {  // no TOML value: maybe a bare word
+  } catch (const InputError&) {
   }
   if (!parsed || !t.contains("v")) {
     if (k->type == Type::string) {
+      // a bare word; it goes into config.toml (and checkpoints) as a TOML string
+      if (invalid_utf8_at(val) != std::string::npos)
+        throw InputError(fmt::format("{}: value '{}' is not valid UTF-8", origin, val));
       tree.set(key, val, origin);
       return;
     }
@@ -397,21 +601,27 @@ void apply_override(const std::string& assignment, Tree& tree) {
 }
 
 std::string suggest(const std::string& key) {
+  if (key.size() > 64) return "";  // no key is that long; spare the edit distances
+  // a near miss of a whole key ("time.dtt"), or the right name in another section
+  // ("time.mu" -> "material.mu"); short words need closer matches ("foo" is no "xlo")
+  const auto dot = key.find('.');
+  const std::string name = dot == std::string::npos ? key : key.substr(dot + 1);
+  const std::size_t tol_full = std::max<std::size_t>(1, std::min<std::size_t>(4, key.size() / 4));
+  const std::size_t tol_name = std::min<std::size_t>(3, name.size() / 3);
   std::size_t best = 1000;
   std::string out;
   for (const auto& k : registry()) {
-    const std::size_t dist = edit_distance(key, k.key);
-    // also try the same name in any section
-    const auto dot = key.find('.');
-    const std::string name = dot == std::string::npos ? key : key.substr(dot + 1);
-    const std::size_t d2 = edit_distance(name, k.key.substr(k.key.find('.') + 1)) + 1;
-    const std::size_t d = std::min(dist, d2);
+    const std::size_t d_full = edit_distance(key, k.key);
+    const std::size_t d_name = edit_distance(name, k.key.substr(k.key.find('.') + 1));
+    std::size_t d = 1000;
+    if (d_full <= tol_full) d = d_full;
+    if (d_name <= tol_name) d = std::min(d, d_name + 1);
     if (d < best) {
       best = d;
       out = k.key;
     }
   }
-  return best <= 4 ? out : "";
+  return out;
 }
 
 std::string render(const Tree& tree, const Resolved& resolved) {
@@ -436,12 +646,35 @@ std::string render(const Tree& tree, const Resolved& resolved) {
       }
     }
     out += fmt::format("# {}\n", k.doc);
+    for (char& ch : origin)  // a file name is user text: keep the comment on one line
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
     out += fmt::format("#   [{}{}allowed {}]\n", origin, k.unit.empty() ? "; " : "; unit " + k.unit + "; ", allowed(k));
     out += fmt::format("{} = {}\n", name, value_to_string(v));
   }
   if (!resolved.info.empty()) {
     out += "\n# Derived quantities (not keys; for the record):\n";
     for (const auto& [name, val] : resolved.info) out += fmt::format("#   {} = {}\n", name, val);
+  }
+  return out;
+}
+
+std::string reference_markdown() {
+  std::string out;
+  std::string section;
+  auto esc = [](std::string t) {
+    std::string o;
+    for (char c : t) o += (c == '|') ? std::string("\\|") : std::string(1, c);
+    return o;
+  };
+  for (const auto& k : registry()) {
+    const std::string sec = k.key.substr(0, k.key.find('.'));
+    if (sec != section) {
+      out += "\n### [" + sec + "]\n\n| key | type | default | unit | allowed | meaning |\n|---|---|---|---|---|---|\n";
+      section = sec;
+    }
+    const std::string def = std::holds_alternative<std::monostate>(k.def) ? "derived: " + k.derived : value_to_string(k.def);
+    std::string type = k.type == Type::boolean ? "bool" : k.type == Type::integer ? "integer" : k.type == Type::real ? "number" : "string";
+    out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.key, type, esc(def), esc(k.unit), esc(allowed(k)), esc(k.doc));
   }
   return out;
 }

@@ -81,6 +81,9 @@ struct Resolved {
 /// Render the fully resolved config as TOML with a comment per key.
 std::string render(const Tree& tree, const Resolved& resolved);
 
+/// The config reference as a Markdown table (docs/config.md is generated from it).
+std::string reference_markdown();
+
 /// Edit distance suggestion for an unknown key ("did you mean ...").
 std::string suggest(const std::string& key);
 

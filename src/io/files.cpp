@@ -18,10 +18,24 @@ namespace wetdem::io {
 
 namespace fs = std::filesystem;
 
-void write_atomic(const std::string& path, const std::string& content) {
+namespace {
+
+/// fsync the directory holding `path`, so that a rename survives a crash of the machine.
+void sync_parent_dir(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return;
+  ::fsync(fd);  // best effort: some file systems refuse fsync on directories
+  ::close(fd);
+}
+
+}  // namespace
+
+void write_atomic(const std::string& path, const std::string& content, bool sync_dir) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw RuntimeError(fmt::format("cannot create '{}': {}", tmp, std::strerror(errno)));
+  if (fd < 0) throw RuntimeError(fmt::format("cannot write '{}': cannot create '{}': {}", path, tmp, std::strerror(errno)));
   const char* p = content.data();
   std::size_t left = content.size();
   while (left > 0) {
@@ -42,20 +56,58 @@ void write_atomic(const std::string& path, const std::string& content) {
     ::unlink(tmp.c_str());
     throw RuntimeError(fmt::format("cannot write '{}' (fsync): {}", path, std::strerror(e)));
   }
-  ::close(fd);
+  if (::close(fd) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw RuntimeError(fmt::format("cannot write '{}' (close): {}", path, std::strerror(e)));
+  }
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     const int e = errno;
     ::unlink(tmp.c_str());
-    throw RuntimeError(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, std::strerror(e)));
+    throw RuntimeError(fmt::format("cannot write '{}': cannot rename '{}' to it: {}", path, tmp, std::strerror(e)));
   }
+  if (sync_dir) sync_parent_dir(path);
+}
+
+void remove_stale_temporaries(const std::string& dir) {
+  std::error_code ec;
+  fs::directory_iterator it(dir, ec), end;
+  if (ec) return;
+  std::vector<fs::path> stale;
+  for (; it != end; it.increment(ec)) {
+    if (ec) break;
+    const std::string n = it->path().filename().string();
+    const auto pos = n.rfind(".tmp.");
+    if (pos == std::string::npos || pos == 0 || pos + 5 >= n.size()) continue;
+    if (n.find_first_not_of("0123456789", pos + 5) != std::string::npos) continue;
+    stale.push_back(it->path());
+  }
+  for (const auto& p : stale) fs::remove(p, ec);
 }
 
 void make_dirs(const std::string& path) {
+  if (path.empty()) throw InputError("output directory: the path is empty");
+  // remember the first ancestor that does not exist yet, to remove what we made if a
+  // later level fails: a refused output directory leaves nothing behind
   std::error_code ec;
+  fs::path first_new;
+  for (fs::path q = fs::path(path).lexically_normal(); !q.empty() && q != q.root_path(); q = q.parent_path()) {
+    if (fs::exists(fs::symlink_status(q, ec))) break;
+    first_new = q;
+    if (q == q.parent_path()) break;
+  }
+  ec.clear();
   fs::create_directories(path, ec);
-  if (ec) throw InputError(fmt::format("output directory '{}' cannot be created: {}", path, ec.message()));
-  if (::access(path.c_str(), W_OK) != 0)
-    throw InputError(fmt::format("output directory '{}' is not writable: {}", path, std::strerror(errno)));
+  if (!ec && !fs::is_directory(path)) ec = std::make_error_code(std::errc::not_a_directory);
+  if (ec) {
+    std::error_code ec2;
+    if (!first_new.empty()) fs::remove_all(first_new, ec2);
+    throw InputError(fmt::format("output directory '{}' cannot be created: {}; choose another --out", path, ec.message()));
+  }
+  if (::access(path.c_str(), W_OK) != 0) {
+    const int e = errno;
+    throw InputError(fmt::format("output directory '{}' is not writable: {}; choose another --out", path, std::strerror(e)));
+  }
 }
 
 bool file_exists(const std::string& path) { return fs::exists(path); }
@@ -79,6 +131,10 @@ void StreamFile::open(const std::string& path, std::uint64_t offset) {
     f_ = std::fopen(part.c_str(), "wb");
   } else {
     std::error_code ec;
+    // a run killed while it renamed its finished streams resumes from its final checkpoint:
+    // take the finished file back
+    if (!fs::exists(part, ec) && fs::is_regular_file(path, ec)) fs::rename(path, part, ec);
+    ec.clear();
     const auto size = fs::file_size(part, ec);
     if (ec || size < offset)
       throw RuntimeError(fmt::format("cannot resume '{}': it is missing or shorter ({} bytes) than the checkpoint says ({})",
@@ -87,11 +143,12 @@ void StreamFile::open(const std::string& path, std::uint64_t offset) {
     if (ec) throw RuntimeError(fmt::format("cannot truncate '{}': {}", part, ec.message()));
     f_ = std::fopen(part.c_str(), "ab");
   }
-  if (!f_) throw RuntimeError(fmt::format("cannot open '{}': {}", part, std::strerror(errno)));
+  if (!f_) throw RuntimeError(fmt::format("cannot write '{}': cannot open it: {}", part, std::strerror(errno)));
   offset_ = offset;
 }
 
 void StreamFile::write(const std::string& s) {
+  if (!f_) throw RuntimeError(fmt::format("internal: '{}.partial' written before it was opened", path_));
   if (std::fwrite(s.data(), 1, s.size(), f_) != s.size())
     throw RuntimeError(fmt::format("cannot write '{}.partial': {}", path_, std::strerror(errno)));
   offset_ += s.size();
@@ -100,17 +157,20 @@ void StreamFile::write(const std::string& s) {
 void StreamFile::flush() {
   if (!f_) return;
   if (std::fflush(f_) != 0) throw RuntimeError(fmt::format("cannot write '{}.partial': {}", path_, std::strerror(errno)));
-  ::fsync(::fileno(f_));
+  if (::fsync(::fileno(f_)) != 0 && errno != EINVAL && errno != EROFS)
+    throw RuntimeError(fmt::format("cannot write '{}.partial' (fsync): {}", path_, std::strerror(errno)));
 }
 
 void StreamFile::finish() {
   if (!f_) return;
   flush();
-  std::fclose(f_);
+  const int rc = std::fclose(f_);
   f_ = nullptr;
+  if (rc != 0) throw RuntimeError(fmt::format("cannot write '{}.partial' (close): {}", path_, std::strerror(errno)));
   const std::string part = path_ + ".partial";
   if (::rename(part.c_str(), path_.c_str()) != 0)
     throw RuntimeError(fmt::format("cannot rename '{}' to '{}': {}", part, path_, std::strerror(errno)));
+  sync_parent_dir(path_);
 }
 
 std::string num(double v) {

@@ -15,9 +15,15 @@
 namespace wetdem::io {
 
 /// Write `content` to `path` atomically. Throws RuntimeError on failure (disk full, ...).
-void write_atomic(const std::string& path, const std::string& content);
+/// `sync_dir`: also fsync the directory, so that the rename itself survives a crash of
+/// the machine (checkpoints; a killed process never needs it).
+void write_atomic(const std::string& path, const std::string& content, bool sync_dir = false);
 
-/// Create a directory (and parents). Throws InputError if impossible (e.g. not writable).
+/// Remove the NAME.tmp.PID files that write_atomic() leaves when its process is killed.
+void remove_stale_temporaries(const std::string& dir);
+
+/// Create a directory (and parents). Throws InputError if impossible (e.g. not writable);
+/// then nothing of the path that did not exist before is left.
 void make_dirs(const std::string& path);
 bool file_exists(const std::string& path);
 std::string read_file(const std::string& path);

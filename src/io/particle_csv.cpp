@@ -6,6 +6,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <numeric>
 
 #include "core/error.hpp"
@@ -42,8 +43,9 @@ std::vector<ParticleSpec> parse_particles_csv(const std::string& text, const std
   std::array<int, 7> at{};
   at.fill(-1);
   std::size_t pos = 0, lineno = 0;
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;  // a UTF-8 byte order mark (spreadsheet exports)
   bool header = false;
-  std::size_t ncols = 0;
+  std::size_t ncols = 0, header_line = 0;
   while (pos < text.size()) {
     std::size_t e = text.find('\n', pos);
     if (e == std::string::npos) e = text.size();
@@ -55,10 +57,17 @@ std::vector<ParticleSpec> parse_particles_csv(const std::string& text, const std
     auto f = split(t);
     if (!header) {
       ncols = f.size();
+      bool have_id = false;
       for (std::size_t k = 0; k < f.size(); ++k) {
+        if (f[k] == "id") {  // final_state.csv has one: ignored, a row's id is its position
+          if (have_id) throw InputError(fmt::format("{}:{}: column 'id' appears twice in the header", name, lineno));
+          have_id = true;
+          continue;
+        }
         auto it = std::find_if(cols.begin(), cols.end(), [&](const char* c) { return f[k] == c; });
         if (it == cols.end())
-          throw InputError(fmt::format("{}:{}: unknown column '{}' in the header; expected the columns x,y,vx,vy,omega,d,group",
+          throw InputError(fmt::format("{}:{}: unknown column '{}' in the header; expected the columns x,y,vx,vy,omega,d,group "
+                                       "(in any order; an 'id' column is ignored)",
                                        name, lineno, f[k]));
         const auto idx = static_cast<std::size_t>(it - cols.begin());
         if (at[idx] >= 0) throw InputError(fmt::format("{}:{}: column '{}' appears twice in the header", name, lineno, f[k]));
@@ -69,10 +78,12 @@ std::vector<ParticleSpec> parse_particles_csv(const std::string& text, const std
           throw InputError(fmt::format("{}:{}: the header lacks column '{}'; expected the columns x,y,vx,vy,omega,d,group",
                                        name, lineno, cols[c]));
       header = true;
+      header_line = lineno;
       continue;
     }
     if (f.size() != ncols)
-      throw InputError(fmt::format("{}:{}: {} fields, the header has {}", name, lineno, f.size(), ncols));
+      throw InputError(fmt::format("{}:{}: {} fields, the header (line {}) has {} columns", name, lineno, f.size(), header_line,
+                                   ncols));
     ParticleSpec p;
     double v[6];
     for (std::size_t c = 0; c < 6; ++c) {
@@ -99,7 +110,11 @@ std::vector<ParticleSpec> parse_particles_csv(const std::string& text, const std
     if (p.group == Group::fixed) p.vx = p.vy = p.w = 0.0;
     out.push_back(p);
   }
-  if (!header) throw InputError(fmt::format("{}: empty file: expected a header x,y,vx,vy,omega,d,group and rows", name));
+  if (!header)
+    throw InputError(fmt::format("{}: empty file (no header, no rows): expected a header x,y,vx,vy,omega,d,group and one row "
+                                 "per particle", name));
+  if (out.empty())
+    throw InputError(fmt::format("{}: the header (line {}) is followed by no particle rows: nothing to simulate", name, header_line));
   const bool any_system = std::any_of(out.begin(), out.end(), [](const ParticleSpec& s) { return s.group == Group::system; });
   if (!any_system) throw InputError(fmt::format("{}: no particle has group 'system': nothing to simulate", name));
   return out;
@@ -107,6 +122,7 @@ std::vector<ParticleSpec> parse_particles_csv(const std::string& text, const std
 
 std::vector<ParticleSpec> read_particles_csv(const std::string& path) {
   if (!file_exists(path)) throw InputError(fmt::format("particles.file '{}' does not exist", path));
+  if (std::filesystem::is_directory(path)) throw InputError(fmt::format("particles.file '{}' is a directory, not a CSV file", path));
   return parse_particles_csv(read_file(path), path);
 }
 

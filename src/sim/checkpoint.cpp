@@ -32,12 +32,14 @@ struct CheckpointIO {
     const PairList& l = s.pl_;
     w.vec(l.i);
     w.vec(l.j);
-    for (const auto* v : {&l.dsum_half, &l.m_red, &l.cap_d, &l.cap_f0, &l.cap_k, &l.s_max, &l.xi, &l.fdn, &l.fdt}) w.vec(*v);
+    for (const auto* v : {&l.dsum_half, &l.m_red, &l.cap_d, &l.cap_f0, &l.cap_k, &l.s_max, &l.ec_smax, &l.xi, &l.fdn, &l.fdt})
+      w.vec(*v);
     w.vec(l.flags);
     w.vec(l.block_pair_begin);
     w.vec(l.spill_slot);
     w.vec(l.spill_order);
     w.vec(l.spill_target);
+    w.vec(l.spill_pair);
     w.vec(l.spill_block_begin);
     w.pod(l.n_spill);
     // neighbour builder
@@ -76,35 +78,71 @@ struct CheckpointIO {
     w.vec(s.d2_last_);
   }
 
-  static void load(io::BinReader& r, Simulation& s) {
-    r.pod(s.step_);
-    r.pod(s.last_sample_step_);
+  /// The particle arrays (after the two step counters), checked for consistency.
+  static Particles read_particles(io::BinReader& r) {
     Particles p;
     const auto ns = r.pod<std::uint64_t>();
     for (auto* v : {&p.x, &p.y, &p.vx, &p.vy, &p.w, &p.fx, &p.fy, &p.tq, &p.d, &p.m, &p.inv_m, &p.inv_I}) r.vec(*v);
     r.vec(p.group);
     r.vec(p.wall);
     r.vec(p.id);
-    p.n_system = static_cast<std::size_t>(ns);
     const std::size_t n = p.x.size();
     for (const auto* v : {&p.y, &p.vx, &p.vy, &p.w, &p.fx, &p.fy, &p.tq, &p.d, &p.m, &p.inv_m, &p.inv_I})
-      if (v->size() != n) throw InputError("checkpoint: inconsistent particle arrays");
-    if (p.group.size() != n || p.wall.size() != n || p.id.size() != n || n != s.p_.size() || p.n_system != s.p_.n_system)
+      if (v->size() != n) throw InputError("checkpoint: inconsistent particle arrays (corrupted)");
+    if (p.group.size() != n || p.wall.size() != n || p.id.size() != n || ns > n)
+      throw InputError("checkpoint: inconsistent particle arrays (corrupted)");
+    p.n_system = static_cast<std::size_t>(ns);
+    return p;
+  }
+
+  static std::vector<ParticleSpec> specs(io::BinReader& r) {
+    (void)r.pod<std::int64_t>();  // step
+    (void)r.pod<std::int64_t>();  // last sample step
+    const Particles p = read_particles(r);
+    const std::size_t n = p.size();
+    std::vector<ParticleSpec> out(n);
+    std::vector<bool> seen(n, false);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto id = p.id[k];
+      if (id < 0 || static_cast<std::size_t>(id) >= n || seen[static_cast<std::size_t>(id)])
+        throw InputError("checkpoint: particle ids are not 0 … n−1 (corrupted)");
+      seen[static_cast<std::size_t>(id)] = true;
+      ParticleSpec& q = out[static_cast<std::size_t>(id)];
+      q.x = p.x[k];
+      q.y = p.y[k];
+      q.vx = p.vx[k];
+      q.vy = p.vy[k];
+      q.w = p.w[k];
+      q.d = p.d[k];
+      q.group = p.group[k];
+      q.wall = p.wall[k];
+    }
+    return out;
+  }
+
+  static void load(io::BinReader& r, Simulation& s) {
+    std::int64_t step = 0, last_sample_step = 0;
+    r.pod(step);
+    r.pod(last_sample_step);
+    Particles p = read_particles(r);
+    const std::size_t n = p.size();
+    if (n != s.p_.size() || p.n_system != s.p_.n_system)
       throw InputError(fmt::format("checkpoint: it holds {} particles ({} system), the run's config builds {} ({} system): "
                                    "it belongs to another run", n, p.n_system, s.p_.size(), s.p_.n_system));
     PairList l;
     r.vec(l.i);
     r.vec(l.j);
-    for (auto* v : {&l.dsum_half, &l.m_red, &l.cap_d, &l.cap_f0, &l.cap_k, &l.s_max, &l.xi, &l.fdn, &l.fdt}) r.vec(*v);
+    for (auto* v : {&l.dsum_half, &l.m_red, &l.cap_d, &l.cap_f0, &l.cap_k, &l.s_max, &l.ec_smax, &l.xi, &l.fdn, &l.fdt}) r.vec(*v);
     r.vec(l.flags);
     r.vec(l.block_pair_begin);
     r.vec(l.spill_slot);
     r.vec(l.spill_order);
     r.vec(l.spill_target);
+    r.vec(l.spill_pair);
     r.vec(l.spill_block_begin);
     r.pod(l.n_spill);
     const std::size_t np = l.i.size();
-    for (const auto* v : {&l.dsum_half, &l.m_red, &l.cap_d, &l.cap_f0, &l.cap_k, &l.s_max, &l.xi, &l.fdn, &l.fdt})
+    for (const auto* v : {&l.dsum_half, &l.m_red, &l.cap_d, &l.cap_f0, &l.cap_k, &l.s_max, &l.ec_smax, &l.xi, &l.fdn, &l.fdt})
       if (v->size() != np) throw InputError("checkpoint: inconsistent pair arrays");
     if (l.j.size() != np || l.flags.size() != np || l.spill_slot.size() != np) throw InputError("checkpoint: inconsistent pair arrays");
     for (std::size_t q = 0; q < np; ++q)
@@ -162,8 +200,17 @@ struct CheckpointIO {
     if (r.left() != 0) throw InputError("checkpoint: unexpected data after the state (corrupted)");
     if (bins.size() != s.stats_.bins().size() || walls.size() != pr.walls.size() || shape.size() != pr.shape.size())
       throw InputError("checkpoint: wall or statistics layout differs from the run's config: it belongs to another run");
+    const std::size_t nw = n - p.n_system;
+    if (yprev.size() != shape.size() || fxp.size() != shape.size() || fyp.size() != shape.size() || dfx.size() != nw ||
+        dfy.size() != nw || rx.size() != n || ry.size() != n || d2.x0.size() != d2.y0.size())
+      throw InputError("checkpoint: inconsistent array sizes (corrupted)");
+
+    if (step < 0 || last_sample_step < 0 || last_sample_step > step)
+      throw InputError("checkpoint: corrupted step counters");
 
     // everything parsed: commit
+    s.step_ = step;
+    s.last_sample_step_ = last_sample_step;
     s.p_ = std::move(p);
     s.pl_ = std::move(l);
     s.nb_.set_reference(std::move(rx), std::move(ry));
@@ -214,13 +261,20 @@ RunnerState load_runner(io::BinReader& r) {
   return rs;
 }
 
-/// Read and verify the file; returns the payload.
+constexpr std::size_t kHead = 8 + 4 + 4 + 8;  // magic, version, reserved, payload bytes
+
+/// Read and verify the whole file; returns the payload.
 std::string read_verified(const std::string& path) {
-  if (!io::file_exists(path)) throw InputError(fmt::format("no checkpoint at '{}': nothing to resume", path));
+  if (!io::file_exists(path))
+    throw InputError(fmt::format("no checkpoint at '{}': nothing to resume (a run writes one every checkpoint.every steps, "
+                                 "on SIGINT/SIGTERM and at its end)", path));
   const std::string f = io::read_file(path);
-  const std::size_t head = 8 + 4 + 4 + 8;
-  if (f.size() < head + 8 || std::memcmp(f.data(), kMagic, 8) != 0)
-    throw InputError(fmt::format("'{}' is not a wetdem checkpoint (bad header or truncated); refusing to load it", path));
+  if (f.size() < 8 || std::memcmp(f.data(), kMagic, 8) != 0)
+    throw InputError(fmt::format("'{}' is not a wetdem checkpoint (it does not start with \"WETDEMCK\"); refusing to load it",
+                                 path));
+  if (f.size() < kHead + 8)
+    throw InputError(fmt::format("checkpoint '{}' is truncated ({} bytes, shorter than its header); refusing to load it",
+                                 path, f.size()));
   std::uint32_t version;
   std::memcpy(&version, f.data() + 8, 4);
   if (version != kCheckpointVersion)
@@ -229,16 +283,16 @@ std::string read_verified(const std::string& path) {
                                  kCheckpointVersion));
   std::uint64_t size;
   std::memcpy(&size, f.data() + 16, 8);
-  if (size != f.size() - head - 8)
+  if (size != f.size() - kHead - 8)
     throw InputError(fmt::format("checkpoint '{}' is truncated or corrupted ({} payload bytes announced, {} present); "
-                                 "refusing to load it", path, size, f.size() - head - 8));
+                                 "refusing to load it", path, size, f.size() - kHead - 8));
   std::uint64_t sum;
-  std::memcpy(&sum, f.data() + head + size, 8);
+  std::memcpy(&sum, f.data() + kHead + size, 8);
   Fnv1a h;
-  h.add(f.data() + head, static_cast<std::size_t>(size));
+  h.add(f.data(), kHead + static_cast<std::size_t>(size));
   if (h.value() != sum)
     throw InputError(fmt::format("checkpoint '{}' is corrupted (checksum mismatch); refusing to load it", path));
-  return f.substr(head, static_cast<std::size_t>(size));
+  return f.substr(kHead, static_cast<std::size_t>(size));
 }
 
 }  // namespace
@@ -256,16 +310,23 @@ void write_checkpoint(const std::string& path, const Simulation& sim, const Runn
   out.append(reinterpret_cast<const char*>(&size), 8);
   out += payload;
   Fnv1a h;
-  h.add(payload.data(), payload.size());
+  h.add(out.data(), out.size());
   const std::uint64_t sum = h.value();
   out.append(reinterpret_cast<const char*>(&sum), 8);
-  io::write_atomic(path, out);
+  io::write_atomic(path, out, /*sync_dir=*/true);
 }
 
 RunnerState read_checkpoint_header(const std::string& path) {
   const std::string payload = read_verified(path);
   io::BinReader r(payload.data(), payload.size(), "checkpoint '" + path + "'");
   return load_runner(r);
+}
+
+std::vector<ParticleSpec> read_checkpoint_particles(const std::string& path) {
+  const std::string payload = read_verified(path);
+  io::BinReader r(payload.data(), payload.size(), "checkpoint '" + path + "'");
+  (void)load_runner(r);
+  return CheckpointIO::specs(r);
 }
 
 void load_checkpoint(const std::string& path, Simulation& sim, RunnerState& rs) {

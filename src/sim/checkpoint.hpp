@@ -5,16 +5,22 @@
 // atomically (temp file, fsync, rename) with a format version and an FNV-1a checksum.
 // A run resumed from a checkpoint is bit-identical to one that never stopped.
 //
-// File layout: "WETDEMCK" | u32 version | u32 reserved | u64 payload bytes | payload | u64 checksum.
+// File layout: "WETDEMCK" | u32 version | u32 reserved | u64 payload bytes | payload | u64 checksum,
+// the checksum (FNV-1a, 64 bit) over everything before it, header included. A file is
+// verified completely (magic, then version, then length, then checksum) before any of
+// it is used, and a Simulation is only modified once the whole payload has been parsed
+// and checked: a bad file is refused with an InputError, never half-loaded.
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "state/particles.hpp"
 
 namespace wetdem {
 
 class Simulation;
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: pair rupture energies, spill pairs, header checksum
 
 /// What the runner stores next to the simulation state.
 struct RunnerState {
@@ -29,6 +35,10 @@ void write_checkpoint(const std::string& path, const Simulation& sim, const Runn
 
 /// Read only the runner part and the config text (to rebuild the Simulation first).
 RunnerState read_checkpoint_header(const std::string& path);
+
+/// The particles stored in the checkpoint as specs in id order (to rebuild a `particles`
+/// scenario without its input file, which a resume does not need).
+std::vector<ParticleSpec> read_checkpoint_particles(const std::string& path);
 
 /// Overwrite the state of `sim` (built from the same config) from the checkpoint.
 /// Throws InputError if the file is truncated, corrupted, of another version, or does

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -9,8 +10,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <sstream>
 
+#include "contact/kernels/capillary.hpp"
 #include "core/error.hpp"
 #include "io/files.hpp"
 #include "io/particle_csv.hpp"
@@ -30,7 +33,7 @@ using clock_t_ = std::chrono::steady_clock;
 const std::vector<std::string> kTimeseries = {
     "t", "step", "phase", "cycle", "alpha", "e_kin", "e_kin_rot", "e_el_n", "e_el_t", "e_cap", "e_cap_overlap",
     "e_grav", "e_w", "e_bb", "e_damp_n", "e_damp_t", "e_slip", "e_l_direct", "e_l_balance", "residual",
-    "n_contacts", "n_bridges", "n_formed", "n_ruptured", "p1", "p2", "p_cf", "p_stress", "sxx", "sxy", "syy", "gap",
+    "n_contacts", "n_bridges", "n_formed", "n_ruptured", "max_overlap", "p1", "p2", "p_cf", "p_stress", "sxx", "sxy", "syy", "gap",
     "top_y", "top_vy", "top_fy", "bottom_y", "bottom_vy", "bottom_fy"};
 
 std::string timeseries_row(const Simulation& sim, const Sample& s) {
@@ -44,7 +47,7 @@ std::string timeseries_row(const Simulation& sim, const Sample& s) {
   r.add(sim.alpha() * 180.0 / 3.14159265358979323846);
   r.add(st.e_kin()).add(st.e_kin_rot).add(st.e_el_n).add(st.e_el_t).add(st.e_cap).add(st.e_cap_overlap).add(st.e_grav);
   r.add(L.e_w).add(L.e_bb).add(L.damp_n).add(L.damp_t).add(L.slip).add(L.e_l_direct()).add(e_l_bal).add(e_l_bal - L.e_l_direct());
-  r.add(st.n_contacts).add(st.n_bridges).add(L.formed).add(L.ruptured);
+  r.add(st.n_contacts).add(st.n_bridges).add(L.formed).add(L.ruptured).add(st.max_overlap);
   r.add(s.p1).add(s.p2).add(s.p_cf).add(s.p_stress).add(s.sxx).add(s.sxy).add(s.syy).add(s.gap);
   if (sim.is_shear_cell()) {
     const auto& top = sim.protocol().walls[1];
@@ -62,11 +65,12 @@ struct MeasureStats {
 
 std::string summary_json(const Simulation& sim, const SimConfig& c, const std::string& status, double wall_s,
                          std::int64_t steps_this_process, double wall_this_process, const std::vector<CycleRow>& measure,
-                         int threads, const std::string& message) {
+                         int threads, const std::string& message, const std::string& failure) {
   io::Json j;
   j.begin_object();
   j.kv("wetdem_version", WETDEM_VERSION);
   j.kv("status", status);
+  if (!failure.empty()) j.kv("failure", failure);  // "health" (numerical) or "io" (an output could not be written)
   if (!message.empty()) j.kv("message", message);
   j.kv("scenario", c.scenario);
   const bool shortened = c.scenario == "shear_cell" &&
@@ -224,6 +228,94 @@ std::vector<CycleRow> read_measure_rows(const std::string& cycles_path) {
 
 const std::vector<std::string>& timeseries_columns() { return kTimeseries; }
 
+namespace {
+
+/// A top-level string field of OUT/summary.json ("status", "failure"), "" when absent.
+std::string summary_field(const std::string& out, const std::string& key) {
+  const std::string path = out + "/summary.json";
+  if (!io::file_exists(path)) return "";
+  std::string text;
+  try {
+    text = io::read_file(path);
+  } catch (const InputError&) {
+    return "";
+  }
+  const std::string pat = "\"" + key + "\": \"";
+  const auto a = text.find(pat);
+  if (a == std::string::npos) return "";
+  const auto b = text.find('"', a + pat.size());
+  if (b == std::string::npos) return "";
+  return text.substr(a + pat.size(), b - a - pat.size());
+}
+
+/// A fresh run in a directory that holds an earlier run replaces its outputs: remove the
+/// files of that run (only wetdem's own names), so that nothing of it, a checkpoint or a
+/// "complete" summary above all, can be mistaken for part of the new run.
+void clear_previous_run(const std::string& out) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const char* name : {"checkpoint.bin", "summary.json", "final_state.csv", "config.toml", "particles.pvd", "contacts.pvd",
+                           "timeseries.csv", "cycles.csv", "alpha_bins.csv", "timeseries.csv.partial", "cycles.csv.partial",
+                           "alpha_bins.csv.partial"})
+    fs::remove(out + "/" + name, ec);
+  io::remove_stale_temporaries(out);
+  const std::string snap = out + "/snapshots";
+  if (!fs::is_directory(snap, ec)) return;
+  std::vector<fs::path> old;
+  for (fs::directory_iterator it(snap, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    const bool vtp = (n.rfind("particles_", 0) == 0 || n.rfind("contacts_", 0) == 0) && n.size() > 4 &&
+                     n.compare(n.size() - 4, 4, ".vtp") == 0;
+    const bool stream = n == "index.csv" || n == "index.csv.partial" || n == "dump.lammpstrj" || n == "dump.lammpstrj.partial";
+    if (vtp || stream || n.find(".tmp.") != std::string::npos) old.push_back(it->path());
+  }
+  for (const auto& p : old) fs::remove(p, ec);
+}
+
+/// A periodic box must be more than twice the interaction range (largest diameter plus the
+/// bridge reach), or a particle would meet a neighbour and one of its images at once (or
+/// itself): minimum-image physics would be silently wrong.
+void check_periodic_box(const Simulation& sim, const SimConfig& c) {
+  if (!c.periodic_x && !c.periodic_y) return;
+  const Particles& p = sim.particles();
+  if (p.size() == 0) return;
+  const double dmax = *std::max_element(p.d.begin(), p.d.end());
+  const double dmin = *std::min_element(p.d.begin(), p.d.end());
+  const double reach = c.capillary ? std::max(capillary::s_max(dmin, c.cap), capillary::s_max(dmax, c.cap)) : 0.0;
+  const double need = 2.0 * (dmax + reach);
+  auto check = [&](bool on, const char* axis, double lo, double hi) {
+    if (on && !(hi - lo > need))
+      throw InputError(fmt::format("domain.{0}hi − domain.{0}lo = {1} is too small for this pack: a periodic box must be wider "
+                                   "than twice the interaction range, 2 × (largest diameter {2} + bridge reach {3:.4g}) = {4:.4g}, "
+                                   "or a particle would meet a neighbour and its image at once; enlarge the box",
+                                   axis, hi - lo, dmax, reach, need));
+  };
+  check(c.periodic_x, "x", c.xlo, c.xhi);
+  check(c.periodic_y, "y", c.ylo, c.yhi);
+}
+
+/// Installs the SIGINT/SIGTERM flag handler for the duration of a run.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal = 0;
+    old_int_ = std::signal(SIGINT, on_signal);
+    old_term_ = std::signal(SIGTERM, on_signal);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, old_int_ == SIG_ERR ? SIG_DFL : old_int_);
+    std::signal(SIGTERM, old_term_ == SIG_ERR ? SIG_DFL : old_term_);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  void (*old_int_)(int) = SIG_DFL;
+  void (*old_term_)(int) = SIG_DFL;
+};
+
+}  // namespace
+
 int run_simulation(const config::Tree& tree_in, const RunOptions& opt) {
   namespace fs = std::filesystem;
   const std::string out = opt.out_dir;
@@ -231,18 +323,67 @@ int run_simulation(const config::Tree& tree_in, const RunOptions& opt) {
   config::Tree tree = tree_in;
   RunnerState rs;
   if (opt.resume) {
-    rs = read_checkpoint_header(ck_path);
+    std::error_code ec;
+    if (!fs::is_directory(out, ec))
+      throw InputError(fmt::format("--resume '{}': no such run directory (give the --out directory of the run to continue)", out));
+    // Resuming a finished run changes nothing: its outputs are final.
+    const std::string status = summary_field(out, "status");
+    if (status == "complete" && io::file_exists(out + "/timeseries.csv") && !io::file_exists(out + "/timeseries.csv.partial")) {
+      if (!opt.quiet) std::fprintf(stderr, "wetdem: the run in %s is already complete; nothing to do\n", out.c_str());
+      return 0;
+    }
+    if (status == "failed" && summary_field(out, "failure") == "health")
+      throw InputError(fmt::format("--resume '{}': this run stopped on a failed numerical health check (see \"message\" in "
+                                   "{}/summary.json); resuming would repeat the failure: start a new run with the change "
+                                   "that message suggests", out, out));
+    rs = read_checkpoint_header(ck_path);  // verifies the whole file (magic, version, length, checksum)
     tree = config::Tree{};
     config::parse_toml(rs.config_text, ck_path + " (config)", tree);
   }
   const SimConfig cfg = resolve(tree);
   const std::string cfg_text = config::render(tree, resolved_extras(cfg));
-  Simulation sim(cfg);  // InputErrors (bad particle file, dt too large) surface here, before any output
+  // InputErrors (bad particle file, dt too large) surface here, before any output. On resume
+  // the particles come from the checkpoint: the input file is not needed again.
+  std::unique_ptr<Simulation> sim_owner;
+  try {
+    sim_owner = opt.resume && cfg.scenario == "particles" ? std::make_unique<Simulation>(cfg, read_checkpoint_particles(ck_path))
+                                                         : std::make_unique<Simulation>(cfg);
+  } catch (const RuntimeError& e) {
+    // nothing has run yet: whatever fails while the initial state is set up is the input's fault
+    throw InputError(fmt::format("the initial configuration cannot be set up: {}", e.what()));
+  }
+  Simulation& sim = *sim_owner;
   sim.set_threads(opt.threads);
-  io::make_dirs(out);
+  check_periodic_box(sim, cfg);
+  if (!opt.resume) {
+    // an input that fails a health check before the first step is a bad input (exit 2)
+    try {
+      sim.check_health();
+    } catch (const HealthError& e) {
+      throw InputError(fmt::format("the initial configuration fails a health check, before any step: {}. In an input "
+                                   "file this means particles overlap too much or lie outside the cell: move them apart, "
+                                   "or raise health.max_overlap", e.what()));
+    }
+  }
+  {
+    std::error_code ec;
+    const bool existed = fs::exists(out, ec);
+    io::make_dirs(out);
+    if (cfg.snapshot_every > 0) {
+      try {
+        io::make_dirs(out + "/snapshots");
+      } catch (const InputError&) {
+        if (!existed) fs::remove_all(out, ec);
+        throw;
+      }
+    }
+  }
   if (opt.resume) {
     load_checkpoint(ck_path, sim, rs);
+    io::remove_stale_temporaries(out);
+    if (cfg.snapshot_every > 0) io::remove_stale_temporaries(out + "/snapshots");
   } else {
+    clear_previous_run(out);
     rs = RunnerState{};
     rs.config_text = cfg_text;
   }
@@ -280,9 +421,7 @@ int run_simulation(const config::Tree& tree_in, const RunOptions& opt) {
                    cfg.period, SimConfig::paper_period(), static_cast<long long>(cfg.measure_cycles));
   }
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  g_signal = 0;
+  const SignalGuard signals;
 
   const auto t0 = clock_t_::now();
   auto last_progress = t0;
@@ -308,15 +447,35 @@ int run_simulation(const config::Tree& tree_in, const RunOptions& opt) {
     write_checkpoint(ck_path, sim, rs);
     rs.wall_seconds = saved;
   };
-  auto write_summary = [&](const std::string& status, const std::string& msg) {
-    io::write_atomic(out + "/summary.json", summary_json(sim, cfg, status, rs.wall_seconds + elapsed(),
-                                                         sim.step_count() - start_step, elapsed(), measure, opt.threads, msg));
+  auto write_summary = [&](const std::string& status, const std::string& msg, const std::string& failure) {
+    io::write_atomic(out + "/summary.json", summary_json(sim, cfg, status, rs.wall_seconds + elapsed(), sim.step_count() - start_step,
+                                                         elapsed(), measure, opt.threads, msg, failure));
   };
 
   try {
     bool done = sim.finished();
     while (!done) {
-      StepEvents ev = sim.step();
+      StepEvents ev;
+      try {
+        ev = sim.step();
+      } catch (const HealthError&) {
+        throw;
+      } catch (const RuntimeError& e) {
+        // a numerical failure inside the step (the neighbour build refuses a position that
+        // jumped past the skin or is not finite). A non-finite state is the root cause
+        // whenever there is one: say so first.
+        const std::int64_t s1 = sim.step_count() + 1;
+        const double t1 = static_cast<double>(s1) * cfg.dt;
+        const Particles& p = sim.particles();
+        for (std::size_t k = 0; k < p.n_system; ++k)
+          if (!std::isfinite(p.x[k]) || !std::isfinite(p.y[k]) || !std::isfinite(p.vx[k]) || !std::isfinite(p.vy[k]) ||
+              !std::isfinite(p.w[k]))
+            throw HealthError(fmt::format("step {} (t = {:.6g}): particle id {} has a non-finite state (x = {}, y = {}, "
+                                          "vx = {}, vy = {}, omega = {}): the integration blew up; reduce time.dt (now {}) "
+                                          "[noticed by: {}]",
+                                          s1, t1, p.id[k], p.x[k], p.y[k], p.vx[k], p.vy[k], p.w[k], cfg.dt, e.what()));
+        throw HealthError(fmt::format("step {} (t = {:.6g}): {}", s1, t1, e.what()));
+      }
       const std::int64_t s = sim.step_count();
       {
         StageScope sc(sim.timers(), Stage::output);
@@ -332,18 +491,18 @@ int run_simulation(const config::Tree& tree_in, const RunOptions& opt) {
       if (s % cfg.health_every == 0 || done) sim.check_health();
       if (!done && cfg.checkpoint_every > 0 && s % cfg.checkpoint_every == 0) checkpoint();
       if (g_signal) {
+        const int sig = static_cast<int>(g_signal);
         checkpoint();
-        write_summary("interrupted", fmt::format("stopped by signal {} at step {}; resume with: wetdem run --resume {}",
-                                                 static_cast<int>(g_signal), s, out));
+        write_summary("interrupted", fmt::format("stopped by signal {} at step {}; resume with: wetdem run --resume {}", sig, s, out), "");
         if (!quiet) std::fprintf(stderr, "\nstopped by signal %d at step %lld; checkpoint written; resume with: wetdem run --resume %s\n",
-                                 static_cast<int>(g_signal), static_cast<long long>(s), out.c_str());
-        return 128 + static_cast<int>(g_signal);
+                                 sig, static_cast<long long>(s), out.c_str());
+        return 128 + sig;
       }
       if (!quiet) {
         const auto now = clock_t_::now();
         const double since = std::chrono::duration<double>(now - last_progress).count();
         if (since > 2.0 || done) {
-          const double rate = static_cast<double>(s - last_progress_step) / since;
+          const double rate = static_cast<double>(s - last_progress_step) / std::max(since, 1e-9);
           std::string eta = "?";
           if (cell && sim.phase() != Phase::compress) {
             const ShearProtocol& pr = sim.protocol();
@@ -364,17 +523,33 @@ int run_simulation(const config::Tree& tree_in, const RunOptions& opt) {
         }
       }
     }
+    // The final state: a kill while the outputs below are being finished is resumed from
+    // here without stepping again.
+    checkpoint();
   } catch (const HealthError& e) {
     // keep what was done: checkpoint, streams, final state, summary
     try {
       checkpoint();
       io::write_atomic(out + "/final_state.csv", io::final_state_csv(sim.particles()));
-      write_summary("failed", e.what());
+      write_summary("failed", e.what(), "health");
     } catch (...) {
     }
-    std::fprintf(stderr, "\nwetdem: run stopped: %s\n(outputs so far are in %s as *.partial, checkpoint.bin holds the state)\n",
+    std::fprintf(stderr, "\nwetdem: run stopped: %s\n(outputs so far are in %s as *.partial, checkpoint.bin holds the state "
+                         "at the failure, final_state.csv the particles)\n",
                  e.what(), out.c_str());
     return 1;
+  } catch (const RuntimeError& e) {
+    // an output could not be written (disk full, ...): checkpoint.bin keeps the last good
+    // state, so `wetdem run --resume` continues once the cause is fixed
+    try {
+      write_summary("failed", e.what(), "io");
+    } catch (...) {
+    }
+    if (!io::file_exists(ck_path))
+      throw RuntimeError(fmt::format("{} (run stopped at step {}, before its first checkpoint; free space or fix the output "
+                                     "directory, then start the run again)", e.what(), sim.step_count()));
+    throw RuntimeError(fmt::format("{} (run stopped at step {}; once that is fixed, continue from the last checkpoint with: "
+                                   "wetdem run --resume {})", e.what(), sim.step_count(), out));
   }
 
   ts.finish();
@@ -384,7 +559,7 @@ int run_simulation(const config::Tree& tree_in, const RunOptions& opt) {
   }
   snaps.finish();
   io::write_atomic(out + "/final_state.csv", io::final_state_csv(sim.particles()));
-  write_summary("complete", "");
+  write_summary("complete", "", "");
   if (!quiet) std::fprintf(stderr, "done: %lld steps in %.1f s; outputs in %s/\n", static_cast<long long>(sim.step_count()),
                            rs.wall_seconds + elapsed(), out.c_str());
   return 0;

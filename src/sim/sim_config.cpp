@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -94,7 +95,14 @@ SimConfig resolve(const config::Tree& t) {
   c.health_every = t.get_int("health.check_every");
   c.max_overlap = t.get_real("health.max_overlap");
 
-  auto where = [&](const char* key) { return fmt::format("'{}' ({})", key, t.origin(key)); };
+  auto where = [&](const char* key) { return fmt::format("{} ({})", key, t.origin(key)); };
+
+  // ---- bounds that involve the time step ----
+  // a run must count its steps in 64-bit integers with room to spare
+  constexpr double kMaxSteps = 1e15;
+  if (c.t_end / c.dt > kMaxSteps)
+    throw InputError(fmt::format("{} = {} is {:.3g} time steps of time.dt = {}: allowed at most {:.0e} steps (time.t_end ≤ {:.6g})",
+                                 where("time.t_end"), c.t_end, c.t_end / c.dt, c.dt, kMaxSteps, kMaxSteps * c.dt));
 
   // ---- contradictions between keys ----
   if (c.scenario == "particles") {
@@ -126,17 +134,55 @@ SimConfig resolve(const config::Tree& t) {
                                    "than a quarter of shear_cell.ly = {}: the walls would cross the pack; reduce alpha_max_deg",
                                    c.alpha_max_deg, hmax, c.ly));
     if (c.servo_min_cycles > c.servo_max_cycles)
-      throw InputError(fmt::format("protocol.servo_min_cycles = {} > protocol.servo_max_cycles = {}", c.servo_min_cycles, c.servo_max_cycles));
+      throw InputError(fmt::format("protocol.servo_min_cycles = {} > protocol.servo_max_cycles = {}: need servo_min_cycles ≤ "
+                                   "servo_max_cycles", c.servo_min_cycles, c.servo_max_cycles));
     if (c.fixed_min_cycles > c.fixed_max_cycles)
-      throw InputError(fmt::format("protocol.fixed_min_cycles = {} > protocol.fixed_max_cycles = {}", c.fixed_min_cycles, c.fixed_max_cycles));
+      throw InputError(fmt::format("protocol.fixed_min_cycles = {} > protocol.fixed_max_cycles = {}: need fixed_min_cycles ≤ "
+                                   "fixed_max_cycles", c.fixed_min_cycles, c.fixed_max_cycles));
+    // sizes: the builder places nx × ny grid sites and rows of lx / wall_spacing wall particles
+    constexpr double kMaxSites = 1e8, kMaxWall = 1e7;
+    const double sites = std::floor(c.lx / gs + 1e-9) * std::floor(c.ly / gs + 1e-9);
+    if (sites > kMaxSites)
+      throw InputError(fmt::format("the shear cell {} x {} with grid spacing {} has {:.3g} grid sites: allowed at most {:.0e}; "
+                                   "raise shear_cell.grid_spacing (or d_max) or shrink shear_cell.lx/ly",
+                                   c.lx, c.ly, gs, sites, kMaxSites));
+    const double wall_n = std::max(c.lx, c.ly + 4.0 * c.wall_d) / c.wall_spacing;
+    if (wall_n > kMaxWall)
+      throw InputError(fmt::format("{} = {} makes walls of {:.3g} particles: allowed at most {:.0e}; raise wall_spacing (≤ wall_d)",
+                                   where("shear_cell.wall_spacing"), c.wall_spacing, wall_n, kMaxWall));
+    if (c.period / c.dt > kMaxSteps)
+      throw InputError(fmt::format("{} = {} is {:.3g} time steps of time.dt = {}: allowed at most {:.0e} steps per cycle",
+                                   where("protocol.period"), c.period, c.period / c.dt, c.dt, kMaxSteps));
+    if (c.compress_max_time / c.dt > kMaxSteps)
+      throw InputError(fmt::format("{} = {} is {:.3g} time steps of time.dt = {}: allowed at most {:.0e} steps",
+                                   where("protocol.compress_max_time"), c.compress_max_time, c.compress_max_time / c.dt, c.dt,
+                                   kMaxSteps));
+    // servo walls: the damping −γ M v is integrated explicitly (unstable for γ dt > 4),
+    // and a light wall pressed by its N particle contacts oscillates at sqrt(N kn / M)
+    if (c.wall_damping * c.dt > 2.0)
+      throw InputError(fmt::format("{} = {} with time.dt = {} gives damping × dt = {:.3g}: the servo wall integration is "
+                                   "unstable above 2; allowed walls.damping ≤ {:.6g}",
+                                   where("walls.damping"), c.wall_damping, c.dt, c.wall_damping * c.dt, 2.0 / c.dt));
+    if (c.wall_mass > 0) {
+      const double n_wall = std::floor(c.lx / c.wall_spacing + 0.5) + 1.0;
+      const double m_min = n_wall * units::kn_sim() * c.dt * c.dt;
+      if (c.wall_mass < m_min)
+        throw InputError(fmt::format("{} = {} is too light for time.dt = {}: a wall of {:.0f} particles, each touching the pack, "
+                                     "would oscillate faster than the time step resolves; allowed walls.mass ≥ {:.4g} "
+                                     "(N × kn × dt²), or 0 (the default: N = {:.0f})",
+                                     where("walls.mass"), c.wall_mass, c.dt, n_wall, m_min, n_wall));
+    }
     if (c.period < 100.0 * c.dt)
       throw InputError(fmt::format("protocol.period = {} is shorter than 100 time steps (time.dt = {}): allowed period ≥ {}",
                                    c.period, c.dt, 100.0 * c.dt));
     const double steps_per_cycle = std::llround(c.period / c.dt);
     if (c.d2min_interval * steps_per_cycle < 1.0)
       throw InputError(fmt::format("analysis.d2min_interval = {} of a period is shorter than one time step", c.d2min_interval));
+    if (static_cast<double>(c.sample_every) > steps_per_cycle)
+      throw InputError(fmt::format("{} = {} steps is longer than a shear cycle ({} steps = protocol.period / time.dt): the "
+                                   "cycle means would have no samples; allowed analysis.sample_every ≤ {}",
+                                   where("analysis.sample_every"), c.sample_every, steps_per_cycle, steps_per_cycle));
   }
-  (void)where;
 
   // ---- derived ----
   c.kn = units::kn_sim();

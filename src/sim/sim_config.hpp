@@ -63,7 +63,7 @@ struct SimConfig {
   std::int64_t checkpoint_every = 500000;
   // [health]
   std::int64_t health_every = 100;
-  double max_overlap = 0.25;
+  double max_overlap = 0.4;
 
   // ---- derived ----
   double kn = 0;           ///< simulation units, π²/2
