@@ -12,14 +12,36 @@ target_compile_definitions(wetdem_testutil PUBLIC
   WETDEM_BINARY="$<TARGET_FILE:wetdem>" WETDEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   WETDEM_SOURCE_DIR_T="${PROJECT_SOURCE_DIR}")
 
+# Files named *_slow_test.cpp (long whole runs, many-seed convergence studies) go into a
+# second executable per tier labelled `<tier>_slow` (`-L <tier>` still selects them; the
+# sanitizer build drops them with `-LE slow`).
 foreach(tier unit validation regression)
-  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/*.cpp)
-  if(_src)
-    add_executable(${tier}_tests ${_src})
-    target_link_libraries(${tier}_tests PRIVATE wetdem_testutil GTest::gtest_main wetdem_warnings)
-    add_dependencies(${tier}_tests wetdem)
-    gtest_discover_tests(${tier}_tests PROPERTIES LABELS ${tier} DISCOVERY_TIMEOUT 60)
-  endif()
+  file(GLOB _all CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/*.cpp)
+  set(_fast "")
+  set(_slow "")
+  foreach(f ${_all})
+    if(f MATCHES "_slow_test\\.cpp$")
+      list(APPEND _slow ${f})
+    else()
+      list(APPEND _fast ${f})
+    endif()
+  endforeach()
+  foreach(kind fast slow)
+    set(_src ${_${kind}})
+    if(_src)
+      if(kind STREQUAL "fast")
+        set(_exe ${tier}_tests)
+        set(_labels ${tier})
+      else()
+        set(_exe ${tier}_slow_tests)
+        set(_labels "${tier}_slow")  # one label: -L validation matches it, -LE slow drops it
+      endif()
+      add_executable(${_exe} ${_src})
+      target_link_libraries(${_exe} PRIVATE wetdem_testutil GTest::gtest_main wetdem_warnings)
+      add_dependencies(${_exe} wetdem)
+      gtest_discover_tests(${_exe} PROPERTIES LABELS "${_labels}" DISCOVERY_TIMEOUT 60)
+    endif()
+  endforeach()
 endforeach()
 
 file(GLOB _py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)

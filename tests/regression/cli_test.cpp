@@ -69,6 +69,14 @@ TEST(Cli, ConfigPrintsEveryKeyAndItsOrigin) {
   for (const auto& k : config::registry()) EXPECT_NE(out.find(k.key.substr(k.key.find('.') + 1) + " = "), std::string::npos) << k.key;
 }
 
+TEST(Cli, ConfigReferenceDocIsUpToDate) {
+  // docs/config.md is generated from the registry (scripts/gen_config_doc.sh)
+  std::string md;
+  ASSERT_EQ(test::run_cli("config --markdown", &md), 0);
+  const std::string doc = test::read_text(std::string(WETDEM_SOURCE_DIR_T) + "/docs/config.md");
+  EXPECT_NE(doc.find(md), std::string::npos) << "docs/config.md is stale: run scripts/gen_config_doc.sh";
+}
+
 TEST(Cli, HelpAndVersion) {
   std::string out;
   EXPECT_EQ(test::run_cli("--version", &out), 0);

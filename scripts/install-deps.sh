@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Install wetdem's build and run dependencies from Debian packages (Debian 12).
+# Runs apt-get directly as root, through sudo otherwise. Extra tools (LAMMPS for the
+# benchmark comparison, clang for the fuzzers) are installed by the scripts that use them.
+set -euo pipefail
+SUDO=""
+[ "$(id -u)" = 0 ] || SUDO="sudo"
+PKGS=(
+  g++ cmake make git pkg-config
+  libtomlplusplus-dev libcli11-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
+  python3 python3-numpy python3-matplotlib python3-vtk9
+  ffmpeg
+)
+missing=()
+for p in "${PKGS[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p"); done
+if [ ${#missing[@]} -gt 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "wetdem dependencies installed."
