@@ -10,6 +10,10 @@
 # exit 1. Reproduce one with: BUILD_DIR/tests/fuzz/<target> <crash file>.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if ! command -v "${CXX:-clang++}" >/dev/null || ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "ok installed"; then
+  SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq && $SUDO apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev
+fi
 secs=${1:-60}
 build=${BUILD_DIR:-build/fuzz}
 targets=${FUZZ_TARGETS:-"fuzz_config fuzz_particles_csv"}
