@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""The paper's internal-cohesion estimate (§III "Internal Cohesion"), with wetdem.
+
+  1. A wet pack at rest without confinement (P_init -> 0: the walls barely push, the
+     bridges pull the pack together): its elastic energy E_el,wet.
+  2. Dry packs at rest under confining pressures P: E_el,dry(P); the pressure P* at
+     which the dry pack stores as much elastic energy as the unconfined wet one is the
+     "internal cohesion" expressed as a confining pressure (paper: P_cf ~ 0.07).
+  3. E_l of the dry pack at P*, from the linear fit of E_l against P_cf of a sweep's dry
+     runs, set against E_bb of the sweep's wet runs at the lowest pressure (paper: E_l at
+     P* is less than a third of E_bb).
+
+  /usr/bin/python3 python/cohesion.py --sweep SWEEP_DIR [--out DIR] [--wetdem PATH]
+                   [--p-dry 0.005,0.01,...] [--p-free 0.001] [--seeds 1,2,3]
+
+Writes OUT/cohesion.json and OUT/cohesion.png. Energies per system particle (the sweep's
+per-cycle values are per particle and cycle, as in sweep.csv's *_mean columns divided by
+n_system). Each rest state is the end of the compression phase of a shear-cell run.
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+import numpy as np  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def rest_state(exe, out, wet, p, seed):
+    """Run compression only and return (e_el_n + e_el_t, n_system, P1, P2) at rest."""
+    summ = os.path.join(out, "summary.json")
+    if not os.path.exists(summ) or json.load(open(summ)).get("status") != "complete":
+        args = [exe, "run", "--out", out, "-q", "--set", f"capillary.enabled={'true' if wet else 'false'}",
+                "--set", f"protocol.p_init={p}", "--set", f"scenario.seed={seed}",
+                "--set", "protocol.servo_max_cycles=0", "--set", "protocol.servo_min_cycles=0",
+                "--set", "protocol.fixed_max_cycles=0", "--set", "protocol.fixed_min_cycles=0",
+                "--set", "protocol.measure_cycles=1", "--set", "protocol.period=100",
+                "--set", "protocol.compress_max_time=20000", "--set", "output.every=50"]
+        subprocess.run(args, check=True)
+    rows = list(csv.DictReader(open(os.path.join(out, "timeseries.csv"))))
+    last = [r for r in rows if r["phase"] == "compress"][-1]
+    s = json.load(open(summ))
+    reason = s["phases"][0]["reason"]
+    return (float(last["e_el_n"]) + float(last["e_el_t"]), s["n_system"], float(last["p1"]), float(last["p2"]), reason)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sweep", required=True, help="a sweep directory with wet and dry runs (sweep.csv)")
+    ap.add_argument("--out", default="", help="output directory (default SWEEP/cohesion)")
+    ap.add_argument("--wetdem", default=os.path.join(ROOT, "build", "release", "apps", "wetdem", "wetdem"))
+    ap.add_argument("--p-dry", default="0.002,0.005,0.01,0.02,0.04,0.07,0.1")
+    ap.add_argument("--p-free", type=float, default=0.001, help="the 'unconfined' wet pack's P_init")
+    ap.add_argument("--seeds", default="1,2,3")
+    a = ap.parse_args()
+    out = a.out or os.path.join(a.sweep, "cohesion")
+    os.makedirs(out, exist_ok=True)
+    seeds = [int(s) for s in a.seeds.split(",")]
+    pdry = [float(p) for p in a.p_dry.split(",")]
+
+    # 1. unconfined wet pack
+    wet = [rest_state(a.wetdem, os.path.join(out, f"wet_free_s{s}"), True, a.p_free, s) for s in seeds]
+    ns = wet[0][1]
+    e_wet = np.array([w[0] for w in wet]) / ns
+    # 2. dry packs at rest
+    e_dry = []
+    for p in pdry:
+        v = [rest_state(a.wetdem, os.path.join(out, f"dry_p{p}_s{s}"), False, p, s) for s in seeds]
+        e_dry.append(np.mean([x[0] for x in v]) / ns)
+    e_dry = np.array(e_dry)
+    ew = float(np.mean(e_wet))
+    # E_el grows with P (faster than linearly): interpolate log E against log P
+    order = np.argsort(pdry)
+    lp, le = np.log(np.array(pdry)[order]), np.log(e_dry[order])
+    pstar = float(np.exp(np.interp(np.log(ew), le, lp))) if le[0] <= np.log(ew) <= le[-1] else float("nan")
+
+    # 3. the sweep: E_l(P_cf) of the dry runs (linear fit) and E_bb of the wet runs
+    rows = list(csv.DictReader(open(os.path.join(a.sweep, "sweep.csv"))))
+    def f(r, k):
+        try:
+            return float(r[k])
+        except (KeyError, ValueError):
+            return float("nan")
+    dry = [r for r in rows if r.get("capillary.enabled", "").lower() in ("false", "0") and r.get("status") == "complete"]
+    wetr = [r for r in rows if r.get("capillary.enabled", "").lower() in ("true", "1") and r.get("status") == "complete"]
+    x = np.array([f(r, "p_cf_mean") for r in dry])
+    y = np.array([f(r, "e_l_balance_mean") / f(r, "n_system") for r in dry])
+    ok = np.isfinite(x) & np.isfinite(y)
+    slope, icpt = (np.polyfit(x[ok], y[ok], 1) if ok.sum() >= 2 else (float("nan"), float("nan")))
+    el_at_pstar = float(slope * pstar + icpt) if np.isfinite(pstar) else float("nan")
+    wetr.sort(key=lambda r: f(r, "protocol.p_init"))
+    low = wetr[0] if wetr else None
+    ebb_low = f(low, "e_bb_mean") / f(low, "n_system") if low else float("nan")
+    el_low = f(low, "e_l_balance_mean") / f(low, "n_system") if low else float("nan")
+
+    res = {
+        "p_init_unconfined_wet": a.p_free,
+        "e_el_wet_unconfined_per_particle": e_wet.tolist(),
+        "e_el_wet_unconfined_mean": ew,
+        "p_dry": pdry,
+        "e_el_dry_per_particle": e_dry.tolist(),
+        "p_star": pstar,
+        "dry_fit_e_l_vs_p_cf": {"slope": float(slope), "intercept": float(icpt), "n": int(ok.sum())},
+        "e_l_dry_at_p_star_per_particle_cycle": el_at_pstar,
+        "wet_lowest_p_init": f(low, "protocol.p_init") if low else float("nan"),
+        "wet_lowest_p_cf": f(low, "p_cf_mean") if low else float("nan"),
+        "e_bb_wet_low_per_particle_cycle": ebb_low,
+        "e_l_wet_low_per_particle_cycle": el_low,
+        "ratio_e_l_dry_at_p_star_over_e_bb_wet_low": el_at_pstar / ebb_low if ebb_low else float("nan"),
+        "rest_reasons": sorted({w[4] for w in wet}),
+    }
+    json.dump(res, open(os.path.join(out, "cohesion.json"), "w"), indent=1)
+
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.loglog(pdry, e_dry, "ks-", label="dry pack at rest")
+    ax.axhline(ew, color="tab:blue", label=f"unconfined wet pack ($P_{{\\rm init}}$ = {a.p_free:g})")
+    if np.isfinite(pstar):
+        ax.axvline(pstar, color="tab:red", ls="--", label=f"$P^*$ = {pstar:.3g}")
+    ax.set_xlabel("confining pressure $P_{\\rm init}$")
+    ax.set_ylabel("elastic energy per particle $E_{\\rm el}/N$")
+    ax.set_title("internal cohesion as a confining pressure")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "cohesion.png"), dpi=130)
+    fig.savefig(os.path.join(out, "cohesion.pdf"))
+    print(json.dumps(res, indent=1))
+
+
+if __name__ == "__main__":
+    main()
