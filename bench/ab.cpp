@@ -1,0 +1,43 @@
+// A/B timing of two force-pass variants on the compressed default cell, interleaved in one
+// process (this machine's speed drifts by ±30 % over seconds: only interleaved
+// comparisons mean something). Developer tool: edit the two ForceParams to compare other
+// variants; prints min and median per variant.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "scenarios.hpp"
+
+using namespace wetdem;
+
+int main(int argc, char** argv) {
+  const bool wet = argc > 1 && std::string(argv[1]) == "wet";
+  Simulation sim(bench::cell_config(1.0, wet, {"output.progress=false"}));
+  bench::compress(sim, 400000);
+  for (int k = 0; k < 2000; ++k) sim.step();
+  Particles p = sim.particles();
+  PairList pl = sim.pairs();
+  ForceScratch sc;
+  ForceParams a = sim.force_params(), b = sim.force_params();
+  a.simd = false;  // variant A: the scalar reference kernel
+  b.simd = true;   // variant B: the AVX-512 kernel
+  std::vector<double> ta, tb;
+  for (int round = 0; round < 200; ++round) {
+    for (int v = 0; v < 2; ++v) {
+      const ForceParams& fp = v ? b : a;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < 200; ++k) force_pass(p, pl, sim.domain(), fp, sc, false, 1);
+      const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / 200;
+      (v ? tb : ta).push_back(us);
+    }
+  }
+  auto stat = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return std::make_pair(v.front(), v[v.size() / 2]);
+  };
+  const auto [amin, amed] = stat(ta);
+  const auto [bmin, bmed] = stat(tb);
+  std::printf("%s force pass: A (scalar kernel) min %.2f median %.2f us | B (AVX-512) min %.2f median %.2f us | B/A median %.3f\n",
+              wet ? "wet" : "dry", amin, amed, bmin, bmed, bmed / amed);
+}
