@@ -1,7 +1,8 @@
 // A/B timing of two force-pass variants on the compressed default cell, interleaved in one
 // process (this machine's speed drifts by ±30 % over seconds: only interleaved
 // comparisons mean something). Developer tool: edit the two ForceParams to compare other
-// variants; prints min and median per variant.
+// variants. `ab_force [dry|wet]` compares the kernels, `ab_force [dry|wet] ledger` the
+// cost of the energy ledger inside the kernel.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -20,8 +21,14 @@ int main(int argc, char** argv) {
   PairList pl = sim.pairs();
   ForceScratch sc;
   ForceParams a = sim.force_params(), b = sim.force_params();
-  a.simd = false;  // variant A: the scalar reference kernel
-  b.simd = true;   // variant B: the AVX-512 kernel
+  const bool ledger_ab = argc > 2 && std::string(argv[2]) == "ledger";
+  if (ledger_ab) {
+    a.ledger = false;  // variant A: AVX-512 kernel without the loss sums
+    b.ledger = true;   // variant B: with them (what runs)
+  } else {
+    a.simd = false;  // variant A: the scalar reference kernel
+    b.simd = true;   // variant B: the AVX-512 kernel
+  }
   std::vector<double> ta, tb;
   for (int round = 0; round < 200; ++round) {
     for (int v = 0; v < 2; ++v) {
@@ -38,6 +45,7 @@ int main(int argc, char** argv) {
   };
   const auto [amin, amed] = stat(ta);
   const auto [bmin, bmed] = stat(tb);
-  std::printf("%s force pass: A (scalar kernel) min %.2f median %.2f us | B (AVX-512) min %.2f median %.2f us | B/A median %.3f\n",
-              wet ? "wet" : "dry", amin, amed, bmin, bmed, bmed / amed);
+  std::printf("%s force pass: A (%s) min %.2f median %.2f us | B (%s) min %.2f median %.2f us | B/A median %.3f\n",
+              wet ? "wet" : "dry", ledger_ab ? "no ledger" : "scalar kernel", amin, amed,
+              ledger_ab ? "with ledger" : "AVX-512 kernel", bmin, bmed, bmed / amed);
 }

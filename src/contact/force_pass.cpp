@@ -235,6 +235,7 @@ void kernel_avx512(const Particles& p, PairList& pl, const Domain& dom, const Fo
   const __m128i b_allowed = _mm_set1_epi8(static_cast<char>(pairflag::bridge_allowed));
   const __m128i b_wall = _mm_set1_epi8(static_cast<char>(pairflag::wall));
   const bool perx = dom.periodic_x, pery = dom.periodic_y;
+  const bool with_ledger = fp.ledger;
 
   __m512d a_dn = zero, a_dt = zero, a_slip = zero, a_bb = zero, a_xx = zero, a_xy = zero, a_yx = zero, a_yy = zero;
   std::int64_t n_form = 0, n_rupt = 0;
@@ -296,12 +297,14 @@ void kernel_avx512(const Particles& p, PairList& pl, const Domain& dom, const Fo
       dt1 = _mm512_mul_pd(s, dtr);
     }
     // losses
-    const __m512d fdn0 = ld(fdn), fdt0 = ld(fdt);
-    a_dn = _mm512_add_pd(a_dn, _mm512_mul_pd(_mm512_mul_pd(_mm512_sub_pd(zero, _mm512_add_pd(fdn0, _mm512_maskz_mov_pd(touching, f_damp))), hdt), vn));
-    a_dt = _mm512_add_pd(a_dt, _mm512_mul_pd(_mm512_mul_pd(_mm512_sub_pd(zero, _mm512_add_pd(fdt0, _mm512_maskz_mov_pd(touching, dt1))), hdt), vt));
-    const __m512d slip_c = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, kt), _mm512_add_pd(xi0, xi1)), _mm512_sub_pd(xi_t, xi1));
-    const __m512d slip_e = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, kt), xi0), xi_t);
-    a_slip = _mm512_add_pd(a_slip, _mm512_maskz_mov_pd(m, _mm512_mask_mov_pd(slip_e, touching, slip_c)));
+    if (with_ledger) {
+      const __m512d fdn0 = ld(fdn), fdt0 = ld(fdt);
+      a_dn = _mm512_add_pd(a_dn, _mm512_mul_pd(_mm512_mul_pd(_mm512_sub_pd(zero, _mm512_add_pd(fdn0, _mm512_maskz_mov_pd(touching, f_damp))), hdt), vn));
+      a_dt = _mm512_add_pd(a_dt, _mm512_mul_pd(_mm512_mul_pd(_mm512_sub_pd(zero, _mm512_add_pd(fdt0, _mm512_maskz_mov_pd(touching, dt1))), hdt), vt));
+      const __m512d slip_c = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, kt), _mm512_add_pd(xi0, xi1)), _mm512_sub_pd(xi_t, xi1));
+      const __m512d slip_e = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, kt), xi0), xi_t);
+      a_slip = _mm512_add_pd(a_slip, _mm512_maskz_mov_pd(m, _mm512_mask_mov_pd(slip_e, touching, slip_c)));
+    }
     _mm512_mask_storeu_pd(xi + q, m, _mm512_maskz_mov_pd(touching, xi1));
     _mm512_mask_storeu_pd(fdn + q, m, _mm512_maskz_mov_pd(touching, f_damp));
     _mm512_mask_storeu_pd(fdt + q, m, _mm512_maskz_mov_pd(touching, dt1));
@@ -321,7 +324,7 @@ void kernel_avx512(const Particles& p, PairList& pl, const Domain& dom, const Fo
       const __mmask8 alive = static_cast<__mmask8>((bridged & static_cast<__mmask8>(~rupt)) | form);
       n_form += __builtin_popcount(form);
       n_rupt += __builtin_popcount(rupt);
-      a_bb = _mm512_add_pd(a_bb, _mm512_maskz_mov_pd(rupt, ld(ecs)));
+      if (with_ledger) a_bb = _mm512_add_pd(a_bb, _mm512_maskz_mov_pd(rupt, ld(ecs)));
       const __mmask8 sep = _mm512_mask_cmp_pd_mask(m, ov, zero, _CMP_LT_OQ);
       const __m512d sh = _mm512_maskz_mov_pd(sep, _mm512_mul_pd(_mm512_sub_pd(zero, ov), ld(capk)));
       const __m512d den = _mm512_add_pd(_mm512_add_pd(one, _mm512_mul_pd(c105, sh)), _mm512_mul_pd(_mm512_mul_pd(c25, sh), sh));

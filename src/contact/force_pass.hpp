@@ -34,6 +34,7 @@ struct ForceParams {
   double dt = 0.02;
   double gravity = 0.0;  ///< g in simulation units acting along −y on system particles (0: off)
   bool simd = true;      ///< use the AVX-512 pair kernel when compiled in (bit-identical per pair)
+  bool ledger = true;    ///< sum the losses (false only to measure their cost: bench/ab_force)
 };
 
 /// True when the AVX-512 pair kernel is compiled in.

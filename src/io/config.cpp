@@ -145,6 +145,8 @@ std::vector<KeyDef> make_registry() {
   r.push_back(real("protocol.period", 2000.0, 0.0, inf, true, false, "τc",
                    "shear period T (paper: 6.573e4; the default is shortened for a one-minute run)"));
   r.push_back(real("protocol.alpha_max_deg", 4.0, 0.0, 30.0, true, true, "degree", "largest shear angle α_m"));
+  r.push_back(string("protocol.first_direction", "up", {"up", "down"},
+                     "direction of the first quarter cycle: up (α rises to +α_m first, the paper) or down"));
   r.push_back(real("protocol.compress_max_time", 5000.0, 0.0, inf, true, false, "τc", "compression stops here even if not at rest"));
   r.push_back(real("protocol.compress_ke_tol", 1e-8, 0.0, inf, true, false, "m̄d̄²/τc² per particle",
                    "at rest when the kinetic energy per system particle is below this"));
@@ -169,6 +171,7 @@ std::vector<KeyDef> make_registry() {
   // [output]
   r.push_back(integer("output.every", 1000, 1, 9.2e18, "steps", "steps between timeseries.csv rows"));
   r.push_back(integer("output.snapshot_every", 0, 0, 9.2e18, "steps", "steps between snapshots (0 = none)"));
+  r.push_back(boolean("output.final_snapshot", true, "write a snapshot of the last step even when snapshot_every = 0 (for wetdem render)"));
   r.push_back(string("output.snapshot_format", "vtp", {"vtp", "lammps", "both"}, "snapshot format: VTK PolyData, LAMMPS dump, or both"));
   r.push_back(boolean("output.progress", true, "progress lines on the terminal (also --quiet)"));
   // [neighbor]

@@ -25,7 +25,8 @@ void ShearProtocol::init(const SimConfig& c, const ShearCellGeometry& geo, const
   wall_d_ = geo.wall_d;
   dt_ = c.dt;
   p_init_ = c.p_init;
-  alpha_m_ = c.alpha_max;
+  // a cycle starts at α = 0 shearing up (the paper), or down: α(t) = ±α_m sin(2πt/T)
+  alpha_m_ = c.first_down ? -c.alpha_max : c.alpha_max;
   damping_ = c.wall_damping;
   spc_ = std::llround(c.period / c.dt);
   ke_tol_ = c.compress_ke_tol;
@@ -129,7 +130,7 @@ double ShearProtocol::alpha_at(std::int64_t step) const {
 bool ShearProtocol::rising_at(std::int64_t step) const {
   if (shear_start_ < 0 || step < shear_start_) return true;
   const std::int64_t k = (step - shear_start_) % spc_;
-  return std::cos(2.0 * units::pi * static_cast<double>(k) / static_cast<double>(spc_)) > 0.0;
+  return alpha_m_ * std::cos(2.0 * units::pi * static_cast<double>(k) / static_cast<double>(spc_)) > 0.0;
 }
 
 std::int64_t ShearProtocol::cycle_of(std::int64_t step) const {

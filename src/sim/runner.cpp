@@ -369,7 +369,7 @@ int run_simulation(const config::Tree& tree_in, const RunOptions& opt) {
     std::error_code ec;
     const bool existed = fs::exists(out, ec);
     io::make_dirs(out);
-    if (cfg.snapshot_every > 0) {
+    if (cfg.snapshot_every > 0 || cfg.final_snapshot) {
       try {
         io::make_dirs(out + "/snapshots");
       } catch (const InputError&) {
@@ -381,7 +381,7 @@ int run_simulation(const config::Tree& tree_in, const RunOptions& opt) {
   if (opt.resume) {
     load_checkpoint(ck_path, sim, rs);
     io::remove_stale_temporaries(out);
-    if (cfg.snapshot_every > 0) io::remove_stale_temporaries(out + "/snapshots");
+    if (cfg.snapshot_every > 0 || cfg.final_snapshot) io::remove_stale_temporaries(out + "/snapshots");
   } else {
     clear_previous_run(out);
     rs = RunnerState{};
@@ -402,7 +402,8 @@ int run_simulation(const config::Tree& tree_in, const RunOptions& opt) {
     }
   }
   SnapshotWriter snaps(out, cfg.snapshot_format);
-  if (cfg.snapshot_every > 0) snaps.open(opt.resume, rs.snapshot_count, rs.off_snap_index, rs.off_dump);
+  const bool snapshots_on = cfg.snapshot_every > 0 || cfg.final_snapshot;
+  if (snapshots_on) snaps.open(opt.resume, rs.snapshot_count, rs.off_snap_index, rs.off_dump);
   std::vector<CycleRow> measure = opt.resume ? read_measure_rows(out + "/cycles.csv.partial") : std::vector<CycleRow>{};
   if (!opt.resume) {
     io::write_atomic(out + "/config.toml", cfg_text);
@@ -486,7 +487,7 @@ int run_simulation(const config::Tree& tree_in, const RunOptions& opt) {
         }
         done = ev.done || sim.finished();
         if (s % cfg.output_every == 0 || done) ts.write(timeseries_row(sim, ev.sampled ? ev.sample : sim.make_sample(sim.last_totals())));
-        if (cfg.snapshot_every > 0 && (s % cfg.snapshot_every == 0 || done)) snaps.write(sim);
+        if ((cfg.snapshot_every > 0 && s % cfg.snapshot_every == 0) || (done && snapshots_on)) snaps.write(sim);
       }
       if (s % cfg.health_every == 0 || done) sim.check_health();
       if (!done && cfg.checkpoint_every > 0 && s % cfg.checkpoint_every == 0) checkpoint();

@@ -69,6 +69,7 @@ SimConfig resolve(const config::Tree& t) {
   c.p_init = t.get_real("protocol.p_init");
   c.period = t.get_real("protocol.period");
   c.alpha_max_deg = t.get_real("protocol.alpha_max_deg");
+  c.first_down = t.get_string("protocol.first_direction") == "down";
   c.compress_max_time = t.get_real("protocol.compress_max_time");
   c.compress_ke_tol = t.get_real("protocol.compress_ke_tol");
   c.compress_v_tol = t.get_real("protocol.compress_v_tol");
@@ -88,6 +89,7 @@ SimConfig resolve(const config::Tree& t) {
   c.output_every = t.get_int("output.every");
   c.snapshot_every = t.get_int("output.snapshot_every");
   c.snapshot_format = t.get_string("output.snapshot_format");
+  c.final_snapshot = t.get_bool("output.final_snapshot");
   c.progress = t.get_bool("output.progress");
   c.skin = t.get_real("neighbor.skin");
   c.sort = t.get_bool("neighbor.sort");

@@ -44,6 +44,7 @@ struct SimConfig {
   double wall_mass = 0, wall_damping = 1.0;
   // [protocol]
   double p_init = 0.2, period = 2000, alpha_max_deg = 4;
+  bool first_down = false;  ///< protocol.first_direction = "down"
   double compress_max_time = 5000, compress_ke_tol = 1e-8, compress_v_tol = 1e-4, compress_p_tol = 0.01,
          compress_hold_time = 20;
   std::int64_t servo_min_cycles = 1, servo_max_cycles = 2, fixed_min_cycles = 1, fixed_max_cycles = 2,
@@ -55,6 +56,7 @@ struct SimConfig {
   // [output]
   std::int64_t output_every = 1000, snapshot_every = 0;
   std::string snapshot_format = "vtp";
+  bool final_snapshot = true;
   bool progress = true;
   // [neighbor]
   double skin = 0.3;

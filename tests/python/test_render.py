@@ -154,10 +154,11 @@ def main():
         sh([sys.executable, RENDER, pout, "--out", png3, "--dpi", "60"])
         assert os.path.getsize(png3) > 3_000
 
-        # a run without snapshots: a clear error, not a traceback
+        # a run without snapshots (none periodic, the final one switched off): a clear
+        # error, not a traceback
         nout = os.path.join(tmp, "nosnap")
         sh([BIN, "run", "--out", nout, "-q", "--set", "scenario.type=particles", "--set", f"particles.file={pcsv}",
-            "--set", "time.t_end=1"])
+            "--set", "time.t_end=1", "--set", "output.final_snapshot=false"])
         r = sh([sys.executable, RENDER, nout], expect=2)
         assert "snapshot_every" in r.stderr and "Traceback" not in r.stderr, r.stderr
     print(f"test_render: ok ({time.time() - t0:.1f} s)")

@@ -321,7 +321,8 @@ TEST(BadInputRuntime, FileSizeLimitFailsTheRunWithCannotWrite) {
   const std::string dir = temp_dir("bad_fsize");
   const std::string out = dir + "/out";
   std::string msg;
-  const int rc = std::system(fmt::format("bash -c \"trap '' XFSZ; ulimit -f 100; exec {} run -q {} --out {}\" > {}/log 2>&1",
+  const int rc = std::system(fmt::format("bash -c \"trap '' XFSZ; ulimit -f 100; exec {} run -q {} "
+                                         "--set output.final_snapshot=false --out {}\" > {}/log 2>&1",
                                          WETDEM_BINARY, kShort, out, dir).c_str());
   msg = read_text(dir + "/log");
   ASSERT_TRUE(WIFEXITED(rc)) << msg;

@@ -40,6 +40,10 @@ TEST(Cli, TwoDiskParticlesScenarioFromTheReadme) {
   for (const char* f : {"config.toml", "timeseries.csv", "final_state.csv", "summary.json"})
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   EXPECT_FALSE(fs::exists(out + "/timeseries.csv.partial"));
+  // output.final_snapshot (default on): the last step as a snapshot, for wetdem render
+  EXPECT_TRUE(fs::exists(out + "/snapshots/particles_000000.vtp"));
+  EXPECT_TRUE(fs::exists(out + "/particles.pvd"));
+  EXPECT_FALSE(fs::exists(out + "/snapshots/particles_000001.vtp"));
   const auto ts = read_csv(out + "/timeseries.csv");
   ASSERT_GT(ts.size(), 10u);
   for (const char* col : {"t", "e_kin", "e_el_n", "e_el_t", "n_contacts"})

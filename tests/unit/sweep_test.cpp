@@ -383,3 +383,28 @@ TEST(SweepExamples, ShippedSweepFilesExpand) {
   }
   EXPECT_GE(checked, 2);
 }
+
+TEST(SweepExamples, WetStudySweepsExpandToTheirVariants) {
+  const fs::path ex = fs::path(WETDEM_SOURCE_DIR_T) / "examples";
+  struct Case {
+    const char* file;
+    std::size_t count;
+  };
+  {
+    const auto runs = expand(parse_sweep_file((ex / "direction_sweep.toml").string()));
+    EXPECT_EQ(runs.size(), 6u);
+  }
+  for (const Case c : {Case{"variants_sweep.toml", 14}, Case{"sensitivity_sweep.toml", 14}}) {
+    const auto runs = expand(parse_sweep_file((ex / c.file).string()));
+    ASSERT_EQ(runs.size(), c.count) << c.file;
+    int special = 0;
+    for (const auto& r : runs) {
+      config::Tree t;
+      config::parse_toml(r.config_text, c.file, t);
+      const SimConfig s = resolve(t);
+      EXPECT_TRUE(s.capillary) << r.name;
+      special += (s.mu == 0.0) + (s.restitution == 1.0) + (s.rupture_name == "paper_printed") + (s.diameter_m == 1e-3);
+    }
+    EXPECT_EQ(special, 14) << c.file;  // every run has exactly one of the studied changes
+  }
+}

@@ -224,3 +224,25 @@ TEST(ShearCell, CompressionReachesEquilibriumAtPinit) {
     }
   }
 }
+
+TEST(ShearCell, FirstDirectionDownMirrorsTheCycle) {
+  for (const char* dir : {"up", "down"}) {
+    SimConfig c = cell_config({"protocol.servo_max_cycles=0", "protocol.servo_min_cycles=0", "protocol.compress_hold_time=0",
+                               "protocol.period=100", fmt::format("protocol.first_direction={}", dir)});
+    Simulation sim(c);
+    auto& pr = sim.protocol();
+    pr.walls[0].pressure = pr.walls[1].pressure = c.p_init;
+    ASSERT_TRUE(pr.compress_sample(0, 0.0, 1.0));
+    const std::int64_t spc = pr.steps_per_cycle();
+    const double sgn = std::string(dir) == "down" ? -1.0 : 1.0;
+    EXPECT_NEAR(pr.alpha_at(spc / 4), sgn * c.alpha_max, 1e-12);
+    EXPECT_NEAR(pr.alpha_at(3 * spc / 4), -sgn * c.alpha_max, 1e-12);
+    EXPECT_EQ(pr.rising_at(10), sgn > 0);  // "up" branch means dα/dt > 0 in both cases
+    // the wall centre moves in the direction of α
+    auto& p = sim.particles();
+    pr.move_walls(p, spc / 8);
+    const auto& top = pr.walls[1];
+    const std::int32_t mid = (top.begin + top.end - 1) / 2;
+    EXPECT_GT(sgn * (p.y[mid] - top.base), 0.0);
+  }
+}
