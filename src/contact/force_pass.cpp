@@ -33,9 +33,11 @@ inline double sel(bool c, double a, double b) { return c ? a : b; }
 
 // Kernel phase for pairs [q0, q1), reference version: every term is computed and the
 // results selected, in exactly the order of operations of the AVX-512 version below, so
-// both give bit-identical forces and history per pair (a unit test checks it).
+// both give bit-identical forces and history per pair (a unit test checks it). Kept out
+// of line: inlined into run_pass, GCC 12 at -O3 compiled the periodic sampling variant
+// to a result one ulp off in some pair forces, and the reference stopped matching.
 template <bool Periodic, bool Capillary, bool Sample, bool Luding>
-void kernel_scalar(const Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp, ForceScratch& sc,
+__attribute__((noinline)) void kernel_scalar(const Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp, ForceScratch& sc,
                   std::int32_t q0, std::int32_t q1, StepTotals& tot) {
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
@@ -370,7 +372,7 @@ void kernel_avx512(const Particles& p, PairList& pl, const Domain& dom, const Fo
 // the row sum is added to what i received before as a j: f_i = (earlier rows) + (own
 // row). −F goes to j when j is in the block, otherwise the spill phase adds it.
 void scatter_phase(Particles& p, const PairList& pl, const ForceScratch& sc, std::size_t b) {
-  const std::int32_t B = PairList::kBlockRows;
+  const std::int32_t B = pl.block_rows;
   const std::int32_t blo = static_cast<std::int32_t>(b) * B, bhi = blo + B;
   const std::int32_t q0 = pl.block_pair_begin[b], q1 = pl.block_pair_begin[b + 1];
   double* __restrict fx = p.fx.data();
@@ -434,30 +436,65 @@ void spill_phase(Particles& p, const PairList& pl, const ForceScratch& sc, std::
   }
 }
 
+// Zero the forces of the particles [lo, hi) (gravity on the system ones) and pack their
+// kernel records.
+void prepare_rows(Particles& p, const ForceParams& fp, ForceScratch& sc, bool pack, std::size_t lo, std::size_t hi) {
+  double* __restrict fx = p.fx.data();
+  double* __restrict fy = p.fy.data();
+  double* __restrict tq = p.tq.data();
+  for (std::size_t k = lo; k < hi; ++k) {
+    fx[k] = 0.0;
+    fy[k] = 0.0;
+    tq[k] = 0.0;
+  }
+  if (fp.gravity != 0.0)
+    for (std::size_t k = lo; k < std::min(hi, p.n_system); ++k) fy[k] = -p.m[k] * fp.gravity;
+  if (pack) {
+    HotParticle* h = sc.hot.data();
+    for (std::size_t k = lo; k < hi; ++k) h[k] = {p.x[k], p.y[k], p.vx[k], p.vy[k], p.w[k], 0.5 * p.d[k], 0.0, 0.0};
+  }
+}
+
+// One pass over the blocks of core/parallel.hpp with a static schedule (the same blocks
+// on the same thread as the integrator's loops): prepare, kernel + in-block scatter,
+// then the spills into each block. Each phase ends at a barrier.
 template <bool Periodic, bool Capillary, bool Sample, bool Luding>
-StepTotals run_pass(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp, ForceScratch& sc, int threads) {
-  const std::size_t nb = pl.n_blocks();
+StepTotals run_pass(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp, ForceScratch& sc, int threads,
+                    bool pack) {
+  const std::size_t n = p.size();
+  const auto nb = static_cast<std::ptrdiff_t>(pl.n_blocks());
+  const auto nbp = static_cast<std::ptrdiff_t>(par::n_blocks(n));
+  const std::size_t rows = par::block_rows(n);
   if (threads > 1 && nb > 1) {
 #pragma omp parallel num_threads(threads)
     {
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t b = 0; b < nb; ++b) block_pass<Periodic, Capillary, Sample, Luding>(p, pl, dom, fp, sc, b);
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t b = 0; b < nb; ++b) spill_phase(p, pl, sc, b);
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t b = 0; b < nbp; ++b) {
+        const std::size_t lo = static_cast<std::size_t>(b) * rows;
+        prepare_rows(p, fp, sc, pack, lo, std::min(lo + rows, n));
+      }
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t b = 0; b < nb; ++b)
+        block_pass<Periodic, Capillary, Sample, Luding>(p, pl, dom, fp, sc, static_cast<std::size_t>(b));
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t b = 0; b < nb; ++b) spill_phase(p, pl, sc, static_cast<std::size_t>(b));
     }
   } else {
-    for (std::size_t b = 0; b < nb; ++b) block_pass<Periodic, Capillary, Sample, Luding>(p, pl, dom, fp, sc, b);
-    for (std::size_t b = 0; b < nb; ++b) spill_phase(p, pl, sc, b);
+    prepare_rows(p, fp, sc, pack, 0, n);
+    for (std::ptrdiff_t b = 0; b < nb; ++b) block_pass<Periodic, Capillary, Sample, Luding>(p, pl, dom, fp, sc, static_cast<std::size_t>(b));
+    for (std::ptrdiff_t b = 0; b < nb; ++b) spill_phase(p, pl, sc, static_cast<std::size_t>(b));
   }
   StepTotals tot;
-  for (std::size_t b = 0; b < nb; ++b) tot.add(sc.block_totals[b]);
+  for (std::size_t b = 0; b < pl.n_blocks(); ++b) tot.add(sc.block_totals[b]);
   return tot;
 }
 
 template <bool Periodic, bool Capillary, bool Sample>
-StepTotals dispatch_rule(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp, ForceScratch& sc, int threads) {
-  return fp.tangential.rule == kernels::SlipRule::luding ? run_pass<Periodic, Capillary, Sample, true>(p, pl, dom, fp, sc, threads)
-                                                          : run_pass<Periodic, Capillary, Sample, false>(p, pl, dom, fp, sc, threads);
+StepTotals dispatch_rule(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp, ForceScratch& sc, int threads,
+                         bool pack) {
+  return fp.tangential.rule == kernels::SlipRule::luding
+             ? run_pass<Periodic, Capillary, Sample, true>(p, pl, dom, fp, sc, threads, pack)
+             : run_pass<Periodic, Capillary, Sample, false>(p, pl, dom, fp, sc, threads, pack);
 }
 
 }  // namespace
@@ -472,26 +509,17 @@ bool simd_kernel_available() {
 
 StepTotals force_pass(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp, ForceScratch& sc,
                       bool sample, int threads) {
-  std::fill(p.fx.begin(), p.fx.end(), 0.0);
-  std::fill(p.fy.begin(), p.fy.end(), 0.0);
-  std::fill(p.tq.begin(), p.tq.end(), 0.0);
-  if (fp.gravity != 0.0)
-    for (std::size_t k = 0; k < p.n_system; ++k) p.fy[k] = -p.m[k] * fp.gravity;
   if (sc.block_totals.size() != pl.n_blocks() || sc.pfx.size() != pl.size()) sc.resize(pl);
-  if (fp.simd && simd_kernel_available()) {
-    const std::size_t n = p.size();
-    if (sc.hot.size() != n) sc.hot.resize(n);
-    HotParticle* h = sc.hot.data();
-    for (std::size_t k = 0; k < n; ++k) h[k] = {p.x[k], p.y[k], p.vx[k], p.vy[k], p.w[k], 0.5 * p.d[k], 0.0, 0.0};
-  }
+  const bool pack = fp.simd && simd_kernel_available();
+  if (pack && sc.hot.size() != p.size()) sc.hot.resize(p.size());
   const bool per = dom.periodic();
   const bool cap = fp.capillary;
   if (per) {
-    if (cap) return sample ? dispatch_rule<true, true, true>(p, pl, dom, fp, sc, threads) : dispatch_rule<true, true, false>(p, pl, dom, fp, sc, threads);
-    return sample ? dispatch_rule<true, false, true>(p, pl, dom, fp, sc, threads) : dispatch_rule<true, false, false>(p, pl, dom, fp, sc, threads);
+    if (cap) return sample ? dispatch_rule<true, true, true>(p, pl, dom, fp, sc, threads, pack) : dispatch_rule<true, true, false>(p, pl, dom, fp, sc, threads, pack);
+    return sample ? dispatch_rule<true, false, true>(p, pl, dom, fp, sc, threads, pack) : dispatch_rule<true, false, false>(p, pl, dom, fp, sc, threads, pack);
   }
-  if (cap) return sample ? dispatch_rule<false, true, true>(p, pl, dom, fp, sc, threads) : dispatch_rule<false, true, false>(p, pl, dom, fp, sc, threads);
-  return sample ? dispatch_rule<false, false, true>(p, pl, dom, fp, sc, threads) : dispatch_rule<false, false, false>(p, pl, dom, fp, sc, threads);
+  if (cap) return sample ? dispatch_rule<false, true, true>(p, pl, dom, fp, sc, threads, pack) : dispatch_rule<false, true, false>(p, pl, dom, fp, sc, threads, pack);
+  return sample ? dispatch_rule<false, false, true>(p, pl, dom, fp, sc, threads, pack) : dispatch_rule<false, false, false>(p, pl, dom, fp, sc, threads, pack);
 }
 
 }  // namespace wetdem

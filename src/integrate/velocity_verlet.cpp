@@ -1,9 +1,10 @@
 #include "integrate/velocity_verlet.hpp"
 
+#include "core/parallel.hpp"
+
 namespace wetdem {
 
-void half_kick(Particles& p, double dt) {
-  const std::size_t n = p.n_system;
+void half_kick(Particles& p, double dt, int threads) {
   const double h = 0.5 * dt;
   double* __restrict vx = p.vx.data();
   double* __restrict vy = p.vy.data();
@@ -13,27 +14,30 @@ void half_kick(Particles& p, double dt) {
   const double* __restrict tq = p.tq.data();
   const double* __restrict im = p.inv_m.data();
   const double* __restrict ii = p.inv_I.data();
-  // omp simd: the arrays never alias (SoA), so no runtime alias checks are needed
+  par::for_blocks(p.size(), p.n_system, threads, [=](std::size_t lo, std::size_t hi) {
+    // omp simd: the arrays never alias (SoA), so no runtime alias checks are needed
 #pragma omp simd
-  for (std::size_t k = 0; k < n; ++k) {
-    vx[k] += h * fx[k] * im[k];
-    vy[k] += h * fy[k] * im[k];
-    w[k] += h * tq[k] * ii[k];
-  }
+    for (std::size_t k = lo; k < hi; ++k) {
+      vx[k] += h * fx[k] * im[k];
+      vy[k] += h * fy[k] * im[k];
+      w[k] += h * tq[k] * ii[k];
+    }
+  });
 }
 
-void drift(Particles& p, double dt) {
-  const std::size_t n = p.n_system;
+void drift(Particles& p, double dt, int threads) {
   double* __restrict x = p.x.data();
   double* __restrict y = p.y.data();
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
+  par::for_blocks(p.size(), p.n_system, threads, [=](std::size_t lo, std::size_t hi) {
 #pragma omp simd
-  for (std::size_t k = 0; k < n; ++k) {
-    x[k] += dt * vx[k];
-    y[k] += dt * vy[k];
-  }
-  for (std::size_t k = n; k < p.size(); ++k) {
+    for (std::size_t k = lo; k < hi; ++k) {
+      x[k] += dt * vx[k];
+      y[k] += dt * vy[k];
+    }
+  });
+  for (std::size_t k = p.n_system; k < p.size(); ++k) {
     if (p.group[k] == Group::driven && p.wall[k] < 0) {
       x[k] += dt * vx[k];
       y[k] += dt * vy[k];

@@ -15,9 +15,9 @@
 
 namespace wetdem {
 
-/// v += F dt/(2m), ω += τ dt/(2I) for system particles.
-void half_kick(Particles& p, double dt);
+/// v += F dt/(2m), ω += τ dt/(2I) for system particles (threads: core/parallel.hpp).
+void half_kick(Particles& p, double dt, int threads = 1);
 /// x += v dt for system particles and free driven particles.
-void drift(Particles& p, double dt);
+void drift(Particles& p, double dt, int threads = 1);
 
 }  // namespace wetdem

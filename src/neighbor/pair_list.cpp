@@ -1,5 +1,7 @@
 #include "neighbor/pair_list.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -25,7 +27,7 @@ void PairList::clear() {
   n_spill = 0;
 }
 
-bool NeighborBuilder::needs_rebuild(const Particles& p) const {
+bool NeighborBuilder::needs_rebuild(const Particles& p, int threads) const {
   if (ref_x_.size() != p.size()) return true;
   const double lim = 0.25 * skin_ * skin_;
   const std::size_t n = p.size();
@@ -34,19 +36,27 @@ bool NeighborBuilder::needs_rebuild(const Particles& p) const {
   const double* rx = ref_x_.data();
   const double* ry = ref_y_.data();
   // count the particles beyond skin/2 (a NaN counts too: !(d² <= lim)); branch-free so
-  // the loop vectorises
+  // the loop vectorises; the blocks of core/parallel.hpp, as every other stage
   std::size_t far = 0;
-#pragma omp simd reduction(+ : far)
-  for (std::size_t k = 0; k < n; ++k) {
-    const double dx = x[k] - rx[k], dy = y[k] - ry[k];
-    far += !(dx * dx + dy * dy <= lim) ? 1 : 0;
-  }
+  par::for_blocks(n, n, threads, [x, y, rx, ry, lim, &far](std::size_t lo, std::size_t hi) {
+    std::size_t f = 0;
+#pragma omp simd reduction(+ : f)
+    for (std::size_t k = lo; k < hi; ++k) {
+      const double dx = x[k] - rx[k], dy = y[k] - ry[k];
+      f += !(dx * dx + dy * dy <= lim) ? 1 : 0;
+    }
+    if (f != 0) {
+#pragma omp atomic
+      far += f;
+    }
+  });
   return far != 0;
 }
 
 void build_blocks(PairList& pl, std::size_t n_particles) {
-  const std::int32_t B = PairList::kBlockRows;
-  const std::size_t nb = (n_particles + B - 1) / B;
+  const std::size_t nb = par::n_blocks(n_particles);
+  pl.block_rows = static_cast<std::int32_t>(par::block_rows(n_particles));
+  const std::int32_t B = pl.block_rows;
   pl.block_pair_begin.assign(nb + 1, 0);
   const std::size_t np = pl.size();
   // pairs are sorted by i: block b owns pairs with i in [b B, (b+1) B)

@@ -13,8 +13,8 @@
 // skin/2 since the last build, so no contact can form and no bridge can rupture between
 // rebuilds without its pair being listed.
 //
-// Deterministic threading. Rows (the i of a pair) are cut into fixed blocks of
-// kBlockRows particles. Within a block, forces are scattered directly; a contribution to
+// Deterministic threading. Rows (the i of a pair) are cut into the fixed blocks of
+// core/parallel.hpp (block_rows particles, a function of N only). Within a block, forces are scattered directly; a contribution to
 // a j outside the block goes to a spill slot and is added afterwards, in pair order.
 // The sum seen by every particle therefore has one fixed order, whatever the number of
 // threads: 1 and N threads give bit-identical trajectories.
@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "contact/kernels/capillary.hpp"
+#include "core/parallel.hpp"
 #include "neighbor/domain.hpp"
 #include "state/particles.hpp"
 
@@ -44,7 +45,7 @@ struct BridgeSetup {
 };
 
 struct PairList {
-  static constexpr std::int32_t kBlockRows = 2048;
+  std::int32_t block_rows = static_cast<std::int32_t>(par::kBlock);  ///< par::block_rows(n), set by build_blocks
 
   // topology
   std::vector<std::int32_t> i, j;
@@ -93,7 +94,7 @@ class NeighborBuilder {
   void build(Particles& p, const Domain& dom, const BridgeSetup& bs, PairList& pl, std::vector<std::int32_t>& perm);
 
   /// True when some particle has moved more than skin/2 since the last build.
-  bool needs_rebuild(const Particles& p) const;
+  bool needs_rebuild(const Particles& p, int threads = 1) const;
 
   double skin() const { return skin_; }
   const Stats& stats() const { return stats_; }

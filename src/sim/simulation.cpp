@@ -189,12 +189,12 @@ StepEvents Simulation::step() {
   }
   {
     StageScope sc(timers_, Stage::kick_drift);
-    half_kick(p_, dt);
-    drift(p_, dt);
+    half_kick(p_, dt, threads_);
+    drift(p_, dt, threads_);
   }
   {
     StageScope sc(timers_, Stage::neighbor);
-    if (nb_.needs_rebuild(p_)) rebuild();
+    if (nb_.needs_rebuild(p_, threads_)) rebuild();
   }
   const bool sample = want_sample(n + 1);
   StepTotals tot;
@@ -204,7 +204,7 @@ StepEvents Simulation::step() {
   }
   {
     StageScope sc(timers_, Stage::kick);
-    half_kick(p_, dt);
+    half_kick(p_, dt, threads_);
   }
   double ew = 0.0;
   {

@@ -180,7 +180,7 @@ TEST(Blocks, SpillSlotsCoverCrossBlockPairsInOrder) {
   PairList pl;
   std::vector<std::int32_t> perm;
   nb.build(p, dom, bs, pl, perm);
-  const std::int32_t B = PairList::kBlockRows;
+  const std::int32_t B = pl.block_rows;
   ASSERT_GT(pl.n_blocks(), 2u);
   std::int32_t nspill = 0;
   for (std::size_t q = 0; q < pl.size(); ++q) {
