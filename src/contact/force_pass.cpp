@@ -438,21 +438,19 @@ void spill_phase(Particles& p, const PairList& pl, const ForceScratch& sc, std::
 
 // Zero the forces of the particles [lo, hi) (gravity on the system ones) and pack their
 // kernel records.
+void pack_rows(HotParticle* __restrict h, const double* __restrict x, const double* __restrict y,
+               const double* __restrict vx, const double* __restrict vy, const double* __restrict w,
+               const double* __restrict d, std::size_t lo, std::size_t hi) {
+  for (std::size_t k = lo; k < hi; ++k) h[k] = {x[k], y[k], vx[k], vy[k], w[k], 0.5 * d[k], 0.0, 0.0};
+}
+
 void prepare_rows(Particles& p, const ForceParams& fp, ForceScratch& sc, bool pack, std::size_t lo, std::size_t hi) {
-  double* __restrict fx = p.fx.data();
-  double* __restrict fy = p.fy.data();
-  double* __restrict tq = p.tq.data();
-  for (std::size_t k = lo; k < hi; ++k) {
-    fx[k] = 0.0;
-    fy[k] = 0.0;
-    tq[k] = 0.0;
-  }
+  std::fill(p.fx.begin() + static_cast<std::ptrdiff_t>(lo), p.fx.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
+  std::fill(p.fy.begin() + static_cast<std::ptrdiff_t>(lo), p.fy.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
+  std::fill(p.tq.begin() + static_cast<std::ptrdiff_t>(lo), p.tq.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
   if (fp.gravity != 0.0)
-    for (std::size_t k = lo; k < std::min(hi, p.n_system); ++k) fy[k] = -p.m[k] * fp.gravity;
-  if (pack) {
-    HotParticle* h = sc.hot.data();
-    for (std::size_t k = lo; k < hi; ++k) h[k] = {p.x[k], p.y[k], p.vx[k], p.vy[k], p.w[k], 0.5 * p.d[k], 0.0, 0.0};
-  }
+    for (std::size_t k = lo; k < std::min(hi, p.n_system); ++k) p.fy[k] = -p.m[k] * fp.gravity;
+  if (pack) pack_rows(sc.hot.data(), p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.w.data(), p.d.data(), lo, hi);
 }
 
 // One pass over the blocks of core/parallel.hpp with a static schedule (the same blocks

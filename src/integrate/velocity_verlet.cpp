@@ -4,39 +4,52 @@
 
 namespace wetdem {
 
+namespace {
+
+// The row loops take their arrays as restrict parameters: called through a lambda that
+// captured the pointers, GCC 12 did not vectorise them (the kick ran 3x slower).
+void kick_rows(double* __restrict vx, double* __restrict vy, double* __restrict w, const double* __restrict fx,
+               const double* __restrict fy, const double* __restrict tq, const double* __restrict im,
+               const double* __restrict ii, double h, std::size_t lo, std::size_t hi) {
+#pragma omp simd
+  for (std::size_t k = lo; k < hi; ++k) {
+    vx[k] += h * fx[k] * im[k];
+    vy[k] += h * fy[k] * im[k];
+    w[k] += h * tq[k] * ii[k];
+  }
+}
+
+void drift_rows(double* __restrict x, double* __restrict y, const double* __restrict vx, const double* __restrict vy,
+                double dt, std::size_t lo, std::size_t hi) {
+#pragma omp simd
+  for (std::size_t k = lo; k < hi; ++k) {
+    x[k] += dt * vx[k];
+    y[k] += dt * vy[k];
+  }
+}
+
+}  // namespace
+
 void half_kick(Particles& p, double dt, int threads) {
   const double h = 0.5 * dt;
-  double* __restrict vx = p.vx.data();
-  double* __restrict vy = p.vy.data();
-  double* __restrict w = p.w.data();
-  const double* __restrict fx = p.fx.data();
-  const double* __restrict fy = p.fy.data();
-  const double* __restrict tq = p.tq.data();
-  const double* __restrict im = p.inv_m.data();
-  const double* __restrict ii = p.inv_I.data();
-  par::for_blocks(p.size(), p.n_system, threads, [=](std::size_t lo, std::size_t hi) {
-    // omp simd: the arrays never alias (SoA), so no runtime alias checks are needed
-#pragma omp simd
-    for (std::size_t k = lo; k < hi; ++k) {
-      vx[k] += h * fx[k] * im[k];
-      vy[k] += h * fy[k] * im[k];
-      w[k] += h * tq[k] * ii[k];
-    }
-  });
+  double* vx = p.vx.data();
+  double* vy = p.vy.data();
+  double* w = p.w.data();
+  const double* fx = p.fx.data();
+  const double* fy = p.fy.data();
+  const double* tq = p.tq.data();
+  const double* im = p.inv_m.data();
+  const double* ii = p.inv_I.data();
+  par::for_blocks(p.size(), p.n_system, threads,
+                  [=](std::size_t lo, std::size_t hi) { kick_rows(vx, vy, w, fx, fy, tq, im, ii, h, lo, hi); });
 }
 
 void drift(Particles& p, double dt, int threads) {
-  double* __restrict x = p.x.data();
-  double* __restrict y = p.y.data();
-  const double* __restrict vx = p.vx.data();
-  const double* __restrict vy = p.vy.data();
-  par::for_blocks(p.size(), p.n_system, threads, [=](std::size_t lo, std::size_t hi) {
-#pragma omp simd
-    for (std::size_t k = lo; k < hi; ++k) {
-      x[k] += dt * vx[k];
-      y[k] += dt * vy[k];
-    }
-  });
+  double* x = p.x.data();
+  double* y = p.y.data();
+  const double* vx = p.vx.data();
+  const double* vy = p.vy.data();
+  par::for_blocks(p.size(), p.n_system, threads, [=](std::size_t lo, std::size_t hi) { drift_rows(x, y, vx, vy, dt, lo, hi); });
   for (std::size_t k = p.n_system; k < p.size(); ++k) {
     if (p.group[k] == Group::driven && p.wall[k] < 0) {
       x[k] += dt * vx[k];

@@ -27,6 +27,23 @@ void PairList::clear() {
   n_spill = 0;
 }
 
+namespace {
+
+// particles of [lo, hi) beyond skin/2 (a NaN counts too: !(d² <= lim)); branch-free and
+// restrict-qualified so the loop vectorises
+std::size_t count_far(const double* __restrict x, const double* __restrict y, const double* __restrict rx,
+                      const double* __restrict ry, double lim, std::size_t lo, std::size_t hi) {
+  std::size_t far = 0;
+#pragma omp simd reduction(+ : far)
+  for (std::size_t k = lo; k < hi; ++k) {
+    const double dx = x[k] - rx[k], dy = y[k] - ry[k];
+    far += !(dx * dx + dy * dy <= lim) ? 1 : 0;
+  }
+  return far;
+}
+
+}  // namespace
+
 bool NeighborBuilder::needs_rebuild(const Particles& p, int threads) const {
   if (ref_x_.size() != p.size()) return true;
   const double lim = 0.25 * skin_ * skin_;
@@ -35,16 +52,10 @@ bool NeighborBuilder::needs_rebuild(const Particles& p, int threads) const {
   const double* y = p.y.data();
   const double* rx = ref_x_.data();
   const double* ry = ref_y_.data();
-  // count the particles beyond skin/2 (a NaN counts too: !(d² <= lim)); branch-free so
-  // the loop vectorises; the blocks of core/parallel.hpp, as every other stage
+  // on the blocks of core/parallel.hpp, as every other per-particle stage
   std::size_t far = 0;
   par::for_blocks(n, n, threads, [x, y, rx, ry, lim, &far](std::size_t lo, std::size_t hi) {
-    std::size_t f = 0;
-#pragma omp simd reduction(+ : f)
-    for (std::size_t k = lo; k < hi; ++k) {
-      const double dx = x[k] - rx[k], dy = y[k] - ry[k];
-      f += !(dx * dx + dy * dy <= lim) ? 1 : 0;
-    }
+    const std::size_t f = count_far(x, y, rx, ry, lim, lo, hi);
     if (f != 0) {
 #pragma omp atomic
       far += f;
