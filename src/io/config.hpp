@@ -87,4 +87,7 @@ std::string reference_markdown();
 /// Edit distance suggestion for an unknown key ("did you mean ...").
 std::string suggest(const std::string& key);
 
+/// Levenshtein distance (the "did you mean" hints of config and sweep files).
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
 }  // namespace wetdem::config

@@ -33,23 +33,11 @@ std::string where(const toml::node& n, const std::string& source) {
   return b.line == 0 ? source : fmt::format("{}:{}", source, b.line);
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& choices) {
   std::size_t best = 1000;
   std::string out;
   for (const auto& c : choices) {
-    const std::size_t d = edit_distance(word, c);
+    const std::size_t d = config::edit_distance(word, c);
     if (d < best) best = d, out = c;
   }
   return best <= 3 ? " (did you mean '" + out + "'?)" : "";
