@@ -25,11 +25,20 @@ cmake --build "$build" -j"$jobs"
 # vmovdqa64 in CheckpointIO::load, seen here).
 asan=${ASAN_OPTIONS:-abort_on_error=1:strict_string_checks=1:check_initialization_order=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:abort_on_error=1}
-# Left to the release pass (ctest --preset release runs them): the restart of a cell of
-# several row blocks killed at random moments (72 s in release, ≈ 10 min under ASan), whose
-# code paths Restart.SeveralRowBlocksOnTwoThreadsResumeBitIdentically covers under ASan in
-# seconds, and the 1-vs-2-thread final-state comparison of large cells (16 s release).
+# Left to the release pass (ctest --preset release runs them all): tests that repeat, at
+# length, code paths a smaller test already runs under ASan here. Each line: the test left
+# out (its ASan time on the 2-core CI machine), and the sibling that covers its paths.
+#   Restart.LargeCellOfSeveralRowBlocks…   (≈ 10 min)  Restart.SeveralRowBlocksOnTwoThreads…
+#   Determinism.ThreadsGiveBitIdentical…    (large cells) Restart.SeveralRowBlocksOnTwoThreads…
+#   Determinism.ShearCellThreadsAndRepeat…  (216 s)  the same, and SimdKernel.*, Restart.Wet…
+#   SweepRegression.SigkillOfTheSweep…      (231 s)  SweepRegression.ChangedConfigIsRerun…
+#   SweepRegression.SigtermMidway…          (230 s)  the same (the sweep driver, its resume)
+#   H5md.ResumedRunContinuesTheTrajectory…  (129 s)  H5md.TrajectoryHasTheLayout…, Restart.Wet…
+#   Restart.DryShearCellKilledOrStopped…    (83 s)   Restart.WetShearCellKilledOrStopped…
+# (The first .ci/run with all of them took 41 min; the target is ≈ 25.)
 heavy='Restart.LargeCellOfSeveralRowBlocks|Determinism.ThreadsGiveBitIdenticalFinalState'
+heavy+='|Determinism.ShearCellThreadsAndRepeat|SweepRegression.SigkillOfTheSweep|SweepRegression.SigtermMidway'
+heavy+='|H5md.ResumedRunContinuesTheTrajectory|Restart.DryShearCellKilledOrStopped'
 status=0
 ASAN_OPTIONS="$asan:detect_leaks=1" ctest --test-dir "$build" -L 'unit|validation|regression' -LE slow -E "Mpi|$heavy" \
   --output-on-failure -j"$jobs" --timeout 1800 || status=1
