@@ -31,6 +31,7 @@
 
 namespace fs = std::filesystem;
 using wetdem::test::read_text;
+using wetdem::test::summary_without_timing;
 using wetdem::test::run_cli;
 using wetdem::test::temp_dir;
 using wetdem::test::write_text;
@@ -45,28 +46,6 @@ std::string small_cell(int measure_cycles) {
       "--set protocol.servo_max_cycles=1 --set protocol.fixed_max_cycles=1 --set protocol.measure_cycles={} "
       "--set output.every=300 --set output.snapshot_every=1300 --set checkpoint.every=700",
       measure_cycles);
-}
-
-/// summary.json without the fields that measure time (as in restart_test.cpp).
-std::string summary_without_timing(const std::string& json) {
-  std::string out, line;
-  std::istringstream in(json);
-  bool in_timers = false;
-  while (std::getline(in, line)) {
-    if (in_timers) {
-      if (line.find('}') != std::string::npos) in_timers = false;
-      continue;
-    }
-    if (line.find("\"timers_seconds\"") != std::string::npos) {
-      in_timers = line.find('}') == std::string::npos;
-      continue;
-    }
-    if (line.find("\"wall_seconds\"") != std::string::npos || line.find("\"ns_per_") != std::string::npos ||
-        line.find("\"threads\"") != std::string::npos)
-      continue;
-    out += line + "\n";
-  }
-  return out;
 }
 
 void expect_same_outputs(const std::string& ref, const std::string& got, const std::vector<std::string>& files) {

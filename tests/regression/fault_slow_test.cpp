@@ -36,6 +36,7 @@
 
 namespace fs = std::filesystem;
 using wetdem::test::read_text;
+using wetdem::test::summary_without_timing;
 using wetdem::test::temp_dir;
 
 namespace {
@@ -93,31 +94,6 @@ Proc run(const std::vector<std::string>& args, const std::string& dir, double ki
   if (p.killed && WIFEXITED(st)) p.killed = false;  // it had ended just before
   p.log = read_text(log);
   return p;
-}
-
-std::string summary_without_timing(const std::string& json) {
-  std::string out, line;
-  std::size_t pos = 0;
-  bool in_timers = false;
-  while (pos < json.size()) {
-    std::size_t e = json.find('\n', pos);
-    if (e == std::string::npos) e = json.size();
-    line = json.substr(pos, e - pos);
-    pos = e + 1;
-    if (in_timers) {
-      if (line.find('}') != std::string::npos) in_timers = false;
-      continue;
-    }
-    if (line.find("\"timers_seconds\"") != std::string::npos) {
-      in_timers = line.find('}') == std::string::npos;
-      continue;
-    }
-    if (line.find("\"wall_seconds\"") != std::string::npos || line.find("\"ns_per_") != std::string::npos ||
-        line.find("\"threads\"") != std::string::npos)
-      continue;
-    out += line + "\n";
-  }
-  return out;
 }
 
 /// The files to compare: everything but the checkpoints (they hold wall time), the mark

@@ -38,6 +38,7 @@
 
 namespace fs = std::filesystem;
 using wetdem::test::read_text;
+using wetdem::test::summary_without_timing;
 using wetdem::test::temp_dir;
 using wetdem::test::write_text;
 
@@ -136,33 +137,6 @@ Interrupted run_and_signal(const std::vector<std::string>& args, const std::stri
 }
 
 // ---------------------------------------------------------------- files
-
-/// summary.json without the fields that measure time (wall_seconds, ns_per_*, threads,
-/// the timers_seconds object).
-std::string summary_without_timing(const std::string& json) {
-  std::string out, line;
-  std::size_t pos = 0;
-  bool in_timers = false;
-  while (pos < json.size()) {
-    std::size_t e = json.find('\n', pos);
-    if (e == std::string::npos) e = json.size();
-    line = json.substr(pos, e - pos);
-    pos = e + 1;
-    if (in_timers) {
-      if (line.find('}') != std::string::npos) in_timers = false;
-      continue;
-    }
-    if (line.find("\"timers_seconds\"") != std::string::npos) {
-      in_timers = line.find('}') == std::string::npos;
-      continue;
-    }
-    if (line.find("\"wall_seconds\"") != std::string::npos || line.find("\"ns_per_") != std::string::npos ||
-        line.find("\"threads\"") != std::string::npos)
-      continue;
-    out += line + "\n";
-  }
-  return out;
-}
 
 std::vector<std::string> listing(const std::string& dir) {
   std::vector<std::string> names;

@@ -106,6 +106,27 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
+std::string summary_without_timing(const std::string& json) {
+  std::string out, line;
+  std::istringstream in(json);
+  bool in_timers = false;
+  while (std::getline(in, line)) {
+    if (in_timers) {
+      if (line.find('}') != std::string::npos) in_timers = false;
+      continue;
+    }
+    if (line.find("\"timers_seconds\"") != std::string::npos) {
+      in_timers = line.find('}') == std::string::npos;
+      continue;
+    }
+    if (line.find("\"wall_seconds\"") != std::string::npos || line.find("\"ns_per_") != std::string::npos ||
+        line.find("\"threads\"") != std::string::npos)
+      continue;
+    out += line + "\n";
+  }
+  return out;
+}
+
 std::size_t Csv::col(const std::string& name) const {
   for (std::size_t k = 0; k < header.size(); ++k)
     if (header[k] == name) return k;

@@ -38,6 +38,10 @@ std::string temp_dir(const std::string& tag);
 
 std::string read_text(const std::string& path);
 
+/// summary.json without the fields that measure time (wall_seconds, ns_per_*, threads,
+/// the timers_seconds object): what two runs of the same work must agree on byte for byte.
+std::string summary_without_timing(const std::string& json);
+
 /// A CSV file as named columns of strings (header row first).
 struct Csv {
   std::vector<std::string> header;
