@@ -126,6 +126,29 @@ inline PairOut<T> evaluate_pair(const PairIn<T>& in, const PairLaws& law) {
     o.slip = simd::select(slide, o.damp_t - dash, o.slip);
     o.damp_t = simd::select(slide, dash, o.damp_t);
   }
+  {
+    // The last step's forces did their half of the trapezoid along the last step's normal
+    // and tangent, not the ones above: over the relative displacement a = Δv dt the pair
+    // turned by (t·a)/r, so (n_old − n)·a = −(t·a)²/r and (t_old − t)·a = (n·a)(t·a)/r to
+    // first order in a/r (the error left is O(dt³) a step, as the rest of the scheme).
+    // Without this the ledger misses ½ f_old·(dir_old − dir)·a, O(dt²) a step: an O(dt)
+    // residual that grows with the sliding (docs/model.md §5.2).
+    const T an = vn * T(law.dt);
+    const T at = (-in.dvx * ny + in.dvy * nx) * T(law.dt);
+    const T turn = at * inv_r;
+    // Each share goes to its force's channel: the dashpots' to e_damp_n and e_damp_t, the
+    // spring's to e_slip (under untruncated the whole non-spring part is the cap's, slip).
+    const T half_turn = T(0.5) * turn;
+    o.damp_n = o.damp_n + in.fdn * at * half_turn;
+    const T spring_share = T(law.tangential.kt) * in.xi * an * half_turn;
+    const T damp_share = -in.fdt * an * half_turn;
+    if constexpr (Rule == laws::SlipRule::untruncated) {
+      o.slip = o.slip + spring_share + damp_share;
+    } else {
+      o.damp_t = o.damp_t + damp_share;
+      o.slip = o.slip + spring_share;
+    }
+  }
   o.xi = simd::select(touching, ts.xi, zero);
   o.fdn = simd::select(touching, nf.damp, zero);
   o.fdt = simd::select(touching, ts.damp, zero);

@@ -203,3 +203,55 @@ TEST(SlipRule, UntruncatedSpringGrowsWhileTheForceStaysAtTheCap) {
   // the spring stores more than the capped force does work: the slip channel is negative
   EXPECT_LT(slip_sum, 0.0);
 }
+
+namespace {
+
+// Two unit disks held together by their bridge, touching, given a relative tangential
+// velocity and opposite spins: the pair turns about its centre while its contact slides
+// and sticks (the trajectory a sheared pack's contacts follow, one at a time). Returns the
+// largest |e_l_balance − e_l_direct| over the run, relative to the energy the pair's
+// contact turned over (the dashpot and slip losses, summed in absolute value over steps).
+double turning_pair_residual(const char* rule, double dt) {
+  SimConfig c = test::particles_config({"capillary.enabled=true", fmt::format("time.dt={}", dt), "time.t_end=40",
+                                        "material.mu=0.3", fmt::format("material.slip_rule={}", rule)});
+  std::vector<ParticleSpec> s(2);
+  s[0].x = -0.495;
+  s[1].x = 0.495;
+  s[0].vy = 0.06;
+  s[1].vy = -0.06;
+  s[0].omega = 0.4;
+  s[1].omega = 0.4;
+  Simulation sim(c, s);
+  const Stored s0 = sim.stored();
+  double worst = 0.0, turnover = 0.0, last_direct = 0.0, turned = 0.0;
+  const auto& p = sim.particles();
+  const double a0 = std::atan2(p.y[1] - p.y[0], p.x[1] - p.x[0]);
+  while (!sim.finished()) {
+    sim.step();
+    const Ledger& L = sim.ledger();
+    const double direct = L.e_l_direct();
+    turnover += std::fabs(direct - last_direct);
+    last_direct = direct;
+    const double balance = L.e_w + L.e_bf - (sim.stored().total() - s0.total()) - L.e_bb;
+    worst = std::max(worst, std::fabs(balance - direct));
+    turned = std::max(turned, std::fabs(std::remainder(std::atan2(p.y[1] - p.y[0], p.x[1] - p.x[0]) - a0, 2 * M_PI)));
+  }
+  EXPECT_EQ(sim.stored().n_bridges, 1) << "the pair must stay bridged";
+  EXPECT_GT(turned, 1.0) << "the pair must turn";
+  return worst / turnover;
+}
+
+}  // namespace
+
+// The trapezoid work of the last step's forces is done along the last step's normal and
+// tangent: a ledger that used the new ones for both halves missed ½ f_old·(dir_old − dir)·a
+// every step, an O(dt) error that shows where contacts slide and turn (docs/model.md §5.2).
+// With it booked the residual falls as dt², in every slip rule.
+TEST(Ledger, TurningSlidingPairClosesToSecondOrderInDt) {
+  for (const char* rule : {"scaled", "luding", "untruncated"}) {
+    const double r1 = turning_pair_residual(rule, 0.02), r2 = turning_pair_residual(rule, 0.01);
+    std::printf("%s: max |residual| / turnover: dt 0.02 -> %.3e, 0.01 -> %.3e (ratio %.2f)\n", rule, r1, r2, r1 / r2);
+    EXPECT_LT(r1, 1e-3) << rule;
+    EXPECT_GT(r1 / r2, 3.0) << rule << ": not second order";
+  }
+}
