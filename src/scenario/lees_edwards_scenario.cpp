@@ -207,10 +207,7 @@ bool LeesEdwardsScenario::reopen() {
 }
 
 std::int64_t LeesEdwardsScenario::measure_cycles_done() const {
-  if (phase_ == Phase::measure) return cycles_in_phase_;
-  if (phase_ == Phase::done && history_.size() >= 2 && history_[history_.size() - 2].phase == Phase::measure)
-    return history_[history_.size() - 2].cycles;
-  return 0;
+  return wetdem::measure_cycles_done(phase_, cycles_in_phase_, history_);
 }
 
 std::string LeesEdwardsScenario::check_health(const Particles& p, std::int64_t step, double t) const {

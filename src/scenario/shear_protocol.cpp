@@ -251,11 +251,14 @@ bool ShearProtocol::reopen() {
   return true;
 }
 
-std::int64_t ShearProtocol::measure_cycles_done() const {
-  if (phase_ == Phase::measure) return cycles_in_phase_;
-  if (phase_ == Phase::done && history_.size() >= 2 && history_[history_.size() - 2].phase == Phase::measure)
-    return history_[history_.size() - 2].cycles;
+std::int64_t measure_cycles_done(Phase phase, std::int64_t cycles, const std::vector<PhaseRecord>& h) {
+  if (phase == Phase::measure) return cycles;
+  if (phase == Phase::done && h.size() >= 2 && h[h.size() - 2].phase == Phase::measure) return h[h.size() - 2].cycles;
   return 0;
+}
+
+std::int64_t ShearProtocol::measure_cycles_done() const {
+  return wetdem::measure_cycles_done(phase_, cycles_in_phase_, history_);
 }
 
 void ShearProtocol::save(io::FieldWriter& w) const {

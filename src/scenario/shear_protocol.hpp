@@ -57,6 +57,9 @@ struct PhaseRecord {
 void save_phase_history(io::FieldWriter& w, const std::vector<PhaseRecord>& h);
 /// Reads what save_phase_history wrote; refuses an implausible count (r.bad).
 void load_phase_history(io::FieldReader& r, std::vector<PhaseRecord>& h);
+/// Measured cycles completed by a scenario now in `phase` (`cycles` into it) with this
+/// history: those of the measure phase, running or just ended; 0 before it.
+std::int64_t measure_cycles_done(Phase phase, std::int64_t cycles, const std::vector<PhaseRecord>& h);
 
 class ShearProtocol {
  public:
