@@ -59,21 +59,7 @@ StartDecision decide_start(const config::Tree& given, const std::string& out, bo
       }
     }
   }
-  d.checkpoint = ck;
-  try {
-    d.rs = read_checkpoint_header(ck);  // verifies the whole file (magic, version, length, checksum)
-  } catch (const InputError& e) {
-    // the older of the two alternating checkpoints, where the newest is damaged or missing
-    const std::string prev = previous_checkpoint_path(out);
-    if (!fs::exists(prev, ec2)) throw;
-    try {
-      d.rs = read_checkpoint_header(prev);
-    } catch (const InputError&) {
-      throw e;
-    }
-    d.checkpoint = prev;
-    std::fprintf(stderr, "wetdem: warning: %s; resuming from the older checkpoint '%s' instead\n", e.what(), prev.c_str());
-  }
+  d.rs = read_newest_checkpoint_header(out, "resuming", d.checkpoint);
   config::parse_toml(d.rs.config_text, d.checkpoint + " (config)", d.tree);
   return d;
 }
@@ -332,6 +318,28 @@ std::vector<std::string> apply_resume_sets(config::Tree& t, const std::vector<st
     if (before != after) changes.push_back(fmt::format("{}: {} -> {}", key, before, after));
   }
   return changes;
+}
+
+
+RunnerState read_newest_checkpoint_header(const std::string& out, const char* doing, std::string& path) {
+  path = checkpoint_path(out);
+  try {
+    return read_checkpoint_header(path);
+  } catch (const InputError& e) {
+    // the older of the two alternating checkpoints, where the newest is damaged or missing
+    const std::string prev = previous_checkpoint_path(out);
+    std::error_code ec;
+    if (!fs::exists(prev, ec)) throw;
+    RunnerState rs;
+    try {
+      rs = read_checkpoint_header(prev);
+    } catch (const InputError&) {
+      throw e;
+    }
+    path = prev;
+    std::fprintf(stderr, "wetdem: warning: %s; %s from the older checkpoint '%s' instead\n", e.what(), doing, prev.c_str());
+    return rs;
+  }
 }
 
 }  // namespace wetdem::run

@@ -110,4 +110,10 @@ inline std::string checkpoint_path(const std::string& out) { return out + "/chec
 /// back to it.
 inline std::string previous_checkpoint_path(const std::string& out) { return out + "/checkpoint.prev.bin"; }
 
+/// The runner part of the newest checkpoint of run directory `out`, the whole file verified
+/// (magic, version, length, checksum); when that one is damaged or missing, of the older one,
+/// with a warning on stderr ("<doing> from the older checkpoint …"). `path` gets the file
+/// read. Throws the newest one's InputError when neither can be read.
+RunnerState read_newest_checkpoint_header(const std::string& out, const char* doing, std::string& path);
+
 }  // namespace wetdem::run

@@ -179,20 +179,7 @@ FromSource read_from_source(const std::string& dir, config::Tree& t, const std::
     throw InputError(fmt::format("--from '{}': the run there is still going (pid {} holds {}/{}), and its checkpoint may be "
                                  "replaced while it is read: wait for it to end or stop it (SIGINT writes a checkpoint)",
                                  dir, pid, dir, run::kRunLock));
-  src.checkpoint = run::checkpoint_path(src.dir);
-  try {
-    src.rs = read_checkpoint_header(src.checkpoint);
-  } catch (const InputError& e) {
-    const std::string prev = run::previous_checkpoint_path(src.dir);
-    if (!fs::exists(prev, ec)) throw;
-    try {
-      src.rs = read_checkpoint_header(prev);
-    } catch (const InputError&) {
-      throw e;
-    }
-    src.checkpoint = prev;
-    std::fprintf(stderr, "wetdem: warning: %s; starting from the older checkpoint '%s' instead\n", e.what(), prev.c_str());
-  }
+  src.rs = run::read_newest_checkpoint_header(src.dir, "starting", src.checkpoint);
   if (src.rs.run_id != m.run_id)
     throw InputError(fmt::format("--from '{}': {} belongs to another run (run id {}) than the directory's (run id {}): it was "
                                  "copied there; refusing to start from it", dir, src.checkpoint, src.rs.run_id, m.run_id));
