@@ -95,14 +95,16 @@ contact::KernelArgs kernel_args(const Particles& p, PairList& pl, const Domain& 
 }
 
 // Scatter phase of block b, in pair order. Pairs are sorted by i, so the contributions
-// to i of one row are summed in registers and stored once per pair without reading
-// memory (a chain of read-modify-writes on one address would wait on store forwarding);
-// the row sum is added to what i received before as a j: f_i = (earlier rows) + (own
-// row). −F goes to j when j is in the block, otherwise the spill phase adds it.
+// to i of one row are summed in registers and added to fx[i] once, when the row ends:
+// f_i = (what i received before as a j of earlier rows) + (own row sum). No later pair of
+// the block writes to a row once it has begun (j > i), so the sum is the same number as
+// adding the row sum at any point after the earlier rows. −F goes to j when j is in the
+// block, otherwise the spill phase adds it.
 void scatter_phase(Particles& p, const PairList& pl, const ForceScratch& sc, std::size_t b) {
   const std::int32_t B = pl.block_rows;
   const std::int32_t blo = static_cast<std::int32_t>(b) * B, bhi = blo + B;
   const std::int32_t q0 = pl.block_pair_begin[b], q1 = pl.block_pair_begin[b + 1];
+  if (q0 == q1) return;
   double* __restrict fx = p.fx.data();
   double* __restrict fy = p.fy.data();
   double* __restrict tq = p.tq.data();
@@ -112,15 +114,22 @@ void scatter_phase(Particles& p, const PairList& pl, const ForceScratch& sc, std
   const double* __restrict pfy = sc.pfy.data();
   const double* __restrict ptqi = sc.ptqi.data();
   const double* __restrict ptqj = sc.ptqj.data();
-  std::int32_t cur = -1;
-  double bx = 0, by = 0, bt = 0, ax = 0, ay = 0, at = 0;
-  for (std::int32_t q = q0; q < q1; ++q) {
-    const std::int32_t i = pi[q], j = pj[q];
+  std::int32_t cur = pi[q0];
+  double ax = pfx[q0], ay = pfy[q0], at = ptqi[q0];
+  for (std::int32_t q = q0;;) {
+    const std::int32_t j = pj[q];
+    if (j < bhi) {  // j > i ≥ blo
+      fx[j] -= pfx[q];
+      fy[j] -= pfy[q];
+      tq[j] += ptqj[q];
+    }
+    if (++q == q1) break;
+    const std::int32_t i = pi[q];
     if (i != cur) {
+      fx[cur] += ax;
+      fy[cur] += ay;
+      tq[cur] += at;
       cur = i;
-      bx = fx[i];
-      by = fy[i];
-      bt = tq[i];
       ax = pfx[q];
       ay = pfy[q];
       at = ptqi[q];
@@ -129,15 +138,10 @@ void scatter_phase(Particles& p, const PairList& pl, const ForceScratch& sc, std
       ay += pfy[q];
       at += ptqi[q];
     }
-    fx[i] = bx + ax;
-    fy[i] = by + ay;
-    tq[i] = bt + at;
-    if (j < bhi) {  // j > i ≥ blo
-      fx[j] -= pfx[q];
-      fy[j] -= pfy[q];
-      tq[j] += ptqj[q];
-    }
   }
+  fx[cur] += ax;
+  fy[cur] += ay;
+  tq[cur] += at;
 }
 
 void block_pass(Particles& p, const PairList& pl, const contact::KernelArgs& a, contact::KernelFn kernel, ForceScratch& sc,

@@ -64,7 +64,7 @@ struct PairLaws {
 inline namespace WETDEM_ARCH_NS {
 
 template <bool Capillary, bool Sample, laws::SlipRule Rule, class T>
-inline PairOut<T> evaluate_pair(const PairIn<T>& in, const PairLaws& law) {
+WETDEM_INLINE PairOut<T> evaluate_pair(const PairIn<T>& in, const PairLaws& law) {
   using M = simd::mask_t<T>;
   const T zero(0.0);
   PairOut<T> o;

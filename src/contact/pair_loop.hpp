@@ -42,7 +42,7 @@ inline std::uint8_t new_flags(std::uint8_t f, bool contact, bool bridge) {
 struct SoaLanes {
   using T = double;
   static constexpr int W = 1;
-  static void particles(const KernelArgs& a, std::int32_t q, PairIn<double>& in) {
+  WETDEM_INLINE static void particles(const KernelArgs& a, std::int32_t q, PairIn<double>& in) {
     const std::int32_t i = a.pi[q], j = a.pj[q];
     in.dx = a.x[i] - a.x[j];
     in.dy = a.y[i] - a.y[j];
@@ -67,7 +67,7 @@ struct SoaLanes {
 
 /// One pair from the packed records (hot.r = d/2 is the same number as 0.5 d).
 struct HotLanes : SoaLanes {
-  static void particles(const KernelArgs& a, std::int32_t q, PairIn<double>& in) {
+  WETDEM_INLINE static void particles(const KernelArgs& a, std::int32_t q, PairIn<double>& in) {
     const HotParticle& pi = a.hot[a.pi[q]];
     const HotParticle& pj = a.hot[a.pj[q]];
     in.dx = pi.x - pj.x;
@@ -85,7 +85,7 @@ struct HotLanes : SoaLanes {
 /// Fields x, y, vx, vy, w, r of the W particles idx[0..W) as packs. Generic version:
 /// through memory; the instruction sets with a faster transpose overload it below.
 template <class A, class B = xsimd::batch<double, A>>
-inline void gather_hot(const HotParticle* h, const std::int32_t* idx, B (&f)[6], A) {
+WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx, B (&f)[6], A) {
   constexpr std::size_t W = B::size;
   alignas(64) double t[6][W];
   for (std::size_t l = 0; l < W; ++l) {
@@ -102,7 +102,7 @@ inline void gather_hot(const HotParticle* h, const std::int32_t* idx, B (&f)[6],
 
 #if defined(__AVX512F__) && XSIMD_WITH_AVX512BW
 // Eight records of 8 doubles, transposed in registers: 8 unpacks + 8 + 6 128-bit shuffles.
-inline void gather_hot(const HotParticle* h, const std::int32_t* idx, xsimd::batch<double, xsimd::avx512bw> (&f)[6],
+WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx, xsimd::batch<double, xsimd::avx512bw> (&f)[6],
                        xsimd::avx512bw) {
   const __m512d r0 = _mm512_load_pd(&h[idx[0]].x), r1 = _mm512_load_pd(&h[idx[1]].x);
   const __m512d r2 = _mm512_load_pd(&h[idx[2]].x), r3 = _mm512_load_pd(&h[idx[3]].x);
@@ -129,7 +129,7 @@ inline void gather_hot(const HotParticle* h, const std::int32_t* idx, xsimd::bat
 
 #if defined(__AVX2__) && XSIMD_WITH_AVX2
 // Four records: two 4×4 transposes of their halves (x y vx vy | w r pad pad).
-inline void gather_hot(const HotParticle* h, const std::int32_t* idx, xsimd::batch<double, xsimd::avx2> (&f)[6], xsimd::avx2) {
+WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx, xsimd::batch<double, xsimd::avx2> (&f)[6], xsimd::avx2) {
   const double* p0 = &h[idx[0]].x;
   const double* p1 = &h[idx[1]].x;
   const double* p2 = &h[idx[2]].x;
@@ -225,7 +225,7 @@ struct PackLanes {
   using T = xsimd::batch<double, A>;
   using M = xsimd::batch_bool<double, A>;
   static constexpr int W = static_cast<int>(T::size);
-  static void particles(const KernelArgs& a, std::int32_t q, PairIn<T>& in) {
+  WETDEM_INLINE static void particles(const KernelArgs& a, std::int32_t q, PairIn<T>& in) {
     T fi[6], fj[6];
     gather_hot(a.hot, a.pi + q, fi, A{});
     gather_hot(a.hot, a.pj + q, fj, A{});
@@ -267,7 +267,7 @@ struct Sums {
 };
 
 template <class L, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
-inline void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename L::T>& s) {
+WETDEM_INLINE void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename L::T>& s) {
   using T = typename L::T;
   using M = simd::mask_t<T>;
   PairIn<T> in;
@@ -277,8 +277,8 @@ inline void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename L::T>&
     if (a.lees_edwards) {
       lees_edwards_image(in.dx, in.dy, in.dvx, in.dvy, k_le, a.lx, a.ly, a.le_shift, a.le_vx, a.le_vy);
     } else {
-      if (a.periodic_x) in.dx = in.dx - T(a.lx) * simd::round_nearest(in.dx / T(a.lx));
-      if (a.periodic_y) in.dy = in.dy - T(a.ly) * simd::round_nearest(in.dy / T(a.ly));
+      if (a.periodic_x) in.dx = nearest_image(in.dx, a.lx);
+      if (a.periodic_y) in.dy = nearest_image(in.dy, a.ly);
     }
   }
   in.dsum_half = L::load(a.dsum_half, q);

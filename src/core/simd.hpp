@@ -20,6 +20,14 @@
 #include <xsimd/xsimd.hpp>
 #endif
 
+// Forced inlining for the pair loop's helpers: a pack-sized evaluator called out of line
+// passes its inputs and results (≈ 40 vectors) through memory.
+#if defined(__GNUC__) || defined(__clang__)
+#define WETDEM_INLINE inline __attribute__((always_inline))
+#else
+#define WETDEM_INLINE inline
+#endif
+
 #ifndef WETDEM_ARCH_NS
 #define WETDEM_ARCH_NS arch_base
 #endif

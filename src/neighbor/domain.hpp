@@ -46,6 +46,17 @@ struct Domain {
 
 inline namespace WETDEM_ARCH_NS {
 
+/// The nearest periodic image of a separation d in a box of length L, for |d| < 1.5 L (a
+/// listed pair between rebuilds: both positions are wrapped at a build and move less than a
+/// skin after it). Two compares and selects instead of d − L·round(d/L): the same numbers
+/// (d − L, d + L or d), without a division; the two can differ only within an ulp of
+/// |d| = L/2, where both images are equally near.
+template <class T>
+WETDEM_INLINE T nearest_image(const T& d, double L) {
+  const T half(0.5 * L);
+  return simd::select(d > half, d - T(L), simd::select(d < -half, d + T(L), d));
+}
+
 /// The nearest image under Lees–Edwards boundaries (the domain must have lees_edwards set):
 /// separation (dx, dy) and relative velocity (dvx, dvy) of i and j's nearest image; k the
 /// number of boxes that image lies above j (a whole number, as T).

@@ -49,7 +49,7 @@ inline namespace WETDEM_ARCH_NS {
 /// Willett force magnitude f0 / (1 + 1.05 Ŝ + 2.5 Ŝ²) for the force at contact f0 and the
 /// scaled separation Ŝ ≥ 0.
 template <class T>
-inline T willett_force(const T& f0, const T& shat) {
+WETDEM_INLINE T willett_force(const T& f0, const T& shat) {
   return f0 / (T(1.0) + T(delta) * shat + T(2.5) * shat * shat);
 }
 
@@ -76,7 +76,7 @@ struct BridgeStep {
 /// at contact), k (Ŝ/S), s_max and ec_smax = E_c(S_max); `allowed`: the pair may hold a
 /// bridge; `bridged`: it held one before the step; `at_distance`: Formation::distance.
 template <class T>
-inline BridgeStep<T> bridge_step(const T& x, const simd::mask_t<T>& bridged, const simd::mask_t<T>& allowed,
+WETDEM_INLINE BridgeStep<T> bridge_step(const T& x, const simd::mask_t<T>& bridged, const simd::mask_t<T>& allowed,
                                  const T& f0, const T& k, const T& s_max, const T& ec_smax, bool at_distance = false) {
   const T zero(0.0);
   BridgeStep<T> b;
@@ -99,7 +99,7 @@ inline BridgeStep<T> bridge_step(const T& x, const simd::mask_t<T>& bridged, con
 /// k = Ŝ/S: the integral of willett_force, (f0/k)(2/√ε)[atan((5Ŝ + δ)/√ε) − atan(δ/√ε)],
 /// Ŝ = kS (the same closed form as energy() below, written over T).
 template <class T>
-inline T stored_energy(const T& S, const T& f0, const T& k) {
+WETDEM_INLINE T stored_energy(const T& S, const T& f0, const T& k) {
   const double se = std::sqrt(epsilon);
   return f0 / k * T(2.0 / se) * (simd::atan((T(5.0) * k * S + T(delta)) / T(se)) - T(std::atan(delta / se)));
 }

@@ -30,19 +30,19 @@ inline namespace WETDEM_ARCH_NS {
 
 /// Spring part kn x of the normal force at overlap x.
 template <class T>
-inline T normal_spring(const T& x, const NormalParams& p) {
+WETDEM_INLINE T normal_spring(const T& x, const NormalParams& p) {
   return T(p.kn) * x;
 }
 
 /// Dashpot part −ηn m̄ v_n of the normal force.
 template <class T>
-inline T normal_dashpot(const T& vn, const T& m_red, const NormalParams& p) {
+WETDEM_INLINE T normal_dashpot(const T& vn, const T& m_red, const NormalParams& p) {
   return -T(p.eta_n) * m_red * vn;
 }
 
 /// Normal force for overlap x > 0, normal relative velocity vn, reduced mass m_red.
 template <class T>
-inline NormalForce<T> normal_force(const T& x, const T& vn, const T& m_red, const NormalParams& p) {
+WETDEM_INLINE NormalForce<T> normal_force(const T& x, const T& vn, const T& m_red, const NormalParams& p) {
   return {normal_spring(x, p), normal_dashpot(vn, m_red, p)};
 }
 

@@ -68,7 +68,7 @@ inline namespace WETDEM_ARCH_NS {
 /// One step of the Cundall–Strack law with slip rule R. xi_old: spring at the start of
 /// the step; vt: tangential relative velocity; fn_abs: |F_n| for the cap.
 template <SlipRule R, class T>
-inline TangentialStep<T> tangential_step(const T& xi_old, const T& vt, const T& fn_abs, const T& m_red, double dt,
+WETDEM_INLINE TangentialStep<T> tangential_step(const T& xi_old, const T& vt, const T& fn_abs, const T& m_red, double dt,
                                          const TangentialParams& p) {
   TangentialStep<T> r;
   const T kt(p.kt);
@@ -98,7 +98,7 @@ inline TangentialStep<T> tangential_step(const T& xi_old, const T& vt, const T& 
 }
 
 /// The same with the rule chosen at run time (one pair; tests and tools).
-inline TangentialStep<double> tangential_step(double xi_old, double vt, double fn_abs, double m_red, double dt,
+WETDEM_INLINE TangentialStep<double> tangential_step(double xi_old, double vt, double fn_abs, double m_red, double dt,
                                               const TangentialParams& p) {
   switch (p.rule) {
     case SlipRule::luding: return tangential_step<SlipRule::luding>(xi_old, vt, fn_abs, m_red, dt, p);
@@ -110,7 +110,7 @@ inline TangentialStep<double> tangential_step(double xi_old, double vt, double f
 
 /// Spring part −kt ξ of the tangential force.
 template <class T>
-inline T tangential_spring(const T& xi, const TangentialParams& p) {
+WETDEM_INLINE T tangential_spring(const T& xi, const TangentialParams& p) {
   return -T(p.kt) * xi;
 }
 
