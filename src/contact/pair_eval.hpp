@@ -63,14 +63,30 @@ struct PairLaws {
 
 inline namespace WETDEM_ARCH_NS {
 
+/// The first stage of the evaluator: distance and normal. Its square root and division
+/// are the longest chain of a pair, so the SIMD loop issues this stage of the next pack
+/// before the rest of the current one (contact/pair_loop.hpp); the numbers are the same.
+template <class T>
+struct PairGeometry {
+  T r, inv_r, nx, ny;
+};
+
+template <class T>
+WETDEM_INLINE PairGeometry<T> pair_geometry(const PairIn<T>& in) {
+  PairGeometry<T> g;
+  g.r = simd::sqrt(in.dx * in.dx + in.dy * in.dy);
+  g.inv_r = T(1.0) / g.r;
+  g.nx = in.dx * g.inv_r;
+  g.ny = in.dy * g.inv_r;
+  return g;
+}
+
 template <bool Capillary, bool Sample, laws::SlipRule Rule, class T>
-WETDEM_INLINE PairOut<T> evaluate_pair(const PairIn<T>& in, const PairLaws& law) {
+WETDEM_INLINE PairOut<T> evaluate_pair(const PairIn<T>& in, const PairGeometry<T>& g, const PairLaws& law) {
   using M = simd::mask_t<T>;
   const T zero(0.0);
   PairOut<T> o;
-  const T r = simd::sqrt(in.dx * in.dx + in.dy * in.dy);
-  const T inv_r = T(1.0) / r;
-  const T nx = in.dx * inv_r, ny = in.dy * inv_r;
+  const T r = g.r, inv_r = g.inv_r, nx = g.nx, ny = g.ny;
   const T ov = in.dsum_half - r;
   const T vn = in.dvx * nx + in.dvy * ny;
   const T vt = -in.dvx * ny + in.dvy * nx - (in.ri * in.wi + in.rj * in.wj);
@@ -172,6 +188,11 @@ WETDEM_INLINE PairOut<T> evaluate_pair(const PairIn<T>& in, const PairLaws& law)
     o.vxx = o.vxy = o.vyx = o.vyy = zero;
   }
   return o;
+}
+
+template <bool Capillary, bool Sample, laws::SlipRule Rule, class T>
+WETDEM_INLINE PairOut<T> evaluate_pair(const PairIn<T>& in, const PairLaws& law) {
+  return evaluate_pair<Capillary, Sample, Rule>(in, pair_geometry(in), law);
 }
 
 }  // namespace WETDEM_ARCH_NS

@@ -266,16 +266,23 @@ struct Sums {
   T le_fx = T(0.0), le_fy = T(0.0);
 };
 
-template <class L, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
-WETDEM_INLINE void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename L::T>& s) {
+/// What the loop fetched of W pairs, and the first stage of their evaluation.
+template <class T>
+struct Fetched {
+  PairIn<T> in;
+  PairGeometry<T> g;
+  T k_le = T(0.0);  ///< Lees–Edwards: boxes between j and i's image
+};
+
+template <class L, bool Periodic, bool Capillary, bool Sample>
+WETDEM_INLINE void fetch_pairs(const KernelArgs& a, std::int32_t q, Fetched<typename L::T>& f) {
   using T = typename L::T;
   using M = simd::mask_t<T>;
-  PairIn<T> in;
+  PairIn<T>& in = f.in;
   L::particles(a, q, in);
-  T k_le(0.0);
   if constexpr (Periodic) {
     if (a.lees_edwards) {
-      lees_edwards_image(in.dx, in.dy, in.dvx, in.dvy, k_le, a.lx, a.ly, a.le_shift, a.le_vx, a.le_vy);
+      lees_edwards_image(in.dx, in.dy, in.dvx, in.dvy, f.k_le, a.lx, a.ly, a.le_shift, a.le_vx, a.le_vy);
     } else {
       if (a.periodic_x) in.dx = nearest_image(in.dx, a.lx);
       if (a.periodic_y) in.dy = nearest_image(in.dy, a.ly);
@@ -297,7 +304,15 @@ WETDEM_INLINE void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename
   } else {
     in.bridged = in.allowed = in.wall = M(false);
   }
-  const PairOut<T> o = evaluate_pair<Capillary, Sample, Rule>(in, a.law);
+  f.g = pair_geometry(in);
+}
+
+template <class L, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
+WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetched<typename L::T>& f,
+                                Sums<typename L::T>& s) {
+  using T = typename L::T;
+  const T& k_le = f.k_le;
+  const PairOut<T> o = evaluate_pair<Capillary, Sample, Rule>(f.in, f.g, a.law);
   L::store(a.xi, q, o.xi);
   L::store(a.fdn, q, o.fdn);
   L::store(a.fdt, q, o.fdt);
@@ -333,6 +348,14 @@ WETDEM_INLINE void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename
   }
 }
 
+
+template <class L, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
+WETDEM_INLINE void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename L::T>& s) {
+  Fetched<typename L::T> f;
+  fetch_pairs<L, Periodic, Capillary, Sample>(a, q, f);
+  finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, f, s);
+}
+
 template <class L>
 inline void add_sums(const Sums<typename L::T>& s, StepTotals& t) {
   t.damp_n += L::sum(s.damp_n);
@@ -356,8 +379,20 @@ void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals
   out = StepTotals{};
   std::int32_t q = q0;
   if constexpr (L::W > 1) {
+    // software-pipelined: the next pack is fetched and its square root and division
+    // issued before the current one is finished (the same operations on the same numbers)
     Sums<typename L::T> s;
-    for (; q + L::W <= q1; q += L::W) pair_lanes<L, Periodic, Capillary, Sample, Rule>(a, q, s);
+    if (q + L::W <= q1) {
+      Fetched<typename L::T> cur, next;
+      fetch_pairs<L, Periodic, Capillary, Sample>(a, q, cur);
+      for (; q + 2 * L::W <= q1; q += L::W) {
+        fetch_pairs<L, Periodic, Capillary, Sample>(a, q + L::W, next);
+        finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, cur, s);
+        cur = next;
+      }
+      finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, cur, s);
+      q += L::W;
+    }
     add_sums<L>(s, out);
   }
   Sums<double> r;
