@@ -161,28 +161,23 @@ void spill_phase(Particles& p, const PairList& pl, const ForceScratch& sc, std::
   }
 }
 
-// Zero the forces of the particles [lo, hi) (gravity on the system ones) and pack their
-// kernel records.
-void pack_rows(HotParticle* __restrict h, const double* __restrict x, const double* __restrict y,
-               const double* __restrict vx, const double* __restrict vy, const double* __restrict w,
-               const double* __restrict d, std::size_t lo, std::size_t hi) {
-  for (std::size_t k = lo; k < hi; ++k) h[k] = {x[k], y[k], vx[k], vy[k], w[k], 0.5 * d[k], 0.0, 0.0};
-}
-
-void prepare_rows(Particles& p, const ForceParams& fp, ForceScratch& sc, bool pack, std::size_t lo, std::size_t hi) {
+// Zero the forces of the particles [lo, hi) (gravity on the system ones) and, for a SIMD
+// loop, pack their records.
+void prepare_rows(Particles& p, const ForceParams& fp, ForceScratch& sc, contact::PackFn pack, std::size_t lo,
+                  std::size_t hi) {
   std::fill(p.fx.begin() + static_cast<std::ptrdiff_t>(lo), p.fx.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
   std::fill(p.fy.begin() + static_cast<std::ptrdiff_t>(lo), p.fy.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
   std::fill(p.tq.begin() + static_cast<std::ptrdiff_t>(lo), p.tq.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
   if (fp.gravity != 0.0)
     for (std::size_t k = lo; k < std::min(hi, p.n_system); ++k) p.fy[k] = -p.m[k] * fp.gravity;
-  if (pack) pack_rows(sc.hot.data(), p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.omega.data(), p.d.data(), lo, hi);
+  if (pack) pack(sc.hot.data(), p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.omega.data(), p.d.data(), lo, hi);
 }
 
 // One pass over the blocks of core/parallel.hpp with a static schedule (the same blocks
 // on the same thread as the integrator's loops): prepare, kernel + in-block scatter,
 // then the spills into each block. Each phase ends at a barrier.
 StepTotals run_pass(Particles& p, PairList& pl, const contact::KernelArgs& a, contact::KernelFn kernel, const ForceParams& fp,
-                    ForceScratch& sc, int threads, bool pack) {
+                    ForceScratch& sc, int threads, contact::PackFn pack) {
   const std::size_t n = p.size();
   const auto nb = static_cast<std::ptrdiff_t>(pl.n_blocks());
   const auto nbp = static_cast<std::ptrdiff_t>(par::n_blocks(n));
@@ -228,7 +223,7 @@ StepTotals force_pass(Particles& p, PairList& pl, const Domain& dom, const Force
   const contact::KernelArgs a = kernel_args(p, pl, dom, fp, sc);
   const contact::KernelFn kernel =
       table->fn[dom.periodic() ? 1 : 0][fp.wet ? 1 : 0][sample ? 1 : 0][static_cast<int>(fp.tangential.rule)];
-  return run_pass(p, pl, a, kernel, fp, sc, threads, pack);
+  return run_pass(p, pl, a, kernel, fp, sc, threads, pack ? table->pack : nullptr);
 }
 
 }  // namespace wetdem

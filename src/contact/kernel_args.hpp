@@ -5,6 +5,7 @@
 // (src/contact/arch/*.cpp). Nothing here owns memory or uses the standard library's
 // containers, so the per-instruction-set translation units share no inline code with the
 // rest of the program.
+#include <cstddef>
 #include <cstdint>
 
 #include "contact/pair_eval.hpp"
@@ -63,11 +64,17 @@ struct KernelArgs {
 /// One variant of the pair loop over the pairs [q0, q1) of a block.
 using KernelFn = void (*)(const KernelArgs&, std::int32_t q0, std::int32_t q1, StepTotals& out);
 
-/// The variants of one instruction set, indexed [periodic][capillary][sample][slip rule].
+/// Fill the packed records [lo, hi) from the particle arrays (r = 0.5 d).
+using PackFn = void (*)(HotParticle* h, const double* x, const double* y, const double* vx, const double* vy,
+                        const double* w, const double* d, std::size_t lo, std::size_t hi);
+
+/// The variants of one instruction set, indexed [periodic][capillary][sample][slip rule],
+/// and the packing of the records its loops read.
 struct KernelTable {
   const char* name;  ///< "avx512", "avx2", "neon", "scalar"
   int width;         ///< pairs per pack
   KernelFn fn[2][2][2][laws::kSlipRules];
+  PackFn pack;
 };
 
 // Defined by the translation units of src/contact/arch/ that the build compiles (CMake

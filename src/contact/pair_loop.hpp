@@ -14,7 +14,9 @@
 //
 // Included by the translation units of src/contact/arch/ (one per instruction set, each
 // with its own WETDEM_ARCH_NS) and by force_pass.cpp (the reference).
+#include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "contact/kernel_args.hpp"
 #include "neighbor/domain.hpp"
@@ -151,6 +153,88 @@ WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx, xsi
     f[4] = _mm256_permute2f128_pd(t0, t2, 0x20);
     f[5] = _mm256_permute2f128_pd(t1, t3, 0x20);
   }
+}
+#endif
+
+/// The packed records [lo, hi), one field at a time (the generic version, and the rest of
+/// the vector versions below); the padding is left as it is (never read).
+inline void pack_hot_scalar(HotParticle* __restrict h, const double* __restrict x, const double* __restrict y,
+                            const double* __restrict vx, const double* __restrict vy, const double* __restrict w,
+                            const double* __restrict d, std::size_t lo, std::size_t hi) {
+  for (std::size_t k = lo; k < hi; ++k) {
+    HotParticle& r = h[k];
+    r.x = x[k];
+    r.y = y[k];
+    r.vx = vx[k];
+    r.vy = vy[k];
+    r.omega = w[k];
+    r.r = 0.5 * d[k];
+  }
+}
+
+template <class A>
+inline void pack_hot(HotParticle* h, const double* x, const double* y, const double* vx, const double* vy,
+                     const double* w, const double* d, std::size_t lo, std::size_t hi) {
+  pack_hot_scalar(h, x, y, vx, vy, w, d, lo, hi);
+}
+
+#if defined(__AVX512F__) && XSIMD_WITH_AVX512BW
+// Eight particles: their six fields transposed in registers into eight whole records,
+// each written with one 64-byte store (six scalar stores per record filled the store
+// buffer: the records do not fit in L1).
+template <>
+inline void pack_hot<xsimd::avx512bw>(HotParticle* h, const double* x, const double* y, const double* vx,
+                                      const double* vy, const double* w, const double* d, std::size_t lo,
+                                      std::size_t hi) {
+  std::size_t k = lo;
+  const __m512d half = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
+  for (; k + 8 <= hi; k += 8) {
+    const __m512d r0 = _mm512_loadu_pd(x + k), r1 = _mm512_loadu_pd(y + k);
+    const __m512d r2 = _mm512_loadu_pd(vx + k), r3 = _mm512_loadu_pd(vy + k);
+    const __m512d r4 = _mm512_loadu_pd(w + k), r5 = _mm512_mul_pd(half, _mm512_loadu_pd(d + k));
+    const __m512d t0 = _mm512_unpacklo_pd(r0, r1), t1 = _mm512_unpackhi_pd(r0, r1);
+    const __m512d t2 = _mm512_unpacklo_pd(r2, r3), t3 = _mm512_unpackhi_pd(r2, r3);
+    const __m512d t4 = _mm512_unpacklo_pd(r4, r5), t5 = _mm512_unpackhi_pd(r4, r5);
+    const __m512d u0 = _mm512_shuffle_f64x2(t0, t2, 0x88), u4 = _mm512_shuffle_f64x2(t4, zero, 0x88);
+    const __m512d u1 = _mm512_shuffle_f64x2(t1, t3, 0x88), u5 = _mm512_shuffle_f64x2(t5, zero, 0x88);
+    const __m512d u2 = _mm512_shuffle_f64x2(t0, t2, 0xDD), u6 = _mm512_shuffle_f64x2(t4, zero, 0xDD);
+    const __m512d u3 = _mm512_shuffle_f64x2(t1, t3, 0xDD), u7 = _mm512_shuffle_f64x2(t5, zero, 0xDD);
+    _mm512_store_pd(&h[k + 0].x, _mm512_shuffle_f64x2(u0, u4, 0x88));
+    _mm512_store_pd(&h[k + 4].x, _mm512_shuffle_f64x2(u0, u4, 0xDD));
+    _mm512_store_pd(&h[k + 1].x, _mm512_shuffle_f64x2(u1, u5, 0x88));
+    _mm512_store_pd(&h[k + 5].x, _mm512_shuffle_f64x2(u1, u5, 0xDD));
+    _mm512_store_pd(&h[k + 2].x, _mm512_shuffle_f64x2(u2, u6, 0x88));
+    _mm512_store_pd(&h[k + 6].x, _mm512_shuffle_f64x2(u2, u6, 0xDD));
+    _mm512_store_pd(&h[k + 3].x, _mm512_shuffle_f64x2(u3, u7, 0x88));
+    _mm512_store_pd(&h[k + 7].x, _mm512_shuffle_f64x2(u3, u7, 0xDD));
+  }
+  pack_hot_scalar(h, x, y, vx, vy, w, d, k, hi);
+}
+#endif
+
+#if defined(__AVX2__) && XSIMD_WITH_AVX2
+// Four particles: two 4×4 transposes into the two 32-byte halves of their records.
+inline void transpose4_store(double* p0, double* p1, double* p2, double* p3, __m256d r0, __m256d r1, __m256d r2,
+                             __m256d r3) {
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  _mm256_store_pd(p0, _mm256_permute2f128_pd(t0, t2, 0x20));
+  _mm256_store_pd(p1, _mm256_permute2f128_pd(t1, t3, 0x20));
+  _mm256_store_pd(p2, _mm256_permute2f128_pd(t0, t2, 0x31));
+  _mm256_store_pd(p3, _mm256_permute2f128_pd(t1, t3, 0x31));
+}
+template <>
+inline void pack_hot<xsimd::avx2>(HotParticle* h, const double* x, const double* y, const double* vx, const double* vy,
+                                  const double* w, const double* d, std::size_t lo, std::size_t hi) {
+  std::size_t k = lo;
+  const __m256d half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd();
+  for (; k + 4 <= hi; k += 4) {
+    transpose4_store(&h[k].x, &h[k + 1].x, &h[k + 2].x, &h[k + 3].x, _mm256_loadu_pd(x + k), _mm256_loadu_pd(y + k),
+                     _mm256_loadu_pd(vx + k), _mm256_loadu_pd(vy + k));
+    transpose4_store(&h[k].omega, &h[k + 1].omega, &h[k + 2].omega, &h[k + 3].omega, _mm256_loadu_pd(w + k),
+                     _mm256_mul_pd(half, _mm256_loadu_pd(d + k)), zero, zero);
+  }
+  pack_hot_scalar(h, x, y, vx, vy, w, d, k, hi);
 }
 #endif
 
@@ -409,9 +493,13 @@ constexpr void fill_rules(KernelTable& t) {
 }
 
 /// Every variant of the loop for one lanes policy.
-template <class L, class Tail>
+template <class L, class Tail, class A = void>
 constexpr KernelTable make_kernel_table(const char* name) {
-  KernelTable t{name, L::W, {}};
+  KernelTable t{name, L::W, {}, nullptr};
+  if constexpr (std::is_void_v<A>)
+    t.pack = &pack_hot_scalar;
+  else
+    t.pack = &pack_hot<A>;
   fill_rules<L, Tail, false, false, false>(t);
   fill_rules<L, Tail, false, false, true>(t);
   fill_rules<L, Tail, false, true, false>(t);
