@@ -11,11 +11,10 @@
 namespace wetdem {
 
 void ForceScratch::resize(const PairList& pl) {
-  const std::size_t np = pl.size();
-  pfx.assign(np, 0.0);
-  pfy.assign(np, 0.0);
-  ptqi.assign(np, 0.0);
-  ptqj.assign(np, 0.0);
+  const auto ns = static_cast<std::size_t>(pl.n_spill);
+  spill_fx.assign(ns, 0.0);
+  spill_fy.assign(ns, 0.0);
+  spill_tq.assign(ns, 0.0);
   block_totals.assign(pl.n_blocks(), StepTotals{});
 }
 
@@ -55,7 +54,7 @@ const std::vector<const contact::KernelTable*>& simd_tables() {
 
 const contact::KernelTable* simd_table() { return simd_tables().empty() ? nullptr : simd_tables().front(); }
 
-contact::KernelArgs kernel_args(const Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp,
+contact::KernelArgs kernel_args(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp,
                                 ForceScratch& sc) {
   contact::KernelArgs a;
   a.hot = sc.hot.data();
@@ -77,10 +76,14 @@ contact::KernelArgs kernel_args(const Particles& p, PairList& pl, const Domain& 
   a.fdn = pl.fdn.data();
   a.fdt = pl.fdt.data();
   a.flags = pl.flags.data();
-  a.pfx = sc.pfx.data();
-  a.pfy = sc.pfy.data();
-  a.ptq_i = sc.ptqi.data();
-  a.ptq_j = sc.ptqj.data();
+  a.fx = p.fx.data();
+  a.fy = p.fy.data();
+  a.tq = p.tq.data();
+  a.block_rows = pl.block_rows;
+  a.spill_slot = pl.spill_slot.data();
+  a.spill_fx = sc.spill_fx.data();
+  a.spill_fy = sc.spill_fy.data();
+  a.spill_tq = sc.spill_tq.data();
   a.law = {fp.normal, fp.tangential, fp.dt, fp.friction_net, fp.formation};
   a.lx = dom.lx();
   a.ly = dom.ly();
@@ -94,70 +97,20 @@ contact::KernelArgs kernel_args(const Particles& p, PairList& pl, const Domain& 
   return a;
 }
 
-// Scatter phase of block b, in pair order. Pairs are sorted by i, so the contributions
-// to i of one row are summed in registers and added to fx[i] once, when the row ends:
-// f_i = (what i received before as a j of earlier rows) + (own row sum). No later pair of
-// the block writes to a row once it has begun (j > i), so the sum is the same number as
-// adding the row sum at any point after the earlier rows. −F goes to j when j is in the
-// block, otherwise the spill phase adds it.
-void scatter_phase(Particles& p, const PairList& pl, const ForceScratch& sc, std::size_t b) {
-  const std::int32_t B = pl.block_rows;
-  const std::int32_t blo = static_cast<std::int32_t>(b) * B, bhi = blo + B;
-  const std::int32_t q0 = pl.block_pair_begin[b], q1 = pl.block_pair_begin[b + 1];
-  if (q0 == q1) return;
-  double* __restrict fx = p.fx.data();
-  double* __restrict fy = p.fy.data();
-  double* __restrict tq = p.tq.data();
-  const std::int32_t* __restrict pi = pl.i.data();
-  const std::int32_t* __restrict pj = pl.j.data();
-  const double* __restrict pfx = sc.pfx.data();
-  const double* __restrict pfy = sc.pfy.data();
-  const double* __restrict ptqi = sc.ptqi.data();
-  const double* __restrict ptqj = sc.ptqj.data();
-  std::int32_t cur = pi[q0];
-  double ax = pfx[q0], ay = pfy[q0], at = ptqi[q0];
-  for (std::int32_t q = q0;;) {
-    const std::int32_t j = pj[q];
-    if (j < bhi) {  // j > i ≥ blo
-      fx[j] -= pfx[q];
-      fy[j] -= pfy[q];
-      tq[j] += ptqj[q];
-    }
-    if (++q == q1) break;
-    const std::int32_t i = pi[q];
-    if (i != cur) {
-      fx[cur] += ax;
-      fy[cur] += ay;
-      tq[cur] += at;
-      cur = i;
-      ax = pfx[q];
-      ay = pfy[q];
-      at = ptqi[q];
-    } else {
-      ax += pfx[q];
-      ay += pfy[q];
-      at += ptqi[q];
-    }
-  }
-  fx[cur] += ax;
-  fy[cur] += ay;
-  tq[cur] += at;
-}
-
-void block_pass(Particles& p, const PairList& pl, const contact::KernelArgs& a, contact::KernelFn kernel, ForceScratch& sc,
+// Block b: its pairs, whose forces the pair loop adds to the particles of the block
+// (contact/pair_loop.hpp, scatter_chunk).
+void block_pass(const PairList& pl, const contact::KernelArgs& a, contact::KernelFn kernel, ForceScratch& sc,
                 std::size_t b) {
   kernel(a, pl.block_pair_begin[b], pl.block_pair_begin[b + 1], sc.block_totals[b]);
-  scatter_phase(p, pl, sc, b);
 }
 
 void spill_phase(Particles& p, const PairList& pl, const ForceScratch& sc, std::size_t b) {
   for (std::int32_t s = pl.spill_block_begin[b]; s < pl.spill_block_begin[b + 1]; ++s) {
     const auto slot = static_cast<std::size_t>(pl.spill_order[static_cast<std::size_t>(s)]);
     const auto k = static_cast<std::size_t>(pl.spill_target[slot]);
-    const auto q = static_cast<std::size_t>(pl.spill_pair[slot]);
-    p.fx[k] -= sc.pfx[q];
-    p.fy[k] -= sc.pfy[q];
-    p.tq[k] += sc.ptqj[q];
+    p.fx[k] -= sc.spill_fx[slot];
+    p.fy[k] -= sc.spill_fy[slot];
+    p.tq[k] += sc.spill_tq[slot];
   }
 }
 
@@ -191,13 +144,13 @@ StepTotals run_pass(Particles& p, PairList& pl, const contact::KernelArgs& a, co
         prepare_rows(p, fp, sc, pack, lo, std::min(lo + rows, n));
       }
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t b = 0; b < nb; ++b) block_pass(p, pl, a, kernel, sc, static_cast<std::size_t>(b));
+      for (std::ptrdiff_t b = 0; b < nb; ++b) block_pass(pl, a, kernel, sc, static_cast<std::size_t>(b));
 #pragma omp for schedule(static)
       for (std::ptrdiff_t b = 0; b < nb; ++b) spill_phase(p, pl, sc, static_cast<std::size_t>(b));
     }
   } else {
     prepare_rows(p, fp, sc, pack, 0, n);
-    for (std::ptrdiff_t b = 0; b < nb; ++b) block_pass(p, pl, a, kernel, sc, static_cast<std::size_t>(b));
+    for (std::ptrdiff_t b = 0; b < nb; ++b) block_pass(pl, a, kernel, sc, static_cast<std::size_t>(b));
     for (std::ptrdiff_t b = 0; b < nb; ++b) spill_phase(p, pl, sc, static_cast<std::size_t>(b));
   }
   StepTotals tot;
@@ -215,7 +168,7 @@ const char* simd_kernel_name() { return simd_table() ? simd_table()->name : "sca
 
 StepTotals force_pass(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp, ForceScratch& sc,
                       bool sample, int threads) {
-  if (sc.block_totals.size() != pl.n_blocks() || sc.pfx.size() != pl.size()) sc.resize(pl);
+  if (sc.block_totals.size() != pl.n_blocks() || sc.spill_fx.size() != static_cast<std::size_t>(pl.n_spill)) sc.resize(pl);
   const contact::KernelTable* table = fp.kernel ? fp.kernel : (fp.simd ? simd_table() : nullptr);
   const bool pack = table != nullptr && table != contact::kernels_scalar();
   if (!table) table = contact::kernels_scalar();

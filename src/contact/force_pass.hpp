@@ -2,14 +2,12 @@
 // The force pass evaluates the contact laws (src/contact/laws/, composed per pair in
 // contact/pair_eval.hpp) for every listed pair, updates the per-pair history, scatters
 // forces and torques in a fixed order (see PairList), and returns what this step
-// dissipated, channel by channel, for the energy ledger. Per block of rows it runs two
-// phases:
-//   kernel   the pair loop over the block's pairs (contact/pair_loop.hpp): packs of pairs
-//            on the best SIMD instruction set the CPU has (chosen at run time among those
-//            the build compiled, CMake option WETDEM_SIMD), the remainder one by one,
-//            writing each pair's force and torques to scratch arrays;
-//   scatter  a plain loop adding them to the particles, in pair order.
-// Contributions to particles of other blocks are added afterwards, in pair order.
+// dissipated, channel by channel, for the energy ledger. Per block of rows it runs the
+// pair loop over the block's pairs (contact/pair_loop.hpp): packs of pairs on the best
+// SIMD instruction set the CPU has (chosen at run time among those the build compiled,
+// CMake option WETDEM_SIMD), the remainder one by one; every 512 pairs, a plain loop adds
+// their forces and torques to the particles of the block, in pair order. Contributions to
+// particles of later blocks are added afterwards (spill phase), in pair order.
 // Energy accounting: docs/model.md §5 and contact/pair_eval.hpp.
 #include <cstdint>
 #include <vector>
@@ -49,11 +47,11 @@ const char* simd_kernel_name();
 std::vector<const contact::KernelTable*> simd_kernels_here();
 
 /// Scratch space of the force pass, sized at rebuilds (no allocation in the step loop):
-/// the packed particle records, the force on i and the two torques of every pair,
-/// written by the kernel phase and read by the scatter phase.
+/// the packed particle records, and the share of j of every pair whose j lies in a later
+/// block, written by the pair loop and added by the spill phase.
 struct ForceScratch {
   std::vector<HotParticle> hot;  ///< packed at the start of every pass
-  std::vector<double> pfx, pfy, ptqi, ptqj;
+  std::vector<double> spill_fx, spill_fy, spill_tq;  ///< per spill slot: −F and the torque on j
   std::vector<StepTotals> block_totals;
   void resize(const PairList& pl);
 };

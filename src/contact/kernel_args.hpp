@@ -50,8 +50,13 @@ struct KernelArgs {
   const double *cap_f0 = nullptr, *cap_k = nullptr, *s_max = nullptr, *ec_smax = nullptr;
   double *xi = nullptr, *fdn = nullptr, *fdt = nullptr;
   std::uint8_t* flags = nullptr;
-  // per-pair results for the scatter phase
-  double *pfx = nullptr, *pfy = nullptr, *ptq_i = nullptr, *ptq_j = nullptr;
+  // the scatter (contact/pair_loop.hpp, scatter_chunk): forces and torques of the
+  // particles; the rows of a block are the particles [b·block_rows, (b+1)·block_rows); a
+  // pair whose j lies in a later block leaves its share of j in its spill slot
+  double *fx = nullptr, *fy = nullptr, *tq = nullptr;
+  std::int32_t block_rows = 0;
+  const std::int32_t* spill_slot = nullptr;
+  double *spill_fx = nullptr, *spill_fy = nullptr, *spill_tq = nullptr;
   // laws and box
   PairLaws law;
   double lx = 0, ly = 0;

@@ -1,7 +1,8 @@
 #pragma once
 // The pair loop, written once: fetch a pack of pairs, call the evaluator
-// (contact/pair_eval.hpp), store the results and sum the losses. A "lanes" policy says
-// how W pairs are fetched and stored:
+// (contact/pair_eval.hpp), store the results and sum the losses; every Chunk::size pairs,
+// scatter their forces into the particles (while the results are still in L1). A "lanes"
+// policy says how W pairs are fetched and stored:
 //   SoaLanes    one pair from the particle arrays (the reference loop);
 //   HotLanes    one pair from the packed records (the remainder of a SIMD loop);
 //   PackLanes   W = xsimd::batch<double, A>::size pairs from the packed records.
@@ -341,6 +342,78 @@ struct PackLanes {
 };
 #endif
 
+/// The forces and torques of up to `size` consecutive pairs [base, base + size), between
+/// the loop and the scatter.
+struct Chunk {
+  static constexpr std::int32_t size = 512;  // 16 KB: stays in L1 with the records it came from
+  alignas(64) double fx[size], fy[size], tq_i[size], tq_j[size];
+  std::int32_t base = 0;
+};
+
+/// The scatter of a block's pairs into the particles, in pair order. Pairs are sorted by i,
+/// so the contributions to i of one row are summed in registers and added to fx[i] once,
+/// when the row ends: f_i = (what i received before as a j of earlier rows) + (own row sum);
+/// no later pair of the block writes to a row once it has begun (j > i), so that is the
+/// same number whenever it is added. −F goes to j when j is in the block, otherwise to the
+/// pair's spill slot, which the spill phase adds (contact/force_pass.cpp). The row being
+/// summed is carried from one chunk to the next.
+struct RowScatter {
+  std::int32_t bhi = 0;  ///< first row after the block
+  std::int32_t cur = -1;
+  double ax = 0, ay = 0, at = 0;
+};
+
+inline void scatter_chunk(const KernelArgs& a, RowScatter& rs, const Chunk& ch, std::int32_t q0, std::int32_t q1) {
+  double* __restrict fx = a.fx;
+  double* __restrict fy = a.fy;
+  double* __restrict tq = a.tq;
+  const std::int32_t* __restrict pi = a.pi;
+  const std::int32_t* __restrict pj = a.pj;
+  const std::int32_t bhi = rs.bhi;
+  std::int32_t cur = rs.cur;
+  double ax = rs.ax, ay = rs.ay, at = rs.at;
+  for (std::int32_t q = q0; q < q1; ++q) {
+    const std::int32_t k = q - ch.base;
+    const std::int32_t i = pi[q], j = pj[q];
+    if (i != cur) {
+      if (cur >= 0) {
+        fx[cur] += ax;
+        fy[cur] += ay;
+        tq[cur] += at;
+      }
+      cur = i;
+      ax = ch.fx[k];
+      ay = ch.fy[k];
+      at = ch.tq_i[k];
+    } else {
+      ax += ch.fx[k];
+      ay += ch.fy[k];
+      at += ch.tq_i[k];
+    }
+    if (j < bhi) {  // j > i ≥ the block's first row
+      fx[j] -= ch.fx[k];
+      fy[j] -= ch.fy[k];
+      tq[j] += ch.tq_j[k];
+    } else {
+      const std::int32_t slot = a.spill_slot[q];
+      a.spill_fx[slot] = ch.fx[k];
+      a.spill_fy[slot] = ch.fy[k];
+      a.spill_tq[slot] = ch.tq_j[k];
+    }
+  }
+  rs.cur = cur;
+  rs.ax = ax;
+  rs.ay = ay;
+  rs.at = at;
+}
+
+inline void scatter_flush(const KernelArgs& a, const RowScatter& rs) {
+  if (rs.cur < 0) return;
+  a.fx[rs.cur] += rs.ax;
+  a.fy[rs.cur] += rs.ay;
+  a.tq[rs.cur] += rs.at;
+}
+
 /// Loss and virial sums, per lane.
 /// (Parentheses, not braces: `batch{0.0}` is xsimd's per-lane initializer list.)
 template <class T>
@@ -393,7 +466,7 @@ WETDEM_INLINE void fetch_pairs(const KernelArgs& a, std::int32_t q, Fetched<type
 
 template <class L, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
 WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetched<typename L::T>& f,
-                                Sums<typename L::T>& s) {
+                                Sums<typename L::T>& s, Chunk& ch) {
   using T = typename L::T;
   const T& k_le = f.k_le;
   const PairOut<T> o = evaluate_pair<Capillary, Sample, Rule>(f.in, f.g, a.law);
@@ -401,10 +474,10 @@ WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetch
   L::store(a.fdn, q, o.fdn);
   L::store(a.fdt, q, o.fdt);
   L::template store_flags<Capillary>(a.flags, q, o.contact, o.bridge);
-  L::store(a.pfx, q, o.fx);
-  L::store(a.pfy, q, o.fy);
-  L::store(a.ptq_i, q, o.tq_i);
-  L::store(a.ptq_j, q, o.tq_j);
+  L::store(ch.fx, q - ch.base, o.fx);
+  L::store(ch.fy, q - ch.base, o.fy);
+  L::store(ch.tq_i, q - ch.base, o.tq_i);
+  L::store(ch.tq_j, q - ch.base, o.tq_j);
   if (a.ledger) {
     s.damp_n = s.damp_n + o.damp_n;
     s.damp_t = s.damp_t + o.damp_t;
@@ -434,10 +507,10 @@ WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetch
 
 
 template <class L, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
-WETDEM_INLINE void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename L::T>& s) {
+WETDEM_INLINE void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename L::T>& s, Chunk& ch) {
   Fetched<typename L::T> f;
   fetch_pairs<L, Periodic, Capillary, Sample>(a, q, f);
-  finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, f, s);
+  finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, f, s, ch);
 }
 
 template <class L>
@@ -457,30 +530,43 @@ inline void add_sums(const Sums<typename L::T>& s, StepTotals& t) {
   t.le_fy += L::sum(s.le_fy);
 }
 
-/// The pairs [q0, q1): whole packs with L, the rest one by one with Tail.
+/// The pairs [q0, q1) of one block, chunk by chunk: whole packs with L, the rest of the
+/// block one by one with Tail, then the chunk's scatter. (Chunk::size is a multiple of every
+/// pack width, so the packs are the same as without chunks.)
 template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
 void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
+  static_assert(Chunk::size % L::W == 0);
   out = StepTotals{};
-  std::int32_t q = q0;
-  if constexpr (L::W > 1) {
-    // software-pipelined: the next pack is fetched and its square root and division
-    // issued before the current one is finished (the same operations on the same numbers)
-    Sums<typename L::T> s;
-    if (q + L::W <= q1) {
-      Fetched<typename L::T> cur, next;
-      fetch_pairs<L, Periodic, Capillary, Sample>(a, q, cur);
-      for (; q + 2 * L::W <= q1; q += L::W) {
-        fetch_pairs<L, Periodic, Capillary, Sample>(a, q + L::W, next);
-        finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, cur, s);
-        cur = next;
-      }
-      finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, cur, s);
-      q += L::W;
-    }
-    add_sums<L>(s, out);
-  }
+  if (q0 >= q1) return;
+  Chunk ch;
+  RowScatter rs;
+  rs.bhi = (a.pi[q0] / a.block_rows + 1) * a.block_rows;
+  Sums<typename L::T> s;
   Sums<double> r;
-  for (; q < q1; ++q) pair_lanes<Tail, Periodic, Capillary, Sample, Rule>(a, q, r);
+  for (std::int32_t c = q0; c < q1; c += Chunk::size) {
+    const std::int32_t ce = c + Chunk::size < q1 ? c + Chunk::size : q1;
+    ch.base = c;
+    std::int32_t q = c;
+    if constexpr (L::W > 1) {
+      // software-pipelined: the next pack is fetched and its square root and division
+      // issued before the current one is finished (the same operations on the same numbers)
+      if (q + L::W <= ce) {
+        Fetched<typename L::T> cur, next;
+        fetch_pairs<L, Periodic, Capillary, Sample>(a, q, cur);
+        for (; q + 2 * L::W <= ce; q += L::W) {
+          fetch_pairs<L, Periodic, Capillary, Sample>(a, q + L::W, next);
+          finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, cur, s, ch);
+          cur = next;
+        }
+        finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, cur, s, ch);
+        q += L::W;
+      }
+    }
+    for (; q < ce; ++q) pair_lanes<Tail, Periodic, Capillary, Sample, Rule>(a, q, r, ch);
+    scatter_chunk(a, rs, ch, c, ce);
+  }
+  scatter_flush(a, rs);
+  if constexpr (L::W > 1) add_sums<L>(s, out);
   add_sums<Tail>(r, out);
 }
 
