@@ -104,56 +104,59 @@ WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx, B (
 }
 
 #if defined(__AVX512F__) && XSIMD_WITH_AVX512BW
-// Eight records of 8 doubles, transposed in registers: 8 unpacks + 8 + 6 128-bit shuffles.
-WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx, xsimd::batch<double, xsimd::avx512bw> (&f)[6],
-                       xsimd::avx512bw) {
-  const __m512d r0 = _mm512_load_pd(&h[idx[0]].x), r1 = _mm512_load_pd(&h[idx[1]].x);
-  const __m512d r2 = _mm512_load_pd(&h[idx[2]].x), r3 = _mm512_load_pd(&h[idx[3]].x);
-  const __m512d r4 = _mm512_load_pd(&h[idx[4]].x), r5 = _mm512_load_pd(&h[idx[5]].x);
-  const __m512d r6 = _mm512_load_pd(&h[idx[6]].x), r7 = _mm512_load_pd(&h[idx[7]].x);
-  const __m512d t0 = _mm512_unpacklo_pd(r0, r1), t1 = _mm512_unpackhi_pd(r0, r1);
-  const __m512d t2 = _mm512_unpacklo_pd(r2, r3), t3 = _mm512_unpackhi_pd(r2, r3);
-  const __m512d t4 = _mm512_unpacklo_pd(r4, r5), t5 = _mm512_unpackhi_pd(r4, r5);
-  const __m512d t6 = _mm512_unpacklo_pd(r6, r7), t7 = _mm512_unpackhi_pd(r6, r7);
+// The 8×8 transpose in registers: out[k][l] = r[l][k] (8 unpacks + 16 128-bit shuffles;
+// the outputs a caller does not use are never computed once inlined).
+WETDEM_INLINE void transpose8x8(const __m512d (&r)[8], __m512d (&out)[8]) {
+  const __m512d t0 = _mm512_unpacklo_pd(r[0], r[1]), t1 = _mm512_unpackhi_pd(r[0], r[1]);
+  const __m512d t2 = _mm512_unpacklo_pd(r[2], r[3]), t3 = _mm512_unpackhi_pd(r[2], r[3]);
+  const __m512d t4 = _mm512_unpacklo_pd(r[4], r[5]), t5 = _mm512_unpackhi_pd(r[4], r[5]);
+  const __m512d t6 = _mm512_unpacklo_pd(r[6], r[7]), t7 = _mm512_unpackhi_pd(r[6], r[7]);
   // 128-bit chunk k of t0 is (r0[2k], r1[2k]); gather chunks 0 and 2 (fields 0 and 4) ...
   const __m512d u0 = _mm512_shuffle_f64x2(t0, t2, 0x88), u4 = _mm512_shuffle_f64x2(t4, t6, 0x88);
   const __m512d u1 = _mm512_shuffle_f64x2(t1, t3, 0x88), u5 = _mm512_shuffle_f64x2(t5, t7, 0x88);
   // ... and chunks 1 and 3 (fields 2 and 6)
   const __m512d u2 = _mm512_shuffle_f64x2(t0, t2, 0xDD), u6 = _mm512_shuffle_f64x2(t4, t6, 0xDD);
   const __m512d u3 = _mm512_shuffle_f64x2(t1, t3, 0xDD), u7 = _mm512_shuffle_f64x2(t5, t7, 0xDD);
-  f[0] = _mm512_shuffle_f64x2(u0, u4, 0x88);  // x
-  f[4] = _mm512_shuffle_f64x2(u0, u4, 0xDD);  // w
-  f[1] = _mm512_shuffle_f64x2(u1, u5, 0x88);  // y
-  f[5] = _mm512_shuffle_f64x2(u1, u5, 0xDD);  // r
-  f[2] = _mm512_shuffle_f64x2(u2, u6, 0x88);  // vx
-  f[3] = _mm512_shuffle_f64x2(u3, u7, 0x88);  // vy
+  out[0] = _mm512_shuffle_f64x2(u0, u4, 0x88);
+  out[4] = _mm512_shuffle_f64x2(u0, u4, 0xDD);
+  out[1] = _mm512_shuffle_f64x2(u1, u5, 0x88);
+  out[5] = _mm512_shuffle_f64x2(u1, u5, 0xDD);
+  out[2] = _mm512_shuffle_f64x2(u2, u6, 0x88);
+  out[6] = _mm512_shuffle_f64x2(u2, u6, 0xDD);
+  out[3] = _mm512_shuffle_f64x2(u3, u7, 0x88);
+  out[7] = _mm512_shuffle_f64x2(u3, u7, 0xDD);
+}
+
+// Eight records of 8 doubles, transposed in registers (fields x y vx vy w r of each).
+WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx, xsimd::batch<double, xsimd::avx512bw> (&f)[6],
+                              xsimd::avx512bw) {
+  __m512d r[8], t[8];
+  for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&h[idx[l]].x);
+  transpose8x8(r, t);
+  for (int k = 0; k < 6; ++k) f[k] = t[k];
 }
 #endif
 
 #if defined(__AVX2__) && XSIMD_WITH_AVX2
+// The 4×4 transpose in registers: out[k][l] = r[l][k].
+WETDEM_INLINE void transpose4x4(__m256d r0, __m256d r1, __m256d r2, __m256d r3, __m256d (&out)[4]) {
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // (x0 x1 vx0 vx1), (y0 y1 vy0 vy1)
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  out[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  out[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
 // Four records: two 4×4 transposes of their halves (x y vx vy | w r pad pad).
 WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx, xsimd::batch<double, xsimd::avx2> (&f)[6], xsimd::avx2) {
-  const double* p0 = &h[idx[0]].x;
-  const double* p1 = &h[idx[1]].x;
-  const double* p2 = &h[idx[2]].x;
-  const double* p3 = &h[idx[3]].x;
-  {
-    const __m256d r0 = _mm256_load_pd(p0), r1 = _mm256_load_pd(p1), r2 = _mm256_load_pd(p2), r3 = _mm256_load_pd(p3);
-    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // (x0 x1 vx0 vx1), (y0 y1 vy0 vy1)
-    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-    f[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
-    f[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
-    f[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
-    f[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
-  }
-  {
-    const __m256d r0 = _mm256_load_pd(p0 + 4), r1 = _mm256_load_pd(p1 + 4), r2 = _mm256_load_pd(p2 + 4),
-                  r3 = _mm256_load_pd(p3 + 4);
-    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // (w0 w1 . .), (r0 r1 . .)
-    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-    f[4] = _mm256_permute2f128_pd(t0, t2, 0x20);
-    f[5] = _mm256_permute2f128_pd(t1, t3, 0x20);
-  }
+  const double* p[4] = {&h[idx[0]].x, &h[idx[1]].x, &h[idx[2]].x, &h[idx[3]].x};
+  __m256d lo[4], hi[4];
+  transpose4x4(_mm256_load_pd(p[0]), _mm256_load_pd(p[1]), _mm256_load_pd(p[2]), _mm256_load_pd(p[3]), lo);
+  transpose4x4(_mm256_load_pd(p[0] + 4), _mm256_load_pd(p[1] + 4), _mm256_load_pd(p[2] + 4), _mm256_load_pd(p[3] + 4), hi);
+  for (int k = 0; k < 4; ++k) f[k] = lo[k];
+  f[4] = hi[0];
+  f[5] = hi[1];
 }
 #endif
 
@@ -190,24 +193,12 @@ inline void pack_hot<xsimd::avx512bw>(HotParticle* h, const double* x, const dou
   std::size_t k = lo;
   const __m512d half = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
   for (; k + 8 <= hi; k += 8) {
-    const __m512d r0 = _mm512_loadu_pd(x + k), r1 = _mm512_loadu_pd(y + k);
-    const __m512d r2 = _mm512_loadu_pd(vx + k), r3 = _mm512_loadu_pd(vy + k);
-    const __m512d r4 = _mm512_loadu_pd(w + k), r5 = _mm512_mul_pd(half, _mm512_loadu_pd(d + k));
-    const __m512d t0 = _mm512_unpacklo_pd(r0, r1), t1 = _mm512_unpackhi_pd(r0, r1);
-    const __m512d t2 = _mm512_unpacklo_pd(r2, r3), t3 = _mm512_unpackhi_pd(r2, r3);
-    const __m512d t4 = _mm512_unpacklo_pd(r4, r5), t5 = _mm512_unpackhi_pd(r4, r5);
-    const __m512d u0 = _mm512_shuffle_f64x2(t0, t2, 0x88), u4 = _mm512_shuffle_f64x2(t4, zero, 0x88);
-    const __m512d u1 = _mm512_shuffle_f64x2(t1, t3, 0x88), u5 = _mm512_shuffle_f64x2(t5, zero, 0x88);
-    const __m512d u2 = _mm512_shuffle_f64x2(t0, t2, 0xDD), u6 = _mm512_shuffle_f64x2(t4, zero, 0xDD);
-    const __m512d u3 = _mm512_shuffle_f64x2(t1, t3, 0xDD), u7 = _mm512_shuffle_f64x2(t5, zero, 0xDD);
-    _mm512_store_pd(&h[k + 0].x, _mm512_shuffle_f64x2(u0, u4, 0x88));
-    _mm512_store_pd(&h[k + 4].x, _mm512_shuffle_f64x2(u0, u4, 0xDD));
-    _mm512_store_pd(&h[k + 1].x, _mm512_shuffle_f64x2(u1, u5, 0x88));
-    _mm512_store_pd(&h[k + 5].x, _mm512_shuffle_f64x2(u1, u5, 0xDD));
-    _mm512_store_pd(&h[k + 2].x, _mm512_shuffle_f64x2(u2, u6, 0x88));
-    _mm512_store_pd(&h[k + 6].x, _mm512_shuffle_f64x2(u2, u6, 0xDD));
-    _mm512_store_pd(&h[k + 3].x, _mm512_shuffle_f64x2(u3, u7, 0x88));
-    _mm512_store_pd(&h[k + 7].x, _mm512_shuffle_f64x2(u3, u7, 0xDD));
+    const __m512d fields[8] = {_mm512_loadu_pd(x + k), _mm512_loadu_pd(y + k), _mm512_loadu_pd(vx + k),
+                               _mm512_loadu_pd(vy + k), _mm512_loadu_pd(w + k),
+                               _mm512_mul_pd(half, _mm512_loadu_pd(d + k)), zero, zero};
+    __m512d rec[8];
+    transpose8x8(fields, rec);
+    for (int l = 0; l < 8; ++l) _mm512_store_pd(&h[k + l].x, rec[l]);
   }
   pack_hot_scalar(h, x, y, vx, vy, w, d, k, hi);
 }
@@ -215,25 +206,19 @@ inline void pack_hot<xsimd::avx512bw>(HotParticle* h, const double* x, const dou
 
 #if defined(__AVX2__) && XSIMD_WITH_AVX2
 // Four particles: two 4×4 transposes into the two 32-byte halves of their records.
-inline void transpose4_store(double* p0, double* p1, double* p2, double* p3, __m256d r0, __m256d r1, __m256d r2,
-                             __m256d r3) {
-  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-  _mm256_store_pd(p0, _mm256_permute2f128_pd(t0, t2, 0x20));
-  _mm256_store_pd(p1, _mm256_permute2f128_pd(t1, t3, 0x20));
-  _mm256_store_pd(p2, _mm256_permute2f128_pd(t0, t2, 0x31));
-  _mm256_store_pd(p3, _mm256_permute2f128_pd(t1, t3, 0x31));
-}
 template <>
 inline void pack_hot<xsimd::avx2>(HotParticle* h, const double* x, const double* y, const double* vx, const double* vy,
                                   const double* w, const double* d, std::size_t lo, std::size_t hi) {
   std::size_t k = lo;
   const __m256d half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd();
   for (; k + 4 <= hi; k += 4) {
-    transpose4_store(&h[k].x, &h[k + 1].x, &h[k + 2].x, &h[k + 3].x, _mm256_loadu_pd(x + k), _mm256_loadu_pd(y + k),
-                     _mm256_loadu_pd(vx + k), _mm256_loadu_pd(vy + k));
-    transpose4_store(&h[k].omega, &h[k + 1].omega, &h[k + 2].omega, &h[k + 3].omega, _mm256_loadu_pd(w + k),
-                     _mm256_mul_pd(half, _mm256_loadu_pd(d + k)), zero, zero);
+    __m256d a[4], b[4];
+    transpose4x4(_mm256_loadu_pd(x + k), _mm256_loadu_pd(y + k), _mm256_loadu_pd(vx + k), _mm256_loadu_pd(vy + k), a);
+    transpose4x4(_mm256_loadu_pd(w + k), _mm256_mul_pd(half, _mm256_loadu_pd(d + k)), zero, zero, b);
+    for (int l = 0; l < 4; ++l) {
+      _mm256_store_pd(&h[k + l].x, a[l]);
+      _mm256_store_pd(&h[k + l].omega, b[l]);
+    }
   }
   pack_hot_scalar(h, x, y, vx, vy, w, d, k, hi);
 }
