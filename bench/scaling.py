@@ -43,7 +43,9 @@ def main():
     ap.add_argument("--reps", type=int, default=2)
     ap.add_argument("--budget", type=float, default=4e9, help="particle-steps per timed run")
     ap.add_argument("--wetdem", default=os.path.join(C.ROOT, "build", "release", "apps", "wetdem", "wetdem"))
-    ap.add_argument("--work", default=os.path.join(C.ROOT, "build", "bench_lammps"))
+    # its own folder: the 843-disk inputs it writes (another velocity kick) must not replace
+    # those of compare_lammps.py, which bench/ab_runs.py reads
+    ap.add_argument("--work", default=os.path.join(C.ROOT, "build", "bench_scaling"))
     ap.add_argument("--out", default="")
     a = ap.parse_args()
     C.ensure_lammps()
