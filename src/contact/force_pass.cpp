@@ -170,13 +170,12 @@ StepTotals force_pass(Particles& p, PairList& pl, const Domain& dom, const Force
                       bool sample, int threads) {
   if (sc.block_totals.size() != pl.n_blocks() || sc.spill_fx.size() != static_cast<std::size_t>(pl.n_spill)) sc.resize(pl);
   const contact::KernelTable* table = fp.kernel ? fp.kernel : (fp.simd ? simd_table() : nullptr);
-  const bool pack = table != nullptr && table != contact::kernels_scalar();
   if (!table) table = contact::kernels_scalar();
-  if (pack && sc.hot.size() != p.size()) sc.hot.resize(p.size());
+  if (table->pack && sc.hot.size() != p.size()) sc.hot.resize(p.size());
   const contact::KernelArgs a = kernel_args(p, pl, dom, fp, sc);
   const contact::KernelFn kernel =
       table->fn[dom.periodic() ? 1 : 0][fp.wet ? 1 : 0][sample ? 1 : 0][static_cast<int>(fp.tangential.rule)];
-  return run_pass(p, pl, a, kernel, fp, sc, threads, pack ? table->pack : nullptr);
+  return run_pass(p, pl, a, kernel, fp, sc, threads, table->pack);
 }
 
 }  // namespace wetdem

@@ -79,7 +79,7 @@ struct KernelTable {
   const char* name;  ///< "avx512", "avx2", "neon", "scalar"
   int width;         ///< pairs per pack
   KernelFn fn[2][2][2][laws::kSlipRules];
-  PackFn pack;
+  PackFn pack;  ///< fills the records its loops read; nullptr for the reference (it reads the arrays)
 };
 
 // Defined by the translation units of src/contact/arch/ that the build compiles (CMake

@@ -17,7 +17,6 @@
 // with its own WETDEM_ARCH_NS) and by force_pass.cpp (the reference).
 #include <cstddef>
 #include <cstdint>
-#include <type_traits>
 
 #include "contact/kernel_args.hpp"
 #include "neighbor/domain.hpp"
@@ -45,6 +44,7 @@ inline std::uint8_t new_flags(std::uint8_t f, bool contact, bool bridge) {
 struct SoaLanes {
   using T = double;
   static constexpr int W = 1;
+  static constexpr PackFn pack = nullptr;  ///< the loop reads the particle arrays: no records to pack
   WETDEM_INLINE static void particles(const KernelArgs& a, std::int32_t q, PairIn<double>& in) {
     const std::int32_t i = a.pi[q], j = a.pj[q];
     in.dx = a.x[i] - a.x[j];
@@ -295,6 +295,7 @@ struct PackLanes {
   using T = xsimd::batch<double, A>;
   using M = xsimd::batch_bool<double, A>;
   static constexpr int W = static_cast<int>(T::size);
+  static constexpr PackFn pack = &pack_hot<A>;  ///< the records this loop reads
   WETDEM_INLINE static void particles(const KernelArgs& a, std::int32_t q, PairIn<T>& in) {
     T fi[6], fj[6];
     gather_hot(a.hot, a.pi + q, fi, A{});
@@ -348,6 +349,13 @@ struct RowScatter {
   double ax = 0, ay = 0, at = 0;
 };
 
+/// Add the sum of row i to its particle.
+WETDEM_INLINE void add_row(const KernelArgs& a, std::int32_t i, double ax, double ay, double at) {
+  a.fx[i] += ax;
+  a.fy[i] += ay;
+  a.tq[i] += at;
+}
+
 inline void scatter_chunk(const KernelArgs& a, RowScatter& rs, const Chunk& ch, std::int32_t q0, std::int32_t q1) {
   double* __restrict fx = a.fx;
   double* __restrict fy = a.fy;
@@ -361,11 +369,7 @@ inline void scatter_chunk(const KernelArgs& a, RowScatter& rs, const Chunk& ch, 
     const std::int32_t k = q - ch.base;
     const std::int32_t i = pi[q], j = pj[q];
     if (i != cur) {
-      if (cur >= 0) {
-        fx[cur] += ax;
-        fy[cur] += ay;
-        tq[cur] += at;
-      }
+      if (cur >= 0) add_row(a, cur, ax, ay, at);
       cur = i;
       ax = ch.fx[k];
       ay = ch.fy[k];
@@ -393,10 +397,7 @@ inline void scatter_chunk(const KernelArgs& a, RowScatter& rs, const Chunk& ch, 
 }
 
 inline void scatter_flush(const KernelArgs& a, const RowScatter& rs) {
-  if (rs.cur < 0) return;
-  a.fx[rs.cur] += rs.ax;
-  a.fy[rs.cur] += rs.ay;
-  a.tq[rs.cur] += rs.at;
+  if (rs.cur >= 0) add_row(a, rs.cur, rs.ax, rs.ay, rs.at);
 }
 
 /// Loss and virial sums, per lane.
@@ -490,7 +491,6 @@ WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetch
   }
 }
 
-
 template <class L, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
 WETDEM_INLINE void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename L::T>& s, Chunk& ch) {
   Fetched<typename L::T> f;
@@ -564,13 +564,9 @@ constexpr void fill_rules(KernelTable& t) {
 }
 
 /// Every variant of the loop for one lanes policy.
-template <class L, class Tail, class A = void>
+template <class L, class Tail>
 constexpr KernelTable make_kernel_table(const char* name) {
-  KernelTable t{name, L::W, {}, nullptr};
-  if constexpr (std::is_void_v<A>)
-    t.pack = &pack_hot_scalar;
-  else
-    t.pack = &pack_hot<A>;
+  KernelTable t{name, L::W, {}, L::pack};
   fill_rules<L, Tail, false, false, false>(t);
   fill_rules<L, Tail, false, false, true>(t);
   fill_rules<L, Tail, false, true, false>(t);

@@ -6,7 +6,7 @@
 
 namespace wetdem::contact {
 namespace {
-constexpr KernelTable kTable = make_kernel_table<PackLanes<xsimd::avx2>, HotLanes, xsimd::avx2>("avx2");
+constexpr KernelTable kTable = make_kernel_table<PackLanes<xsimd::avx2>, HotLanes>("avx2");
 }
 const KernelTable* kernels_avx2() { return &kTable; }
 }  // namespace wetdem::contact

@@ -10,7 +10,7 @@
 
 namespace wetdem::contact {
 namespace {
-constexpr KernelTable kTable = make_kernel_table<PackLanes<xsimd::avx512bw>, HotLanes, xsimd::avx512bw>("avx512");
+constexpr KernelTable kTable = make_kernel_table<PackLanes<xsimd::avx512bw>, HotLanes>("avx512");
 }
 const KernelTable* kernels_avx512() { return &kTable; }
 }  // namespace wetdem::contact
