@@ -518,6 +518,32 @@ inline void add_sums(const Sums<typename L::T>& s, StepTotals& t) {
 /// The pairs [q0, q1) of one block, chunk by chunk: whole packs with L, the rest of the
 /// block one by one with Tail, then the chunk's scatter. (Chunk::size is a multiple of every
 /// pack width, so the packs are the same as without chunks.)
+/// How far ahead of the pack being fetched the loop prefetches (pairs): about a thousand
+/// cycles of work, more than a miss to the last-level cache takes.
+inline constexpr std::int32_t kPrefetchAhead = 64;
+
+/// Prefetch the pair data of the pairs [q, q + W) and the records of their j (the i
+/// records are read in order; the hardware prefetcher finds those). Only when the records
+/// outgrow the L2 cache (KernelArgs::prefetch): below that it costs more than it saves.
+template <int W, bool Capillary>
+WETDEM_INLINE void prefetch_pairs(const KernelArgs& a, std::int32_t q, std::int32_t q1) {
+  __builtin_prefetch(a.dsum_half + q);
+  __builtin_prefetch(a.m_red + q);
+  __builtin_prefetch(a.xi + q, 1);
+  __builtin_prefetch(a.fdn + q, 1);
+  __builtin_prefetch(a.fdt + q, 1);
+  __builtin_prefetch(a.pi + q);
+  __builtin_prefetch(a.pj + q);
+  if constexpr (Capillary) {
+    __builtin_prefetch(a.cap_f0 + q);
+    __builtin_prefetch(a.cap_k + q);
+    __builtin_prefetch(a.s_max + q);
+    __builtin_prefetch(a.ec_smax + q);
+  }
+  if (q + W <= q1)
+    for (int l = 0; l < W; ++l) __builtin_prefetch(&a.hot[a.pj[q + l]]);
+}
+
 template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
 void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
   static_assert(Chunk::size % L::W == 0);
@@ -539,6 +565,7 @@ void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals
         Fetched<typename L::T> cur, next;
         fetch_pairs<L, Periodic, Capillary, Sample>(a, q, cur);
         for (; q + 2 * L::W <= ce; q += L::W) {
+          if (a.prefetch) prefetch_pairs<L::W, Capillary>(a, q + kPrefetchAhead, q1);
           fetch_pairs<L, Periodic, Capillary, Sample>(a, q + L::W, next);
           finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, cur, s, ch);
           cur = next;
