@@ -1,26 +1,19 @@
 # The version every output reports (wetdem --version, summary.json, OUT/config.toml):
-# PROJECT_VERSION from project(), plus the git commit of the source tree at configure time.
-# A source tree without git (a release tarball, a Debian source package) still builds:
-# the commit is then "unknown". Sets WETDEM_GIT_COMMIT and writes
-# ${PROJECT_BINARY_DIR}/generated/wetdem_version.hpp.
-set(WETDEM_GIT_COMMIT "unknown")
-find_package(Git QUIET)
-if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
-  execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${PROJECT_SOURCE_DIR}" rev-parse --short=12 HEAD
-                  OUTPUT_VARIABLE _commit OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc ERROR_QUIET)
-  if(_rc EQUAL 0 AND _commit)
-    set(WETDEM_GIT_COMMIT "${_commit}")
-    execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${PROJECT_SOURCE_DIR}" status --porcelain --untracked-files=no
-                    OUTPUT_VARIABLE _dirty OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc2 ERROR_QUIET)
-    if(_rc2 EQUAL 0 AND _dirty)
-      set(WETDEM_GIT_COMMIT "${WETDEM_GIT_COMMIT}-dirty")
-    endif()
-  endif()
+# PROJECT_VERSION from project(), plus the git commit of the source tree, written to
+# ${PROJECT_BINARY_DIR}/generated/wetdem_version.hpp by cmake/WetdemVersionStamp.cmake.
+# That runs now (configure) and at every build (target wetdem_version, which every library
+# layer and the command depend on): a stamp taken only at configure time went stale with
+# each `git pull` and rebuild, and outputs then named a commit they were not built from.
+set(_wetdem_stamp_args -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/wetdem_version.hpp
+    -DVERSION=${PROJECT_VERSION} -DTEMPLATE=${CMAKE_CURRENT_LIST_DIR}/wetdem_version.hpp.in
+    -P ${CMAKE_CURRENT_LIST_DIR}/WetdemVersionStamp.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${_wetdem_stamp_args} RESULT_VARIABLE _wetdem_stamp_rc)
+if(NOT _wetdem_stamp_rc EQUAL 0)
+  message(FATAL_ERROR "cmake/WetdemVersionStamp.cmake failed (${_wetdem_stamp_rc})")
 endif()
-if(WETDEM_GIT_COMMIT STREQUAL "unknown")
-  set(WETDEM_VERSION_FULL "${PROJECT_VERSION} (commit unknown)")
-else()
-  set(WETDEM_VERSION_FULL "${PROJECT_VERSION} (git ${WETDEM_GIT_COMMIT})")
-endif()
-message(STATUS "wetdem version ${WETDEM_VERSION_FULL}")
-configure_file("${CMAKE_CURRENT_LIST_DIR}/wetdem_version.hpp.in" "${PROJECT_BINARY_DIR}/generated/wetdem_version.hpp" @ONLY)
+file(STRINGS ${PROJECT_BINARY_DIR}/generated/wetdem_version.hpp _wetdem_full REGEX "WETDEM_VERSION_FULL")
+string(REGEX REPLACE ".*\"(.*)\".*" "\\1" _wetdem_full "${_wetdem_full}")
+message(STATUS "wetdem version ${_wetdem_full}")
+add_custom_target(wetdem_version COMMAND ${CMAKE_COMMAND} ${_wetdem_stamp_args}
+                  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/wetdem_version.hpp
+                  COMMENT "git commit for the version stamp" VERBATIM)

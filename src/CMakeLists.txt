@@ -18,6 +18,7 @@ endif()
 function(wetdem_layer name below)
   add_library(wd_${name} STATIC ${ARGN})
   target_link_libraries(wd_${name} PUBLIC wd_${below} PRIVATE wetdem_warnings)
+  add_dependencies(wd_${name} wetdem_version)  # generated/wetdem_version.hpp is current
 endfunction()
 
 wetdem_layer(state core state/particles.cpp)
