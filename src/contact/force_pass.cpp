@@ -54,9 +54,6 @@ const std::vector<const contact::KernelTable*>& simd_tables() {
 
 const contact::KernelTable* simd_table() { return simd_tables().empty() ? nullptr : simd_tables().front(); }
 
-// From this many particles the packed records (64 B each) no longer fit in L2.
-constexpr std::size_t kPrefetchMinParticles = 16384;
-
 contact::KernelArgs kernel_args(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp,
                                 ForceScratch& sc) {
   contact::KernelArgs a;
@@ -97,8 +94,7 @@ contact::KernelArgs kernel_args(Particles& p, PairList& pl, const Domain& dom, c
   a.le_vx = dom.le_vx;
   a.le_vy = dom.le_vy;
   a.ledger = fp.ledger;
-  // the records outgrow a 1–2 MiB L2 cache: prefetch ahead (measured in docs/performance.md)
-  a.prefetch = p.size() >= kPrefetchMinParticles;
+  a.prefetch = p.size() >= fp.prefetch_min_particles;
   return a;
 }
 

@@ -9,6 +9,7 @@
 // their forces and torques to the particles of the block, in pair order. Contributions to
 // particles of later blocks are added afterwards (spill phase), in pair order.
 // Energy accounting: docs/model.md §5 and contact/pair_eval.hpp.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -36,6 +37,10 @@ struct ForceParams {
   /// best one (`simd`) or the reference.
   const contact::KernelTable* kernel = nullptr;
   bool ledger = true;    ///< sum the losses (false only to measure their cost: bench/ab_force)
+  /// From this many particles the SIMD loop prefetches pair data and j records ahead: the
+  /// 64-byte records (N of them) no longer fit in a 1–2 MiB L2 (docs/performance.md, issue
+  /// 18 second round). It computes nothing differently; tests lower it to cover the path.
+  std::size_t prefetch_min_particles = 16384;
 };
 
 /// True when a SIMD pair loop is compiled in and runs on this CPU.

@@ -96,6 +96,38 @@ TEST(SimdKernel, BitIdenticalToTheScalarReference) {
           }
 }
 
+TEST(SimdKernel, PrefetchingAheadChangesNoBit) {
+  // the prefetch of large packs (ForceParams::prefetch_min_particles) on a small wet cell,
+  // periodic and not: the same forces, history and sums as without it, and (under ASan)
+  // no read outside the pair arrays near the end of the list
+  if (simd_kernels_here().empty()) GTEST_SKIP() << "no SIMD pair loop compiled in (WETDEM_SIMD=scalar) or none runs here";
+  for (const bool periodic : {false, true}) {
+    std::vector<std::string> sets = {"capillary.enabled=true"};
+    if (periodic) sets = {"scenario.type=lees_edwards", "lees_edwards.n_particles=300", "lees_edwards.compress_max_time=20"};
+    Simulation sim(resolve(test::tree(sets)));
+    for (int k = 0; k < 1500; ++k) sim.step();
+    for (const contact::KernelTable* kernel : simd_kernels_here()) {
+      SCOPED_TRACE(fmt::format("{} periodic {}", kernel->name, periodic));
+      Particles pa = sim.particles(), pb = sim.particles();
+      PairList la = sim.pairs(), lb = sim.pairs();
+      ForceParams fa = sim.force_params(), fb = sim.force_params();
+      fa.kernel = fb.kernel = kernel;
+      ASSERT_GT(fa.prefetch_min_particles, pa.size());  // off by default at this size
+      fb.prefetch_min_particles = 0;
+      ForceScratch sa, sb;
+      const StepTotals ta = force_pass(pa, la, sim.domain(), fa, sa, true, 1);
+      const StepTotals tb = force_pass(pb, lb, sim.domain(), fb, sb, true, 1);
+      EXPECT_EQ(std::memcmp(pa.fx.data(), pb.fx.data(), pa.fx.size() * sizeof(double)), 0);
+      EXPECT_EQ(std::memcmp(pa.fy.data(), pb.fy.data(), pa.fy.size() * sizeof(double)), 0);
+      EXPECT_EQ(std::memcmp(pa.tq.data(), pb.tq.data(), pa.tq.size() * sizeof(double)), 0);
+      EXPECT_EQ(std::memcmp(la.xi.data(), lb.xi.data(), la.xi.size() * sizeof(double)), 0);
+      EXPECT_EQ(la.flags, lb.flags);
+      EXPECT_EQ(std::memcmp(&ta, &tb, sizeof ta), 0);
+      EXPECT_GT(ta.damp_n, 0.0);  // pairs in contact: the loop did work
+    }
+  }
+}
+
 TEST(SimdKernel, LeesEdwardsImagesAreBitIdenticalToTheScalarReference) {
   // a wet Lees–Edwards box while it shears: pairs across the sliding boundary, with the
   // shifted image and the velocity jump, in every loop; Σ k F (the boundary work) agrees
