@@ -17,6 +17,36 @@ using namespace wetdem;
 
 namespace {
 
+/// The state of `sim` through one force pass with fa and one with fb, on copies.
+struct TwoPasses {
+  Particles pa, pb;
+  PairList la, lb;
+  StepTotals ta, tb;
+};
+
+TwoPasses two_passes(Simulation& sim, const ForceParams& fa, const ForceParams& fb, bool sample) {
+  TwoPasses r{sim.particles(), sim.particles(), sim.pairs(), sim.pairs(), {}, {}};
+  ForceScratch sa, sb;
+  r.ta = force_pass(r.pa, r.la, sim.domain(), fa, sa, sample, 1);
+  r.tb = force_pass(r.pb, r.lb, sim.domain(), fb, sb, sample, 1);
+  return r;
+}
+
+bool same(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+/// Forces, torques, history and flags of the two passes equal to the bit.
+void expect_same_bits(const TwoPasses& r) {
+  EXPECT_TRUE(same(r.pa.fx, r.pb.fx));
+  EXPECT_TRUE(same(r.pa.fy, r.pb.fy));
+  EXPECT_TRUE(same(r.pa.tq, r.pb.tq));
+  EXPECT_TRUE(same(r.la.xi, r.lb.xi));
+  EXPECT_TRUE(same(r.la.fdn, r.lb.fdn));
+  EXPECT_TRUE(same(r.la.fdt, r.lb.fdt));
+  EXPECT_EQ(r.la.flags, r.lb.flags);
+}
+
 void compare(const contact::KernelTable* kernel, bool periodic, bool wet, bool sample, const char* rule, bool switched) {
   const double L = 40.0;
   // a dense, fast gas: plenty of overlaps, slides, bridges forming and breaking
@@ -33,14 +63,12 @@ void compare(const contact::KernelTable* kernel, bool periodic, bool wet, bool s
   SimConfig c = test::particles_config(sets);
   Simulation sim(c, specs);
   for (int k = 0; k < 300; ++k) sim.step();  // develop contacts, springs and bridges
-  Particles pa = sim.particles(), pb = sim.particles();
-  PairList la = sim.pairs(), lb = sim.pairs();
   ForceParams fa = sim.force_params(), fb = sim.force_params();
   fa.simd = false;
   fb.kernel = kernel;
-  ForceScratch sa, sb;
-  const StepTotals ta = force_pass(pa, la, sim.domain(), fa, sa, sample, 1);
-  const StepTotals tb = force_pass(pb, lb, sim.domain(), fb, sb, sample, 1);
+  const TwoPasses r = two_passes(sim, fa, fb, sample);
+  const PairList& la = r.la;
+  const StepTotals &ta = r.ta, &tb = r.tb;
   ASSERT_GT(la.size(), 1000u);
   std::size_t touching = 0, bridged = 0;
   for (std::size_t q = 0; q < la.size(); ++q) {
@@ -51,16 +79,7 @@ void compare(const contact::KernelTable* kernel, bool periodic, bool wet, bool s
   if (wet) {
     EXPECT_GT(bridged, 100u);
   }
-  auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-  };
-  EXPECT_TRUE(same(pa.fx, pb.fx));
-  EXPECT_TRUE(same(pa.fy, pb.fy));
-  EXPECT_TRUE(same(pa.tq, pb.tq));
-  EXPECT_TRUE(same(la.xi, lb.xi));
-  EXPECT_TRUE(same(la.fdn, lb.fdn));
-  EXPECT_TRUE(same(la.fdt, lb.fdt));
-  EXPECT_EQ(la.flags, lb.flags);
+  expect_same_bits(r);
   EXPECT_EQ(ta.formed, tb.formed);
   EXPECT_EQ(ta.ruptured, tb.ruptured);
   auto near = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * (std::fabs(a) + std::fabs(b)) + 1e-300; };
@@ -108,22 +127,14 @@ TEST(SimdKernel, PrefetchingAheadChangesNoBit) {
     for (int k = 0; k < 1500; ++k) sim.step();
     for (const contact::KernelTable* kernel : simd_kernels_here()) {
       SCOPED_TRACE(fmt::format("{} periodic {}", kernel->name, periodic));
-      Particles pa = sim.particles(), pb = sim.particles();
-      PairList la = sim.pairs(), lb = sim.pairs();
       ForceParams fa = sim.force_params(), fb = sim.force_params();
       fa.kernel = fb.kernel = kernel;
-      ASSERT_GT(fa.prefetch_min_particles, pa.size());  // off by default at this size
+      ASSERT_GT(fa.prefetch_min_particles, sim.particles().size());  // off by default at this size
       fb.prefetch_min_particles = 0;
-      ForceScratch sa, sb;
-      const StepTotals ta = force_pass(pa, la, sim.domain(), fa, sa, true, 1);
-      const StepTotals tb = force_pass(pb, lb, sim.domain(), fb, sb, true, 1);
-      EXPECT_EQ(std::memcmp(pa.fx.data(), pb.fx.data(), pa.fx.size() * sizeof(double)), 0);
-      EXPECT_EQ(std::memcmp(pa.fy.data(), pb.fy.data(), pa.fy.size() * sizeof(double)), 0);
-      EXPECT_EQ(std::memcmp(pa.tq.data(), pb.tq.data(), pa.tq.size() * sizeof(double)), 0);
-      EXPECT_EQ(std::memcmp(la.xi.data(), lb.xi.data(), la.xi.size() * sizeof(double)), 0);
-      EXPECT_EQ(la.flags, lb.flags);
-      EXPECT_EQ(std::memcmp(&ta, &tb, sizeof ta), 0);
-      EXPECT_GT(ta.damp_n, 0.0);  // pairs in contact: the loop did work
+      const TwoPasses r = two_passes(sim, fa, fb, true);
+      expect_same_bits(r);
+      EXPECT_EQ(std::memcmp(&r.ta, &r.tb, sizeof r.ta), 0);  // the same loop: the same sums
+      EXPECT_GT(r.ta.damp_n, 0.0);  // pairs in contact: the loop did work
     }
   }
 }
@@ -142,18 +153,12 @@ TEST(SimdKernel, LeesEdwardsImagesAreBitIdenticalToTheScalarReference) {
   for (const contact::KernelTable* kernel : simd_kernels_here())
     for (bool sample : {false, true}) {
       SCOPED_TRACE(fmt::format("{} sample {}", kernel->name, sample));
-      Particles pa = sim.particles(), pb = sim.particles();
-      PairList la = sim.pairs(), lb = sim.pairs();
       ForceParams fa = sim.force_params(), fb = sim.force_params();
       fa.simd = false;
       fb.kernel = kernel;
-      ForceScratch sa, sb;
-      const StepTotals ta = force_pass(pa, la, sim.domain(), fa, sa, sample, 1);
-      const StepTotals tb = force_pass(pb, lb, sim.domain(), fb, sb, sample, 1);
-      EXPECT_EQ(std::memcmp(pa.fx.data(), pb.fx.data(), pa.fx.size() * sizeof(double)), 0);
-      EXPECT_EQ(std::memcmp(pa.fy.data(), pb.fy.data(), pa.fy.size() * sizeof(double)), 0);
-      EXPECT_EQ(std::memcmp(la.fdt.data(), lb.fdt.data(), la.fdt.size() * sizeof(double)), 0);
-      EXPECT_EQ(la.flags, lb.flags);
+      const TwoPasses r = two_passes(sim, fa, fb, sample);
+      const StepTotals &ta = r.ta, &tb = r.tb;
+      expect_same_bits(r);
       EXPECT_NE(ta.le_fx, 0.0);  // pairs across the boundary exist
       EXPECT_NEAR(ta.le_fx, tb.le_fx, 1e-12 * std::fabs(ta.le_fx));
       EXPECT_NEAR(ta.le_fy, tb.le_fy, 1e-12 * std::fabs(ta.le_fy) + 1e-300);
