@@ -515,9 +515,6 @@ inline void add_sums(const Sums<typename L::T>& s, StepTotals& t) {
   t.le_fy += L::sum(s.le_fy);
 }
 
-/// The pairs [q0, q1) of one block, chunk by chunk: whole packs with L, the rest of the
-/// block one by one with Tail, then the chunk's scatter. (Chunk::size is a multiple of every
-/// pack width, so the packs are the same as without chunks.)
 /// How far ahead of the pack being fetched the loop prefetches (pairs): about a thousand
 /// cycles of work, more than a miss to the last-level cache takes.
 inline constexpr std::int32_t kPrefetchAhead = 64;
@@ -544,6 +541,9 @@ WETDEM_INLINE void prefetch_pairs(const KernelArgs& a, std::int32_t q, std::int3
     for (int l = 0; l < W; ++l) __builtin_prefetch(&a.hot[a.pj[q + l]]);
 }
 
+/// The pairs [q0, q1) of one block, chunk by chunk: whole packs with L, the rest of the
+/// block one by one with Tail, then the chunk's scatter. (Chunk::size is a multiple of every
+/// pack width, so the packs are the same as without chunks.)
 template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
 void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
   static_assert(Chunk::size % L::W == 0);
