@@ -7,8 +7,11 @@ small random velocity kick written into both input files), use the same contact 
 μ = 0.29, LAMMPS' spring rescaling when sliding), the same dt = 0.02, skin 0.3, and run the
 same number of steps on one core. Runs alternate (LAMMPS, wetdem, LAMMPS, ...) so slow
 phases of the machine hit both. Reported: ns per particle-step = loop wall time /
-(N × steps) (LAMMPS' own "Loop time"; wetdem's loop time from summary.json), and their
-ratio with min / median / max over the repetitions.
+(N × steps) (LAMMPS' own "Loop time"; for wetdem the sum of its step stages in
+summary.json `timers_seconds`, everything but `output`: the same steps without the start,
+snapshots and final files that neither loop time counts), their ratio with min / median /
+max over the repetitions, and wetdem's whole-run figure (`ns_per_particle_step`: wall time
+of the process, output included) beside it.
 
   bench/compare_lammps.py [--n 843] [--steps 100000] [--reps 5] [--threads 1] [--wet]
                           [--wetdem build/release/apps/wetdem/wetdem] [--work DIR] [--out RESULTS.md]
@@ -173,7 +176,16 @@ def run_wetdem(work, exe, cfg, threads):
     sh([exe, "run", cfg, "--out", out, "--threads", str(threads), "-q"], cwd=work,
        env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
     s = json.load(open(os.path.join(out, "summary.json")))
-    return s["ns_per_particle_step"], s["state_hash"], s
+    return stepping_ns(s), s["state_hash"], s
+
+
+def stepping_ns(s):
+    """ns per particle-step of the step pipeline (summary.json `timers_seconds`, all stages
+    but `output`): what LAMMPS' "Loop time" measures. summary.json's `ns_per_particle_step`
+    also counts the start, the snapshots and the final files, which at 10⁶ particles and a
+    few hundred steps are a quarter of the run."""
+    t = sum(v for k, v in s["timers_seconds"].items() if k != "output")
+    return t * 1e9 / (s["n_particles"] * s["steps"])
 
 
 def machine():
@@ -215,27 +227,30 @@ def main():
     rows = []
     print(f"# N = {len(atoms)}, {a.steps} steps, wetdem threads = {a.threads}, LAMMPS 1 rank newton {a.newton}"
           f"{', wetdem WET (not the same work)' if a.wet else ''}")
-    print(f"{'rep':>3} {'LAMMPS ns/p-step':>17} {'wetdem ns/p-step':>17} {'ratio':>7}  wetdem state hash")
+    print(f"{'rep':>3} {'LAMMPS ns/p-step':>17} {'wetdem ns/p-step':>17} {'ratio':>7} {'wetdem whole run':>17}  wetdem state hash")
     for r in range(a.reps):
         tl = run_lammps(a.work, data, a.steps, a.newton)
         tw, h, summ = run_wetdem(a.work, exe, cfg, a.threads)
-        rows.append((tl, tw, tl / tw, h))
-        print(f"{r + 1:>3} {tl:17.2f} {tw:17.2f} {tl / tw:7.2f}  {h}", flush=True)
+        rows.append((tl, tw, tl / tw, h, summ["ns_per_particle_step"]))
+        print(f"{r + 1:>3} {tl:17.2f} {tw:17.2f} {tl / tw:7.2f} {summ['ns_per_particle_step']:17.2f}  {h}", flush=True)
     lam = [x[0] for x in rows]
     wet = [x[1] for x in rows]
     rat = [x[2] for x in rows]
+    whole = [x[4] for x in rows]
     f = lambda v: f"{statistics.median(v):.2f} (min {min(v):.2f}, max {max(v):.2f})"
     print(f"LAMMPS  ns/particle-step: {f(lam)}")
     print(f"wetdem  ns/particle-step: {f(wet)}")
     print(f"speed-up LAMMPS/wetdem  : {f(rat)}")
+    print(f"wetdem whole run        : {f(whole)} (summary.json ns_per_particle_step, output included)")
     if a.out:
         with open(a.out, "a") as o:
             o.write(f"\n### N = {len(atoms)}, {a.steps} steps, wetdem threads {a.threads}{' (wet)' if a.wet else ''}, "
                     f"{time.strftime('%Y-%m-%d %H:%M')}\n\nmachine: {machine()}\n\n")
-            o.write("| rep | LAMMPS ns/particle-step | wetdem ns/particle-step | ratio |\n|---|---|---|---|\n")
-            for k, (tl, tw, rr, h) in enumerate(rows):
-                o.write(f"| {k + 1} | {tl:.2f} | {tw:.2f} | {rr:.2f} |\n")
-            o.write(f"| median (min–max) | {f(lam)} | {f(wet)} | {f(rat)} |\n")
+            o.write("| rep | LAMMPS ns/particle-step | wetdem ns/particle-step (step stages) | ratio | wetdem whole run |\n"
+                    "|---|---|---|---|---|\n")
+            for k, (tl, tw, rr, h, wh) in enumerate(rows):
+                o.write(f"| {k + 1} | {tl:.2f} | {tw:.2f} | {rr:.2f} | {wh:.2f} |\n")
+            o.write(f"| median (min–max) | {f(lam)} | {f(wet)} | {f(rat)} | {f(whole)} |\n")
 
 
 if __name__ == "__main__":

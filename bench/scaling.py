@@ -4,8 +4,11 @@
 Dense periodic 2D packs (area fraction 0.84, d in [0.8, 1.2]) are built with LAMMPS
 (bench/lammps/in.pack; the largest by replicating and relaxing, in.grow), then wetdem runs
 the dry contact law of compare_lammps.py (and, with --wet, capillary bridges on) for a
-number of steps chosen so each run takes a few seconds. Prints ns per particle-step and
-the speed-up of 2 threads; the state hash shows that 1 and 2 threads give the same run.
+number of steps chosen so each run takes a few seconds. Prints ns per particle-step of the
+step stages (compare_lammps.stepping_ns: what LAMMPS' loop time counts), the speed-up of
+2 threads, and the whole run on one thread (summary.json `ns_per_particle_step`, with the
+start, snapshots and final files, which grow with N while the steps of a fixed budget
+shrink); the state hash shows that 1 and 2 threads give the same run.
 
   bench/scaling.py [--sizes 843,3372,13488,53952,215808,1079040] [--wet] [--reps 2] [--out RESULTS.md]
 """
@@ -54,7 +57,8 @@ def main():
     shutil.copy(os.path.join(HERE, "lammps", "in.grow"), os.path.join(a.work, "in.grow"))
     exe = os.path.abspath(a.wetdem)
     rows = []
-    print(f"{'N':>9} {'steps':>7} {'1 thread ns/p-step':>19} {'2 threads ns/p-step':>20} {'speed-up':>8}  hash(1) == hash(2)")
+    print(f"{'N':>9} {'steps':>7} {'1 thread ns/p-step':>19} {'2 threads ns/p-step':>20} {'speed-up':>8} {'whole run, 1 thr':>17}"
+          "  hash(1) == hash(2)")
     for n in [int(s) for s in a.sizes.split(",")]:
         pack = pack_for(a.work, n)
         box, atoms = C.read_data(pack)
@@ -63,21 +67,25 @@ def main():
         steps = min(steps, 200000)
         cfg = C.wetdem_config(a.work, len(atoms), csv, b, steps, a.wet)
         t = {1: [], 2: []}
+        whole = []
         h = {}
         for _ in range(a.reps):
             for th in (1, 2):
-                ns, hh, _s = C.run_wetdem(a.work, exe, cfg, th)
+                ns, hh, s = C.run_wetdem(a.work, exe, cfg, th)
                 t[th].append(ns)
                 h[th] = hh
-        m1, m2 = statistics.median(t[1]), statistics.median(t[2])
-        rows.append((len(atoms), steps, m1, m2, m1 / m2, h[1] == h[2]))
-        print(f"{len(atoms):>9} {steps:>7} {m1:19.2f} {m2:20.2f} {m1 / m2:8.2f}  {h[1] == h[2]}", flush=True)
+                if th == 1:
+                    whole.append(s["ns_per_particle_step"])
+        m1, m2, w1 = statistics.median(t[1]), statistics.median(t[2]), statistics.median(whole)
+        rows.append((len(atoms), steps, m1, m2, m1 / m2, h[1] == h[2], w1))
+        print(f"{len(atoms):>9} {steps:>7} {m1:19.2f} {m2:20.2f} {m1 / m2:8.2f} {w1:17.2f}  {h[1] == h[2]}", flush=True)
     if a.out:
         with open(a.out, "a") as o:
             o.write(f"\n### Scaling{' (wet)' if a.wet else ' (dry)'}, {time.strftime('%Y-%m-%d %H:%M')}\n\nmachine: {C.machine()}\n\n")
-            o.write("| N | steps | ns/particle-step, 1 thread | 2 threads | speed-up | same state hash |\n|---|---|---|---|---|---|\n")
+            o.write("| N | steps | ns/particle-step (step stages), 1 thread | 2 threads | speed-up | same state hash "
+                    "| whole run, 1 thread |\n|---|---|---|---|---|---|---|\n")
             for r in rows:
-                o.write(f"| {r[0]} | {r[1]} | {r[2]:.2f} | {r[3]:.2f} | {r[4]:.2f} | {'yes' if r[5] else 'NO'} |\n")
+                o.write(f"| {r[0]} | {r[1]} | {r[2]:.2f} | {r[3]:.2f} | {r[4]:.2f} | {'yes' if r[5] else 'NO'} | {r[6]:.2f} |\n")
 
 
 if __name__ == "__main__":
