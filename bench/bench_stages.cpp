@@ -1,9 +1,12 @@
 // Google Benchmark micro-benchmarks of the step stages on the compressed default shear
 // cell (wet and dry): neighbour build, force pass, integration, ledger. The per-stage
-// times of whole runs come from wetdem_bench. Not a test: it asserts nothing.
+// times of whole runs come from wetdem_bench. BM_Triad measures the machine: the memory
+// bandwidth one core gets from each cache level and from memory, the floor of the large
+// packs' stages (docs/performance.md). Not a test: it asserts nothing.
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <vector>
 
 #include "diag/energy.hpp"
 #include "integrate/velocity_verlet.hpp"
@@ -87,8 +90,26 @@ void BM_Step(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(sim.particles().size()));
 }
 
+// STREAM's triad a = b + s c over three arrays of range(0) doubles each (24 bytes per
+// element counted, STREAM's convention: the write-allocate read of `a` comes on top).
+void BM_Triad(benchmark::State& st) {
+  const auto n = static_cast<std::size_t>(st.range(0));
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  const double s = 1.0000001;
+  for (auto _ : st) {
+    double* __restrict pa = a.data();
+    const double* __restrict pb = b.data();
+    const double* __restrict pc = c.data();
+    for (std::size_t k = 0; k < n; ++k) pa[k] = pb[k] + s * pc[k];
+    benchmark::ClobberMemory();
+  }
+  st.SetBytesProcessed(st.iterations() * static_cast<std::int64_t>(24 * n));
+}
+
 }  // namespace
 
+BENCHMARK(BM_Triad)->Arg(1 << 12)->Arg(1 << 16)->Arg(1 << 20)->Arg(1 << 22)->Arg(1 << 25);
+BENCHMARK(BM_Triad)->Arg(1 << 20)->Arg(1 << 25)->Threads(2)->UseRealTime();  // what two cores share
 BENCHMARK(BM_NeighborBuild)->Arg(0)->Arg(1);
 BENCHMARK(BM_ForcePass)->Arg(0)->Arg(1);
 BENCHMARK(BM_Integrate)->Arg(1);
