@@ -544,11 +544,9 @@ WETDEM_INLINE void prefetch_pairs(const KernelArgs& a, std::int32_t q, std::int3
 /// The pairs [q0, q1) of one block, chunk by chunk: whole packs with L, the rest of the
 /// block one by one with Tail, then the chunk's scatter. (Chunk::size is a multiple of every
 /// pack width, so the packs are the same as without chunks.)
-template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
-void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
+template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule, bool Prefetch>
+void pair_loop_as(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
   static_assert(Chunk::size % L::W == 0);
-  out = StepTotals{};
-  if (q0 >= q1) return;
   Chunk ch;
   RowScatter rs;
   rs.bhi = (a.pi[q0] / a.block_rows + 1) * a.block_rows;
@@ -565,7 +563,7 @@ void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals
         Fetched<typename L::T> cur, next;
         fetch_pairs<L, Periodic, Capillary, Sample>(a, q, cur);
         for (; q + 2 * L::W <= ce; q += L::W) {
-          if (a.prefetch) prefetch_pairs<L::W, Capillary>(a, q + kPrefetchAhead, q1);
+          if constexpr (Prefetch) prefetch_pairs<L::W, Capillary>(a, q + kPrefetchAhead, q1);
           fetch_pairs<L, Periodic, Capillary, Sample>(a, q + L::W, next);
           finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, cur, s, ch);
           cur = next;
@@ -580,6 +578,19 @@ void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals
   scatter_flush(a, rs);
   if constexpr (L::W > 1) add_sums<L>(s, out);
   add_sums<Tail>(r, out);
+}
+
+// The prefetching loop is a separate instantiation: a test of KernelArgs::prefetch inside
+// the pack loop made the wet loop of the 688-disk cell 1.25x slower (docs/performance.md,
+// issue 18 third round). The sampling steps (one in many) do without it, which keeps the
+// number of loops to compile at 72 rather than 96.
+template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
+void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
+  out = StepTotals{};
+  if (q0 >= q1) return;
+  if constexpr (L::W > 1 && !Sample)
+    if (a.prefetch) return pair_loop_as<L, Tail, Periodic, Capillary, Sample, Rule, true>(a, q0, q1, out);
+  pair_loop_as<L, Tail, Periodic, Capillary, Sample, Rule, false>(a, q0, q1, out);
 }
 
 template <class L, class Tail, bool P, bool C, bool S>

@@ -131,7 +131,7 @@ TEST(SimdKernel, PrefetchingAheadChangesNoBit) {
       fa.kernel = fb.kernel = kernel;
       ASSERT_GT(fa.prefetch_min_particles, sim.particles().size());  // off by default at this size
       fb.prefetch_min_particles = 0;
-      const TwoPasses r = two_passes(sim, fa, fb, true);
+      const TwoPasses r = two_passes(sim, fa, fb, false);  // the sampling loops do not prefetch
       expect_same_bits(r);
       EXPECT_EQ(std::memcmp(&r.ta, &r.tb, sizeof r.ta), 0);  // the same loop: the same sums
       EXPECT_GT(r.ta.damp_n, 0.0);  // pairs in contact: the loop did work
