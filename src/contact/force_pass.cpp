@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+
+#include "core/error.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -53,6 +56,13 @@ const std::vector<const contact::KernelTable*>& simd_tables() {
 }
 
 const contact::KernelTable* simd_table() { return simd_tables().empty() ? nullptr : simd_tables().front(); }
+
+// The pair loop of `fp`: the one it names, else the best SIMD loop here (fp.simd), else the
+// reference.
+const contact::KernelTable* pair_loop_table(const ForceParams& fp) {
+  const contact::KernelTable* t = fp.kernel ? fp.kernel : (fp.simd ? simd_table() : nullptr);
+  return t ? t : contact::kernels_scalar();
+}
 
 contact::KernelArgs kernel_args(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp,
                                 ForceScratch& sc) {
@@ -115,23 +125,11 @@ void spill_phase(Particles& p, const PairList& pl, const ForceScratch& sc, std::
   }
 }
 
-// Zero the forces of the particles [lo, hi) (gravity on the system ones) and, for a SIMD
-// loop, pack their records.
-void prepare_rows(Particles& p, const ForceParams& fp, ForceScratch& sc, contact::PackFn pack, std::size_t lo,
-                  std::size_t hi) {
-  std::fill(p.fx.begin() + static_cast<std::ptrdiff_t>(lo), p.fx.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
-  std::fill(p.fy.begin() + static_cast<std::ptrdiff_t>(lo), p.fy.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
-  std::fill(p.tq.begin() + static_cast<std::ptrdiff_t>(lo), p.tq.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
-  if (fp.gravity != 0.0)
-    for (std::size_t k = lo; k < std::min(hi, p.n_system); ++k) p.fy[k] = -p.m[k] * fp.gravity;
-  if (pack) pack(sc.hot.data(), p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.omega.data(), p.d.data(), lo, hi);
-}
-
 // One pass over the blocks of core/parallel.hpp with a static schedule (the same blocks
 // on the same thread as the integrator's loops): prepare, kernel + in-block scatter,
 // then the spills into each block. Each phase ends at a barrier.
-StepTotals run_pass(Particles& p, PairList& pl, const contact::KernelArgs& a, contact::KernelFn kernel, const ForceParams& fp,
-                    ForceScratch& sc, int threads, contact::PackFn pack) {
+StepTotals run_pass(Particles& p, PairList& pl, const contact::KernelArgs& a, contact::KernelFn kernel, ForceScratch& sc,
+                    int threads, const ForcePrep* prep) {
   const std::size_t n = p.size();
   const auto nb = static_cast<std::ptrdiff_t>(pl.n_blocks());
   const auto nbp = static_cast<std::ptrdiff_t>(par::n_blocks(n));
@@ -139,10 +137,12 @@ StepTotals run_pass(Particles& p, PairList& pl, const contact::KernelArgs& a, co
   if (threads > 1 && nb > 1) {
 #pragma omp parallel num_threads(threads)
     {
+      if (prep) {
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t b = 0; b < nbp; ++b) {
-        const std::size_t lo = static_cast<std::size_t>(b) * rows;
-        prepare_rows(p, fp, sc, pack, lo, std::min(lo + rows, n));
+        for (std::ptrdiff_t b = 0; b < nbp; ++b) {
+          const std::size_t lo = static_cast<std::size_t>(b) * rows;
+          prep->rows(lo, std::min(lo + rows, n));
+        }
       }
 #pragma omp for schedule(static)
       for (std::ptrdiff_t b = 0; b < nb; ++b) block_pass(pl, a, kernel, sc, static_cast<std::size_t>(b));
@@ -150,7 +150,7 @@ StepTotals run_pass(Particles& p, PairList& pl, const contact::KernelArgs& a, co
       for (std::ptrdiff_t b = 0; b < nb; ++b) spill_phase(p, pl, sc, static_cast<std::size_t>(b));
     }
   } else {
-    prepare_rows(p, fp, sc, pack, 0, n);
+    if (prep) prep->rows(0, n);
     for (std::ptrdiff_t b = 0; b < nb; ++b) block_pass(pl, a, kernel, sc, static_cast<std::size_t>(b));
     for (std::ptrdiff_t b = 0; b < nb; ++b) spill_phase(p, pl, sc, static_cast<std::size_t>(b));
   }
@@ -167,16 +167,34 @@ std::vector<const contact::KernelTable*> simd_kernels_here() { return simd_table
 
 const char* simd_kernel_name() { return simd_table() ? simd_table()->name : "scalar"; }
 
+ForcePrep::ForcePrep(Particles& p, const ForceParams& fp, ForceScratch& sc)
+    : p_(&p), gravity_(fp.gravity), pack_(pair_loop_table(fp)->pack) {
+  if (pack_ && sc.hot.size() != p.size()) sc.hot.resize(p.size());
+  hot_ = sc.hot.data();
+}
+
+void ForcePrep::rows(std::size_t lo, std::size_t hi) const {
+  Particles& p = *p_;
+  std::fill(p.fx.begin() + static_cast<std::ptrdiff_t>(lo), p.fx.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
+  std::fill(p.fy.begin() + static_cast<std::ptrdiff_t>(lo), p.fy.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
+  std::fill(p.tq.begin() + static_cast<std::ptrdiff_t>(lo), p.tq.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
+  if (gravity_ != 0.0)
+    for (std::size_t k = lo; k < std::min(hi, p.n_system); ++k) p.fy[k] = -p.m[k] * gravity_;
+  if (pack_) pack_(hot_, p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.omega.data(), p.d.data(), lo, hi);
+}
+
 StepTotals force_pass(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp, ForceScratch& sc,
-                      bool sample, int threads) {
+                      bool sample, int threads, bool prepared) {
   if (sc.block_totals.size() != pl.n_blocks() || sc.spill_fx.size() != static_cast<std::size_t>(pl.n_spill)) sc.resize(pl);
-  const contact::KernelTable* table = fp.kernel ? fp.kernel : (fp.simd ? simd_table() : nullptr);
-  if (!table) table = contact::kernels_scalar();
-  if (table->pack && sc.hot.size() != p.size()) sc.hot.resize(p.size());
+  const contact::KernelTable* table = pair_loop_table(fp);
+  std::optional<ForcePrep> prep;
+  if (!prepared) prep.emplace(p, fp, sc);
+  else if (table->pack && sc.hot.size() != p.size())
+    throw RuntimeError("force_pass: called as prepared, but no particle records were packed");
   const contact::KernelArgs a = kernel_args(p, pl, dom, fp, sc);
   const contact::KernelFn kernel =
       table->fn[dom.periodic() ? 1 : 0][fp.wet ? 1 : 0][sample ? 1 : 0][static_cast<int>(fp.tangential.rule)];
-  return run_pass(p, pl, a, kernel, fp, sc, threads, table->pack);
+  return run_pass(p, pl, a, kernel, sc, threads, prep ? &*prep : nullptr);
 }
 
 }  // namespace wetdem

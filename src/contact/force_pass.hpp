@@ -61,11 +61,30 @@ struct ForceScratch {
   void resize(const PairList& pl);
 };
 
+/// The force pass's first part, by rows: zero the forces of rows [lo, hi) (gravity on the
+/// system ones) and pack their records for the SIMD loop. force_pass runs it itself; a
+/// stage that has just moved the particles runs it inside its own pass over them (the fused
+/// kick_drift stage, integrate/velocity_verlet.hpp), while the rows are in cache, and then
+/// calls force_pass with `prepared`. Rows may be prepared from several threads at once.
+class ForcePrep {
+ public:
+  /// Sizes the records (not thread-safe: construct it before the parallel pass).
+  ForcePrep(Particles& p, const ForceParams& fp, ForceScratch& sc);
+  void rows(std::size_t lo, std::size_t hi) const;
+
+ private:
+  Particles* p_;
+  double gravity_;
+  HotParticle* hot_ = nullptr;
+  contact::PackFn pack_ = nullptr;
+};
+
 /// Compute forces on every particle (system: total force incl. gravity; others: the
 /// force of the system on them) at the current positions, with the current velocities
 /// (the half-step velocities of velocity Verlet). Updates pair history.
-/// `sample`: also accumulate the contact virial.
+/// `sample`: also accumulate the contact virial. `prepared`: ForcePrep::rows has run on
+/// every row since the particles last moved or were reordered.
 StepTotals force_pass(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp, ForceScratch& scratch,
-                      bool sample, int threads);
+                      bool sample, int threads, bool prepared = false);
 
 }  // namespace wetdem

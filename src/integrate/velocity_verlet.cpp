@@ -2,6 +2,8 @@
 
 #include "core/parallel.hpp"
 
+#include <algorithm>
+
 namespace wetdem {
 
 namespace {
@@ -28,6 +30,16 @@ void drift_rows(double* __restrict x, double* __restrict y, const double* __rest
   }
 }
 
+// free driven particles (not on a wall) move with their prescribed velocity
+void drift_free_driven(Particles& p, double dt) {
+  for (std::size_t k = p.n_system; k < p.size(); ++k) {
+    if (p.group[k] == Group::driven && p.wall[k] < 0) {
+      p.x[k] += dt * p.vx[k];
+      p.y[k] += dt * p.vy[k];
+    }
+  }
+}
+
 }  // namespace
 
 void half_kick(Particles& p, double dt, int threads) {
@@ -50,12 +62,46 @@ void drift(Particles& p, double dt, int threads) {
   const double* vx = p.vx.data();
   const double* vy = p.vy.data();
   par::for_blocks(p.size(), p.n_system, threads, [=](std::size_t lo, std::size_t hi) { drift_rows(x, y, vx, vy, dt, lo, hi); });
-  for (std::size_t k = p.n_system; k < p.size(); ++k) {
-    if (p.group[k] == Group::driven && p.wall[k] < 0) {
-      x[k] += dt * vx[k];
-      y[k] += dt * vy[k];
+  drift_free_driven(p, dt);
+}
+
+bool kick_drift_prepare(Particles& p, double dt, int threads, const DriftCheck& check, const ForcePrep& prep) {
+  // 256 rows: the chunk's ten streamed arrays and records (≈ 36 KiB) stay in L1/L2
+  // between its four loops
+  constexpr std::size_t kChunk = 256;
+  const double h = 0.5 * dt;
+  double* x = p.x.data();
+  double* y = p.y.data();
+  double* vx = p.vx.data();
+  double* vy = p.vy.data();
+  double* w = p.omega.data();
+  const double* fx = p.fx.data();
+  const double* fy = p.fy.data();
+  const double* tq = p.tq.data();
+  const double* im = p.inv_m.data();
+  const double* ii = p.inv_I.data();
+  const bool watch = !check.always;
+  std::size_t far = 0;
+  par::for_blocks(p.size(), p.n_system, threads, [&](std::size_t lo, std::size_t hi) {
+    std::size_t f = 0;
+    for (std::size_t c = lo; c < hi; c += kChunk) {
+      const std::size_t ce = std::min(c + kChunk, hi);
+      kick_rows(vx, vy, w, fx, fy, tq, im, ii, h, c, ce);
+      drift_rows(x, y, vx, vy, dt, c, ce);
+      if (watch) f += count_far(x, y, check, c, ce);
+      prep.rows(c, ce);
     }
-  }
+    if (f != 0) {
+#pragma omp atomic
+      far += f;
+    }
+  });
+  // the rows after the system's (walls, driven and fixed particles): the free driven ones
+  // drift, then all are checked and prepared
+  drift_free_driven(p, dt);
+  if (watch) far += count_far(x, y, check, p.n_system, p.size());
+  prep.rows(p.n_system, p.size());
+  return check.always || far != 0;
 }
 
 }  // namespace wetdem

@@ -11,6 +11,8 @@
 // the same trapezoid so the discrete budget closes (docs/model.md).
 // Driven particles that belong to no wall move with their prescribed (constant)
 // velocity; fixed particles never move; walls are moved by their drivers.
+#include "contact/force_pass.hpp"
+#include "neighbor/pair_list.hpp"
 #include "state/particles.hpp"
 
 namespace wetdem {
@@ -19,5 +21,14 @@ namespace wetdem {
 void half_kick(Particles& p, double dt, int threads = 1);
 /// x += v dt for system particles and free driven particles.
 void drift(Particles& p, double dt, int threads = 1);
+
+/// The step's kick_drift stage in one pass over the particles: half_kick, drift, the
+/// neighbour list's rebuild check (`check`, count_far) and the force pass's preparation
+/// (`prep`: zeroed forces, packed records), applied to one chunk of rows after another
+/// (within the blocks of core/parallel.hpp), so that the arrays come from memory once
+/// instead of four times. Each row's result depends only on that row, so it is bit for bit
+/// that of half_kick, drift, NeighborBuilder::needs_rebuild and ForcePrep::rows run one
+/// after the other. Returns true when the neighbour list must be rebuilt.
+bool kick_drift_prepare(Particles& p, double dt, int threads, const DriftCheck& check, const ForcePrep& prep);
 
 }  // namespace wetdem

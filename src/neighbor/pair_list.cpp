@@ -29,10 +29,9 @@ void PairList::clear() {
 
 namespace {
 
-// particles of [lo, hi) beyond skin/2 (a NaN counts too: !(d² <= lim)); branch-free and
-// restrict-qualified so the loop vectorises
-std::size_t count_far(const double* __restrict x, const double* __restrict y, const double* __restrict rx,
-                      const double* __restrict ry, double lim, std::size_t lo, std::size_t hi) {
+// branch-free and restrict-qualified so the loop vectorises
+std::size_t count_far_rows(const double* __restrict x, const double* __restrict y, const double* __restrict rx,
+                           const double* __restrict ry, double lim, std::size_t lo, std::size_t hi) {
   std::size_t far = 0;
 #pragma omp simd reduction(+ : far)
   for (std::size_t k = lo; k < hi; ++k) {
@@ -44,22 +43,33 @@ std::size_t count_far(const double* __restrict x, const double* __restrict y, co
 
 }  // namespace
 
-bool NeighborBuilder::needs_rebuild(const Particles& p, int threads, const Domain* dom) const {
-  if (ref_x_.size() != p.size()) return true;
+std::size_t count_far(const double* x, const double* y, const DriftCheck& c, std::size_t lo, std::size_t hi) {
+  return count_far_rows(x, y, c.rx, c.ry, c.lim, lo, hi);
+}
+
+DriftCheck NeighborBuilder::drift_check(std::size_t n, const Domain* dom) const {
+  DriftCheck c;
+  if (ref_x_.size() != n) return c;
   // a pair across a Lees–Edwards boundary also moves by the images' travel: the two
   // particles together may move skin minus that
   const double room = dom && dom->lees_edwards ? 0.5 * (skin_ - (dom->le_travel - travel_)) : 0.5 * skin_;
-  if (room <= 0.0) return true;
-  const double lim = room * room;
-  const std::size_t n = p.size();
+  if (room <= 0.0) return c;
+  c.rx = ref_x_.data();
+  c.ry = ref_y_.data();
+  c.lim = room * room;
+  c.always = false;
+  return c;
+}
+
+bool NeighborBuilder::needs_rebuild(const Particles& p, int threads, const Domain* dom) const {
+  const DriftCheck c = drift_check(p.size(), dom);
+  if (c.always) return true;
   const double* x = p.x.data();
   const double* y = p.y.data();
-  const double* rx = ref_x_.data();
-  const double* ry = ref_y_.data();
   // on the blocks of core/parallel.hpp, as every other per-particle stage
   std::size_t far = 0;
-  par::for_blocks(n, n, threads, [x, y, rx, ry, lim, &far](std::size_t lo, std::size_t hi) {
-    const std::size_t f = count_far(x, y, rx, ry, lim, lo, hi);
+  par::for_blocks(p.size(), p.size(), threads, [x, y, &c, &far](std::size_t lo, std::size_t hi) {
+    const std::size_t f = count_far(x, y, c, lo, hi);
     if (f != 0) {
 #pragma omp atomic
       far += f;

@@ -66,6 +66,19 @@ struct PairList {
 };
 
 /// Neighbour-list builder: cell grid, optional spatial sort, history carry-over.
+/// What the rebuild check compares: the positions against those of the last build
+/// (rx, ry), each particle allowed a displacement² up to `lim`. `always`: rebuild whatever
+/// the particles did (no build yet, or the Lees–Edwards images used up the skin).
+struct DriftCheck {
+  const double* rx = nullptr;
+  const double* ry = nullptr;
+  double lim = 0;
+  bool always = true;
+};
+
+/// The particles of [lo, hi) beyond the check's room (a NaN position counts too).
+std::size_t count_far(const double* x, const double* y, const DriftCheck& c, std::size_t lo, std::size_t hi);
+
 class NeighborBuilder {
  public:
   struct Stats {
@@ -85,6 +98,9 @@ class NeighborBuilder {
   /// True when some particle has moved more than skin/2 since the last build (less the
   /// half the Lees–Edwards images have travelled since: dom.le_travel).
   bool needs_rebuild(const Particles& p, int threads = 1, const Domain* dom = nullptr) const;
+  /// The same check, to be run by rows (count_far) inside another pass over the particles
+  /// (the fused kick_drift stage, integrate/velocity_verlet.hpp).
+  DriftCheck drift_check(std::size_t n, const Domain* dom = nullptr) const;
 
   double skin() const { return skin_; }
   const Stats& stats() const { return stats_; }

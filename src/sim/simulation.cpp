@@ -190,20 +190,23 @@ StepEvents Simulation::step() {
     StageScope sc(timers_, Stage::protocol);
     scen_->protocol(p_, dom_, n);
   }
+  bool far = false;
   {
+    // with the rebuild check and the force pass's preparation of the same rows
     StageScope sc(timers_, Stage::kick_drift);
-    half_kick(p_, dt, threads_);
-    drift(p_, dt, threads_);
+    const ForcePrep prep(p_, fp_, scratch_);
+    far = kick_drift_prepare(p_, dt, threads_, nb_.drift_check(p_.size(), &dom_), prep);
   }
   {
     StageScope sc(timers_, Stage::neighbor);
-    if (nb_.needs_rebuild(p_, threads_, &dom_)) rebuild();
+    if (far) rebuild();
   }
   const bool sample = want_sample(n + 1);
   StepTotals tot;
   {
     StageScope sc(timers_, Stage::force);
-    tot = force_pass(p_, pl_, dom_, fp_, scratch_, sample || scen_->needs_virial(n), threads_);
+    // a rebuild reorders the particles: their records are packed again
+    tot = force_pass(p_, pl_, dom_, fp_, scratch_, sample || scen_->needs_virial(n), threads_, !far);
   }
   {
     StageScope sc(timers_, Stage::kick);

@@ -4,7 +4,9 @@
 //
 //   protocol     the scenario's boundaries to t+dt (shear cell: servo half kick + drift,
 //                shear shape)
-//   kick_drift   half kick (v += F dt/2m, ω += τ dt/2I), drift (x += v dt)
+//   kick_drift   half kick (v += F dt/2m, ω += τ dt/2I), drift (x += v dt), in one pass
+//                with the rebuild check and the force pass's first part (zeroed forces,
+//                packed records): integrate/velocity_verlet.hpp, kick_drift_prepare
 //   neighbor     rebuild the Verlet list if some particle moved more than skin/2
 //   force        pair kernels -> forces, torques, history, dissipation of this step
 //   kick         second half kick
