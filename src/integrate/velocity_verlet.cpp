@@ -40,28 +40,28 @@ void drift_free_driven(Particles& p, double dt) {
   }
 }
 
+// The arrays the row loops work on, taken once per stage.
+struct Rows {
+  double *x, *y, *vx, *vy, *w;
+  const double *fx, *fy, *tq, *im, *ii;
+  explicit Rows(Particles& p)
+      : x(p.x.data()), y(p.y.data()), vx(p.vx.data()), vy(p.vy.data()), w(p.omega.data()), fx(p.fx.data()),
+        fy(p.fy.data()), tq(p.tq.data()), im(p.inv_m.data()), ii(p.inv_I.data()) {}
+  void kick(double h, std::size_t lo, std::size_t hi) const { kick_rows(vx, vy, w, fx, fy, tq, im, ii, h, lo, hi); }
+  void drift(double dt, std::size_t lo, std::size_t hi) const { drift_rows(x, y, vx, vy, dt, lo, hi); }
+};
+
 }  // namespace
 
 void half_kick(Particles& p, double dt, int threads) {
   const double h = 0.5 * dt;
-  double* vx = p.vx.data();
-  double* vy = p.vy.data();
-  double* w = p.omega.data();
-  const double* fx = p.fx.data();
-  const double* fy = p.fy.data();
-  const double* tq = p.tq.data();
-  const double* im = p.inv_m.data();
-  const double* ii = p.inv_I.data();
-  par::for_blocks(p.size(), p.n_system, threads,
-                  [=](std::size_t lo, std::size_t hi) { kick_rows(vx, vy, w, fx, fy, tq, im, ii, h, lo, hi); });
+  const Rows r(p);
+  par::for_blocks(p.size(), p.n_system, threads, [r, h](std::size_t lo, std::size_t hi) { r.kick(h, lo, hi); });
 }
 
 void drift(Particles& p, double dt, int threads) {
-  double* x = p.x.data();
-  double* y = p.y.data();
-  const double* vx = p.vx.data();
-  const double* vy = p.vy.data();
-  par::for_blocks(p.size(), p.n_system, threads, [=](std::size_t lo, std::size_t hi) { drift_rows(x, y, vx, vy, dt, lo, hi); });
+  const Rows r(p);
+  par::for_blocks(p.size(), p.n_system, threads, [r, dt](std::size_t lo, std::size_t hi) { r.drift(dt, lo, hi); });
   drift_free_driven(p, dt);
 }
 
@@ -70,25 +70,16 @@ bool kick_drift_prepare(Particles& p, double dt, int threads, const DriftCheck& 
   // between its four loops
   constexpr std::size_t kChunk = 256;
   const double h = 0.5 * dt;
-  double* x = p.x.data();
-  double* y = p.y.data();
-  double* vx = p.vx.data();
-  double* vy = p.vy.data();
-  double* w = p.omega.data();
-  const double* fx = p.fx.data();
-  const double* fy = p.fy.data();
-  const double* tq = p.tq.data();
-  const double* im = p.inv_m.data();
-  const double* ii = p.inv_I.data();
+  const Rows r(p);
   const bool watch = !check.always;
   std::size_t far = 0;
   par::for_blocks(p.size(), p.n_system, threads, [&](std::size_t lo, std::size_t hi) {
     std::size_t f = 0;
     for (std::size_t c = lo; c < hi; c += kChunk) {
       const std::size_t ce = std::min(c + kChunk, hi);
-      kick_rows(vx, vy, w, fx, fy, tq, im, ii, h, c, ce);
-      drift_rows(x, y, vx, vy, dt, c, ce);
-      if (watch) f += count_far(x, y, check, c, ce);
+      r.kick(h, c, ce);
+      r.drift(dt, c, ce);
+      if (watch) f += count_far(r.x, r.y, check, c, ce);
       prep.rows(c, ce);
     }
     if (f != 0) {
@@ -99,7 +90,7 @@ bool kick_drift_prepare(Particles& p, double dt, int threads, const DriftCheck& 
   // the rows after the system's (walls, driven and fixed particles): the free driven ones
   // drift, then all are checked and prepared
   drift_free_driven(p, dt);
-  if (watch) far += count_far(x, y, check, p.n_system, p.size());
+  if (watch) far += count_far(r.x, r.y, check, p.n_system, p.size());
   prep.rows(p.n_system, p.size());
   return check.always || far != 0;
 }
