@@ -583,7 +583,7 @@ void pair_loop_as(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTot
 // The prefetching loop is a separate instantiation: a test of KernelArgs::prefetch inside
 // the pack loop made the wet loop of the 688-disk cell 1.25x slower (docs/performance.md,
 // issue 18 third round). The sampling steps (one in many) do without it, which keeps the
-// number of loops to compile at 72 rather than 96.
+// loops to compile per instruction set at 36 (24 without any prefetch) rather than 48.
 template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
 void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
   out = StepTotals{};
