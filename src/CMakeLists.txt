@@ -83,8 +83,8 @@ endif()
 # reference, remainder and SIMD loops (tests/unit/simd_kernel_test.cpp catches it).
 set(_kernel_flags -fno-tree-slp-vectorize)
 # Sanitizer builds (CI's asan step, RelWithDebInfo): line tables only for the pair loops.
-# With full -g, GCC 12 runs out of its variable-tracking limit on each of the 48 inlined
-# loop variants and compiles them all a second time: kernels_avx512.cpp alone took 482 s
+# With full -g, GCC 12 runs out of its variable-tracking limit on each inlined loop
+# variant and compiles them all a second time: kernels_avx512.cpp alone took 482 s
 # under ASan on the 2-core CI machine, 271 s with -g1 (reports still name file and line).
 if(WETDEM_SANITIZE)
   list(APPEND _kernel_flags -g1)

@@ -61,21 +61,9 @@ DriftCheck NeighborBuilder::drift_check(std::size_t n, const Domain* dom) const 
   return c;
 }
 
-bool NeighborBuilder::needs_rebuild(const Particles& p, int threads, const Domain* dom) const {
+bool NeighborBuilder::needs_rebuild(const Particles& p, const Domain* dom) const {
   const DriftCheck c = drift_check(p.size(), dom);
-  if (c.always) return true;
-  const double* x = p.x.data();
-  const double* y = p.y.data();
-  // on the blocks of core/parallel.hpp, as every other per-particle stage
-  std::size_t far = 0;
-  par::for_blocks(p.size(), p.size(), threads, [x, y, &c, &far](std::size_t lo, std::size_t hi) {
-    const std::size_t f = count_far(x, y, c, lo, hi);
-    if (f != 0) {
-#pragma omp atomic
-      far += f;
-    }
-  });
-  return far != 0;
+  return c.always || count_far(p.x.data(), p.y.data(), c, 0, p.size()) != 0;
 }
 
 void build_blocks(PairList& pl, std::size_t n_particles) {

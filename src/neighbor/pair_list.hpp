@@ -65,7 +65,6 @@ struct PairList {
   void clear();
 };
 
-/// Neighbour-list builder: cell grid, optional spatial sort, history carry-over.
 /// What the rebuild check compares: the positions against those of the last build
 /// (rx, ry), each particle allowed a displacement² up to `lim`. `always`: rebuild whatever
 /// the particles did (no build yet, or the Lees–Edwards images used up the skin).
@@ -79,6 +78,7 @@ struct DriftCheck {
 /// The particles of [lo, hi) beyond the check's room (a NaN position counts too).
 std::size_t count_far(const double* x, const double* y, const DriftCheck& c, std::size_t lo, std::size_t hi);
 
+/// Neighbour-list builder: cell grid, optional spatial sort, history carry-over.
 class NeighborBuilder {
  public:
   struct Stats {
@@ -95,12 +95,13 @@ class NeighborBuilder {
   /// distance beyond contact (list cutoff (di+dj)/2 + reach + skin).
   void build(Particles& p, const Domain& dom, double reach, PairList& pl, std::vector<std::int32_t>& perm);
 
-  /// True when some particle has moved more than skin/2 since the last build (less the
-  /// half the Lees–Edwards images have travelled since: dom.le_travel).
-  bool needs_rebuild(const Particles& p, int threads = 1, const Domain* dom = nullptr) const;
-  /// The same check, to be run by rows (count_far) inside another pass over the particles
-  /// (the fused kick_drift stage, integrate/velocity_verlet.hpp).
+  /// The rebuild check of the step, to be run by rows (count_far) inside another pass over
+  /// the particles (the fused kick_drift stage, integrate/velocity_verlet.hpp): has some
+  /// particle moved more than skin/2 since the last build (less the half the Lees–Edwards
+  /// images have travelled since: dom.le_travel)?
   DriftCheck drift_check(std::size_t n, const Domain* dom = nullptr) const;
+  /// The same check over all particles at once (tests).
+  bool needs_rebuild(const Particles& p, const Domain* dom = nullptr) const;
 
   double skin() const { return skin_; }
   const Stats& stats() const { return stats_; }
