@@ -195,4 +195,10 @@ class FieldReader {
   std::string what_;
 };
 
+/// A field list written once for both directions (`template <class A, class S> void
+/// fields(A& a, S& s)`, S const when saving) tells the reader's extra steps (checks of what
+/// was read, state derived from it) apart with `if constexpr (io::reads<A>)`.
+template <class A>
+inline constexpr bool reads = std::is_same_v<A, FieldReader>;
+
 }  // namespace wetdem::io

@@ -50,7 +50,7 @@ Column<TR> wall(std::string name, std::string unit, std::string meaning, bool to
 template <class F>
 Column<TR> box(std::string name, std::string unit, std::string meaning, std::string how, F get) {
   return ts(std::move(name), std::move(unit), std::move(meaning), std::move(how), [get](const TR& r) -> double {
-    const ShearBoxState* b = r.sim.scenario().shear_box();
+    const ShearBoxState* b = shear_box(r.sim);
     return b ? get(*b, r.sample) : kNan;
   });
 }

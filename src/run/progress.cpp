@@ -21,23 +21,18 @@ void Progress::banner(const Simulation& sim, const SimConfig& cfg, const std::st
   if (quiet_) return;
   const auto& p = sim.particles();
   std::fprintf(stderr, "wetdem %s: %s, %zu system + %zu wall particles, dt = %g, output in %s/%s\n", WETDEM_VERSION_FULL,
-               cfg.scenario.c_str(), p.n_system, p.size() - p.n_system, cfg.dt, out.c_str(), resumed ? " (resumed)" : "");
-  if (shortened_protocol(sim, cfg))
-    std::fprintf(stderr,
-                 "NOTE: shortened protocol (period T = %g vs the paper's %.6g; %lld measure cycles vs 15). "
-                 "examples/paper_wet.toml runs the paper's protocol.\n",
-                 cfg.cell.period, SimConfig::paper_period(), static_cast<long long>(cfg.cell.measure_cycles));
+               sim.scenario().type(), p.n_system, p.size() - p.n_system, cfg.dt, out.c_str(), resumed ? " (resumed)" : "");
+  if (const ScenarioReport* r = sim.scenario().report(); r && !r->shortened_banner().empty())
+    std::fprintf(stderr, "%s\n", r->shortened_banner().c_str());
 }
 
 std::string eta_text(const Simulation& sim, const SimConfig& cfg, double rate) {
+  (void)cfg;  // the scenario answers: its cycles left
   const std::int64_t s = sim.step_count();
   if (!has_cycles(sim)) return fmt::format("{:.0f} s", static_cast<double>(sim.end_step() - s) / std::max(rate, 1.0));
-  if (sim.phase() == Phase::compress) return "?";
+  const std::int64_t left_cycles = sim.scenario().cycles()->cycles_left();
+  if (left_cycles < 0) return "?";
   const CycleClock& clock = *sim.clock();
-  std::int64_t left_cycles = cfg.scenario == "lees_edwards" ? cfg.lees_edwards.measure_cycles : cfg.cell.measure_cycles;
-  if (sim.phase() == Phase::shear_servo) left_cycles += cfg.cell.servo_max_cycles + cfg.cell.fixed_max_cycles;
-  if (sim.phase() == Phase::shear_fixed) left_cycles += cfg.cell.fixed_max_cycles;
-  if (sim.phase() == Phase::settle) left_cycles += cfg.lees_edwards.settle_cycles;
   const std::int64_t in_cycle = clock.offset_in_cycle(s);
   const double left = static_cast<double>(left_cycles) * static_cast<double>(clock.steps_per_cycle()) - static_cast<double>(in_cycle);
   return fmt::format("≤ {:.0f} s", std::max(0.0, left / std::max(rate, 1.0)));

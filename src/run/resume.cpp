@@ -19,6 +19,7 @@
 #include "core/hash.hpp"
 #include "io/files.hpp"
 #include "run/summary.hpp"
+#include "scenario/scenario.hpp"
 
 namespace wetdem::run {
 
@@ -264,19 +265,19 @@ void remove_stale_files(const std::string& out, bool snapshots_on) {
 
 namespace wetdem::run {
 
-const std::vector<std::string>& resume_keys() {
-  static const std::vector<std::string> k = {"protocol.measure_cycles", "lees_edwards.measure_cycles", "time.t_end",
-                                             "checkpoint.every", "output.progress"};
-  return k;
+std::vector<std::string> resume_keys() {
+  // the end conditions of every registered scenario, then the common keys
+  std::vector<std::string> v;
+  for (const ScenarioType& t : scenario_types()) v.insert(v.end(), t.resume_keys.begin(), t.resume_keys.end());
+  for (const char* c : {"time.t_end", "checkpoint.every", "output.progress"}) v.emplace_back(c);
+  return v;
 }
 
-const std::vector<std::string>& from_fixed_keys() {
-  static const std::vector<std::string> k = {
-      "scenario.type",       "particles.file",          "domain.periodic_x",     "domain.periodic_y",      "domain.xlo",
-      "domain.xhi",          "domain.ylo",              "domain.yhi",            "material.mass_scaling",  "shear_cell.lx",
-      "shear_cell.ly",       "shear_cell.d_min",        "shear_cell.d_max",      "shear_cell.wall_d",      "shear_cell.wall_spacing",
-      "shear_cell.grid_spacing", "shear_cell.n_particles", "shear_cell.packing"};
-  return k;
+std::vector<std::string> from_fixed_keys() {
+  // the common keys, then those that make each registered scenario's particles
+  std::vector<std::string> v = {"scenario.type", "material.mass_scaling"};
+  for (const ScenarioType& t : scenario_types()) v.insert(v.end(), t.from_fixed_keys.begin(), t.from_fixed_keys.end());
+  return v;
 }
 
 namespace {

@@ -31,9 +31,9 @@ StartDecision decide_start(const config::Tree& given, const std::string& out, bo
 /// The keys `wetdem run --resume DIR --set KEY=VALUE` may change (docs/extend.md): the end
 /// conditions (a run's trajectory up to its old end does not depend on them) and settings
 /// that change no output byte. Everything else needs a new run (`--from DIR`).
-const std::vector<std::string>& resume_keys();
+std::vector<std::string> resume_keys();
 /// The keys a new run `--from DIR` may not change: they make the particles or the scenario.
-const std::vector<std::string>& from_fixed_keys();
+std::vector<std::string> from_fixed_keys();
 
 /// Apply the --set overrides of a resume to the checkpoint's config `t`. Throws InputError
 /// for a key not in resume_keys() (naming those and --from). Returns the changes

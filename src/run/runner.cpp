@@ -15,7 +15,6 @@
 #include <optional>
 #include <sstream>
 
-#include "contact/laws/capillary.hpp"
 #include "core/error.hpp"
 #include "io/files.hpp"
 #include "run/output_schemas.hpp"
@@ -23,7 +22,6 @@
 #include "run/scenario.hpp"
 #include "run/signals.hpp"
 #include "run/summary.hpp"
-#include "scenario/shear_cell_scenario.hpp"
 #include "run/step_loop.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/simulation.hpp"
@@ -31,26 +29,12 @@
 
 namespace wetdem {
 
-/// A periodic box must be more than twice the interaction range (largest diameter plus the
-/// bridge reach), or a particle would meet a neighbour and one of its images at once (or
-/// itself): minimum-image physics would be silently wrong.
+/// The scenario's checks of the built state before the first step (a particles scenario:
+/// its periodic box against the interaction range).
 void check_periodic_box(const Simulation& sim, const SimConfig& c) {
-  if (!c.particles.periodic_x && !c.particles.periodic_y) return;
-  const Particles& p = sim.particles();
-  if (p.size() == 0) return;
-  const double dmax = *std::max_element(p.d.begin(), p.d.end());
-  const double dmin = *std::min_element(p.d.begin(), p.d.end());
-  const double reach = c.capillary ? std::max(capillary::s_max(dmin, c.bridge), capillary::s_max(dmax, c.bridge)) : 0.0;
-  const double need = 2.0 * (dmax + reach);
-  auto check = [&](bool on, const char* axis, double lo, double hi) {
-    if (on && !(hi - lo > need))
-      throw InputError(fmt::format("domain.{0}hi − domain.{0}lo = {1} is too small for this pack: a periodic box must be wider "
-                                   "than twice the interaction range, 2 × (largest diameter {2} + bridge reach {3:.4g}) = {4:.4g}, "
-                                   "or a particle would meet a neighbour and its image at once; enlarge the box",
-                                   axis, hi - lo, dmax, reach, need));
-  };
-  check(c.particles.periodic_x, "x", c.particles.xlo, c.particles.xhi);
-  check(c.particles.periodic_y, "y", c.particles.ylo, c.particles.yhi);
+  (void)c;
+  const std::string why = sim.scenario().check_initial(sim.particles());
+  if (!why.empty()) throw InputError(why);
 }
 
 namespace {
@@ -58,28 +42,23 @@ namespace {
 void check_initial(const Simulation& sim, const SimConfig& cfg, bool fresh);
 
 /// The simulation of the run, checked before anything is written: whatever fails here is
-/// the input's fault (InputError). On resume the particles of a `particles` run (and the
-/// packing of a shear cell) come from the checkpoint: the input file is not needed again.
+/// the input's fault (InputError). On resume the particles come from the checkpoint where
+/// the scenario takes them (ScenarioType::with_particles): its input file is not needed again.
 std::unique_ptr<Simulation> build_simulation(const SimConfig& cfg, const RunOptions& opt, const std::string& checkpoint = "") {
   std::unique_ptr<Simulation> sim;
   try {
-    if (opt.resume && run::reads_particle_file(cfg))
+    if (opt.resume && run::takes_checkpoint_particles(cfg))
       sim = std::make_unique<Simulation>(cfg, read_checkpoint_particles(checkpoint));
-    else if (opt.resume && cfg.scenario == "shear_cell")
-      // the system particles of the checkpoint as the pack, whether the cell generated its own
-      // (the same diameters, so the same list reach), read shear_cell.packing or started --from
-      // another run (whose particles its seed does not make)
-      sim = std::make_unique<Simulation>(cfg, run::packed_shear_cell(cfg, read_checkpoint_particles(checkpoint)));
     else
       sim = std::make_unique<Simulation>(cfg);
   } catch (const RuntimeError& e) {
     throw InputError(fmt::format("the initial configuration cannot be set up: {}", e.what()));
   } catch (const std::bad_alloc&) {
     throw InputError("the initial configuration does not fit in this machine's memory (std::bad_alloc while building it): "
-                     "reduce shear_cell.n_particles (or the cell, lx × ly) or the particle file");
+                     "reduce the number of particles (or the box) or the particle file");
   } catch (const std::length_error& e) {
-    throw InputError(fmt::format("the initial configuration is too large to hold ({}): reduce shear_cell.n_particles (or the "
-                                 "cell, lx × ly) or the particle file", e.what()));
+    throw InputError(fmt::format("the initial configuration is too large to hold ({}): reduce the number of particles (or "
+                                 "the box) or the particle file", e.what()));
   }
   sim->set_threads(opt.threads);
   check_initial(*sim, cfg, !opt.resume);
@@ -218,8 +197,7 @@ std::unique_ptr<Simulation> build_from(const SimConfig& cfg, const FromSource& s
   std::unique_ptr<Simulation> sim;
   try {
     const std::vector<ParticleSpec> specs = read_checkpoint_particles(src.checkpoint);
-    sim = run::reads_particle_file(cfg) ? std::make_unique<Simulation>(cfg, specs)
-                                        : std::make_unique<Simulation>(cfg, run::packed_shear_cell(cfg, specs));
+    sim = run::takes_checkpoint_particles(cfg) ? std::make_unique<Simulation>(cfg, specs) : std::make_unique<Simulation>(cfg);
     load_checkpoint_as_new_run(src.checkpoint, *sim);
     const std::string why = sim->start_as_new_run();
     if (!why.empty()) throw InputError(fmt::format("--from '{}': {}", src.dir, why));
@@ -248,13 +226,12 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
   if (sim.end_step() >= 0 && (sim.end_step() < step || (!rs.at_end && sim.end_step() == step)))
     throw InputError(fmt::format("--resume --set time.t_end = {}: the run has already reached t = {} (step {}); allowed "
                                  "time.t_end > {} (or 0 for a shear cell: no limit)", cfg.t_end, sim.time(), step, sim.time()));
-  if (sim.clock()) {
-    // the scenario's measure phase (shear cell: protocol.measure_cycles; Lees–Edwards box:
-    // lees_edwards.measure_cycles)
-    const bool le = cfg.scenario == "lees_edwards";
-    const char* key = le ? "lees_edwards.measure_cycles" : "protocol.measure_cycles";
-    const std::int64_t want = le ? cfg.lees_edwards.measure_cycles : cfg.cell.measure_cycles;
-    const std::int64_t done = sim.scenario().measure_cycles_done();
+  ScenarioExtension* ext = sim.scenario().extension();
+  if (sim.clock() && ext && ext->extend_key()) {
+    // the scenario's end condition (its measure cycles)
+    const char* key = ext->extend_key();
+    const std::int64_t want = ext->extend_wanted();
+    const std::int64_t done = ext->measure_cycles_done();
     const bool ended = sim.scenario().phase() == Phase::done;
     if (done > 0 && (want < done || (!ended && want == done)))
       throw InputError(fmt::format("--resume --set {} = {}: the run has done {} measure cycles; allowed {} ≥ {}", key, want,
@@ -263,7 +240,7 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
       throw InputError(fmt::format("--resume --set {}: this run's protocol cannot be continued", key));
     // a run cut by time.t_end took its last sample off the sampling grid, into its statistics
     if (rs.at_end && !ended && step % cfg.sample_every != 0 && step % cfg.output_every != 0)
-      throw InputError(fmt::format("--resume --set: this shear cell stopped at time.t_end = {} (step {}), off the sampling grid "
+      throw InputError(fmt::format("--resume --set: this run stopped at time.t_end = {} (step {}), off the sampling grid "
                                    "(analysis.sample_every = {}): its last cycle statistics took a sample a longer run would "
                                    "not have taken, so it cannot be extended exactly; start a new run from it with --from",
                                    sim.time(), step, cfg.sample_every));
@@ -272,8 +249,8 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
   if (rs.at_end) {
     if (sim.finished())
       throw InputError(fmt::format("--resume --set: under the changed end conditions the run still ends where it ended (step {}, "
-                                   "t = {}): nothing to continue; raise protocol.measure_cycles or time.t_end",
-                                   step, sim.time()));
+                                   "t = {}): nothing to continue; raise {}time.t_end",
+                                   step, sim.time(), ext && ext->extend_key() ? std::string(ext->extend_key()) + " or " : ""));
     if (cfg.h5md)
       throw InputError("--resume --set: this run writes output.h5md (trajectory.h5), which an extension cannot take back to "
                        "the run's grid; start a new run from it with --from");

@@ -41,8 +41,10 @@ int run_simulation(const config::Tree& tree, const RunOptions& opt);
 class Simulation;
 struct SimConfig;
 
-/// A periodic box must be more than twice the interaction range; run_simulation checks a
-/// freshly built Simulation with this (and the Python module too). Throws InputError.
+/// The scenario's checks of a freshly built Simulation before its first step
+/// (Scenario::check_initial: a periodic particle box must be more than twice the
+/// interaction range); run_simulation calls it, and the Python module too. Throws
+/// InputError.
 void check_periodic_box(const Simulation& sim, const SimConfig& c);
 
 /// Every check a fresh run makes before its first step (the Simulation's constructor: time

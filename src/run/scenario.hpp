@@ -1,41 +1,43 @@
 #pragma once
-// The one place where src/run asks which scenario a run is. Everything the runner does
-// differently for the shear cell (wall columns, cycles.csv and alpha_bins.csv, the phases
-// and measure averages of summary.json, the shortened-protocol note, the ETA) goes through
-// has_cycles() (reads_particle_file() before the Simulation is built), so that a new
-// scenario interface is wired in here and nowhere else.
-#include <cmath>
-#include <memory>
-#include <vector>
+// What src/run asks the run's scenario (scenario/scenario.hpp), in one place. The run
+// layer names no scenario: what it does differently per scenario (wall and box columns,
+// cycles.csv and alpha_bins.csv, the phases and measure averages of summary.json, the
+// shortened-protocol note, the ETA, the end condition a resume extends, where a resumed
+// run's particles come from) is a question to the Scenario's optional parts or, before a
+// Simulation exists, to its registry entry (ScenarioType).
+#include <string>
 
-#include "scenario/shear_cell_scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sim/simulation.hpp"
 
 namespace wetdem::run {
 
-/// The run has moving walls and a shear protocol of cycles (the shear cell).
+/// The run's statistics run in cycles (cycles.csv, alpha_bins.csv, phases in summary.json).
 inline bool has_cycles(const Simulation& sim) { return sim.clock() != nullptr; }
 
 /// A wall of the run's scenario (nullptr: it has none; the wall columns are then nan).
-inline const WallState* wall(const Simulation& sim, WallId w) { return sim.scenario().wall(w); }
-
-/// Before a Simulation exists: the run's particles come from a file (the `particles`
-/// scenario), so that a resumed run takes them from its checkpoint instead.
-inline bool reads_particle_file(const SimConfig& c) { return c.scenario == "particles"; }
-
-/// A shear cell of `c` with the system particles of `specs` (all particles of a run in id
-/// order, walls included: only the system ones are taken) as its packing.
-inline std::unique_ptr<Scenario> packed_shear_cell(const SimConfig& c, const std::vector<ParticleSpec>& specs) {
-  std::vector<ParticleSpec> sys;
-  for (const ParticleSpec& q : specs)
-    if (q.group == Group::system) sys.push_back(q);
-  return std::make_unique<ShearCellScenario>(ScenarioContext{c.dt, c.t_end, c.mass_scaling}, c.cell, std::move(sys));
+inline const WallState* wall(const Simulation& sim, WallId w) {
+  const ScenarioReport* r = sim.scenario().report();
+  return r ? r->wall(w) : nullptr;
 }
 
-/// The protocol is shorter than the paper's (docs/outputs.md, summary.json "shortened").
-inline bool shortened_protocol(const Simulation& sim, const SimConfig& c) {
-  return has_cycles(sim) && c.scenario == "shear_cell" &&
-         (std::fabs(c.cell.period - SimConfig::paper_period()) > 1e-6 * SimConfig::paper_period() || c.cell.measure_cycles < 15);
+/// The sheared periodic box of the run's scenario (nullptr: none).
+inline const ShearBoxState* shear_box(const Simulation& sim) {
+  const ScenarioReport* r = sim.scenario().report();
+  return r ? r->shear_box() : nullptr;
+}
+
+/// Before a Simulation exists: a resumed run (or one --from another) takes its particles
+/// from the checkpoint (the scenario would otherwise read or make them again).
+inline bool takes_checkpoint_particles(const SimConfig& c) {
+  return static_cast<bool>(scenario_type(c.scenario).with_particles);
+}
+
+/// How the run's protocol is shorter than the paper's (summary.json "shortened_note");
+/// empty: it is not.
+inline std::string shortened_note(const Simulation& sim) {
+  const ScenarioReport* r = sim.scenario().report();
+  return r ? r->shortened_note() : std::string();
 }
 
 }  // namespace wetdem::run

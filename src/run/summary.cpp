@@ -42,12 +42,6 @@ double per_step_ns(double wall, std::int64_t steps, double particles) {
   return steps > 0 ? wall * 1e9 / (static_cast<double>(steps) * particles) : std::nan("");
 }
 
-std::string shortened_note(const SR& r) {
-  return fmt::format("protocol.period = {} (paper {:.6g}), protocol.measure_cycles = {} (paper 15): "
-                     "a shortened protocol; see examples/paper_wet.toml for the paper's",
-                     r.cfg.cell.period, SimConfig::paper_period(), r.cfg.cell.measure_cycles);
-}
-
 Schema<SR> make_head() {
   return Schema<SR>("summary.json", {
       f("wetdem_version", "–", "version of the program that wrote the file", [](const SR&) { return std::string(WETDEM_VERSION); }),
@@ -57,9 +51,9 @@ Schema<SR> make_head() {
       only_if(f("message", "–", "what happened, where, and what to change", [](const SR& r) { return r.in.message; }),
               [](const SR& r) { return !r.in.message.empty(); }),
       f("scenario", "–", "`scenario.type` of the run", [](const SR& r) { return r.cfg.scenario; }),
-      f("shortened", "–", "whether the protocol is shorter than the paper's", [](const SR& r) { return shortened_protocol(r.sim, r.cfg); }),
-      only_if(f("shortened_note", "–", "how it is shortened", [](const SR& r) { return shortened_note(r); }),
-              [](const SR& r) { return shortened_protocol(r.sim, r.cfg); }),
+      f("shortened", "–", "whether the protocol is shorter than the paper's", [](const SR& r) { return !shortened_note(r.sim).empty(); }),
+      only_if(f("shortened_note", "–", "how it is shortened", [](const SR& r) { return shortened_note(r.sim); }),
+              [](const SR& r) { return !shortened_note(r.sim).empty(); }),
       f("steps", "–", "steps done", [](const SR& r) { return r.sim.step_count(); }),
       f("t", "τc", "time reached", [](const SR& r) { return r.sim.time(); }),
       f("dt", "τc", "time step", [](const SR& r) { return r.cfg.dt; }),
@@ -94,7 +88,8 @@ Schema<SR> make_derived() {
                 [](const SR& r) { return static_cast<std::int64_t>(r.sim.clock()->steps_per_cycle()); }), cell),
       only_if(f("period_effective", "τc", "the period actually used (a whole number of steps)",
                 [](const SR& r) { return r.sim.clock()->period_effective(); }), cell),
-      only_if(f("lx", "d̄", "box width between the side walls", [](const SR& r) { return r.cfg.cell.lx; }), cell),
+      only_if(f("lx", "d̄", "box width between the side walls", [](const SR& r) { return r.sim.scenario().report()->cell_width(); }),
+              [](const SR& r) { return r.sim.scenario().report() && std::isfinite(r.sim.scenario().report()->cell_width()); }),
   });
 }
 
@@ -253,7 +248,8 @@ JsonDoc summary_doc(const Simulation& sim, const SimConfig& c, const std::vector
   j["ledger"] = object_of(ledger(), r);
   j["stored_final"] = object_of(stored_final(), r);
   // the scenario's own scalars (a Lees–Edwards box: its size, the nominal I and Co)
-  if (const auto vals = sim.scenario().summary_values(); !vals.empty()) {
+  const ScenarioReport* report = sim.scenario().report();
+  if (const auto vals = report ? report->summary_values() : std::vector<std::pair<std::string, double>>{}; !vals.empty()) {
     JsonDoc sv = JsonDoc::object();
     for (const auto& [name, v] : vals) sv[name] = v;
     j["scenario"] = std::move(sv);

@@ -221,64 +221,50 @@ std::string LeesEdwardsScenario::check_health(const Particles& p, std::int64_t s
   return {};
 }
 
-void LeesEdwardsScenario::save(io::FieldWriter& w) const {
-  w.section("lees_edwards");
-  w.field("xlo", dom_.xlo);
-  w.field("xhi", dom_.xhi);
-  w.field("ylo", dom_.ylo);
-  w.field("yhi", dom_.yhi);
-  w.field("le_shift", dom_.le_shift);
-  w.field("le_vx", dom_.le_vx);
-  w.field("le_vy", dom_.le_vy);
-  w.field("le_travel", dom_.le_travel);
-  w.field("phase", phase_);
-  w.field("shear_start", clock_.shear_start());
-  w.field("cycles_in_phase", cycles_in_phase_);
-  w.field("hold_time", hold_time_);
-  w.field("gamma", gamma_);
-  w.field("d_shift", d_shift_);
-  w.field("d_ly", d_ly_);
-  w.field("s_old_x", s_old_x_);
-  w.field("s_old_y", s_old_y_);
-  w.field("wrap_work", wrap_work_);
-  w.field("p_yy", p_yy_);
-  w.field("ke_per_particle", ke_per_particle_);
-  w.field("strain", box_.strain);
-  w.field("shear_rate", box_.shear_rate);
-  save_phase_history(w, history_);
+template <class A, class S>
+void LeesEdwardsScenario::state_fields(A& a, S& s) {
+  constexpr bool reads = io::reads<A>;
+  a.section("lees_edwards");
+  a.field("xlo", s.dom_.xlo);
+  a.field("xhi", s.dom_.xhi);
+  a.field("ylo", s.dom_.ylo);
+  a.field("yhi", s.dom_.yhi);
+  a.field("le_shift", s.dom_.le_shift);
+  a.field("le_vx", s.dom_.le_vx);
+  a.field("le_vy", s.dom_.le_vy);
+  a.field("le_travel", s.dom_.le_travel);
+  a.field("phase", s.phase_);
+  if constexpr (reads)
+    if (static_cast<std::int32_t>(s.phase_) < 0 || static_cast<std::int32_t>(s.phase_) > kLastPhase) a.bad("phase", "is not a phase");
+  std::int64_t shear_start = s.clock_.shear_start();
+  a.field("shear_start", shear_start);
+  if constexpr (reads) s.clock_.start(shear_start);
+  a.field("cycles_in_phase", s.cycles_in_phase_);
+  a.field("hold_time", s.hold_time_);
+  a.field("gamma", s.gamma_);
+  a.field("d_shift", s.d_shift_);
+  a.field("d_ly", s.d_ly_);
+  a.field("s_old_x", s.s_old_x_);
+  a.field("s_old_y", s.s_old_y_);
+  a.field("wrap_work", s.wrap_work_);
+  a.field("p_yy", s.p_yy_);
+  a.field("ke_per_particle", s.ke_per_particle_);
+  a.field("strain", s.box_.strain);
+  a.field("shear_rate", s.box_.shear_rate);
+  phase_history_fields(a, s.history_);
+  if constexpr (reads) {
+    if (s.history_.empty()) a.bad("n_phases", "is not a phase count");
+    s.dom_.periodic_x = s.dom_.periodic_y = s.dom_.lees_edwards = true;
+    s.box_.lx = s.dom_.lx();
+    s.box_.ly = s.dom_.ly();
+  }
 }
+
+void LeesEdwardsScenario::save(io::FieldWriter& w) const { state_fields(w, *this); }
 
 void LeesEdwardsScenario::load(io::FieldReader& r) {
   LeesEdwardsScenario s = *this;  // parse into a copy: *this changes only if all of it is good
-  r.section("lees_edwards");
-  r.field("xlo", s.dom_.xlo);
-  r.field("xhi", s.dom_.xhi);
-  r.field("ylo", s.dom_.ylo);
-  r.field("yhi", s.dom_.yhi);
-  r.field("le_shift", s.dom_.le_shift);
-  r.field("le_vx", s.dom_.le_vx);
-  r.field("le_vy", s.dom_.le_vy);
-  r.field("le_travel", s.dom_.le_travel);
-  r.field("phase", s.phase_);
-  if (static_cast<std::int32_t>(s.phase_) < 0 || static_cast<std::int32_t>(s.phase_) > kLastPhase) r.bad("phase", "is not a phase");
-  s.clock_.start(r.get<std::int64_t>("shear_start"));
-  r.field("cycles_in_phase", s.cycles_in_phase_);
-  r.field("hold_time", s.hold_time_);
-  r.field("gamma", s.gamma_);
-  r.field("d_shift", s.d_shift_);
-  r.field("d_ly", s.d_ly_);
-  r.field("s_old_x", s.s_old_x_);
-  r.field("s_old_y", s.s_old_y_);
-  r.field("wrap_work", s.wrap_work_);
-  r.field("p_yy", s.p_yy_);
-  r.field("ke_per_particle", s.ke_per_particle_);
-  r.field("strain", s.box_.strain);
-  r.field("shear_rate", s.box_.shear_rate);
-  load_phase_history(r, s.history_);
-  if (s.history_.empty()) r.bad("n_phases", "is not a phase count");
-  s.dom_.periodic_x = s.dom_.periodic_y = s.dom_.lees_edwards = true;
-  s.box_.lx = s.dom_.lx();
-  s.box_.ly = s.dom_.ly();
+  state_fields(r, s);
   *this = std::move(s);
 }
 
@@ -290,6 +276,82 @@ std::vector<std::pair<std::string, double>> LeesEdwardsScenario::summary_values(
           {"shear_rate_nominal", rate},
           {"inertial_number_nominal", rate * std::sqrt(kRho / cfg_.p_target)},
           {"cohesion_number_nominal", ctx_.cohesion_force / cfg_.p_target}};
+}
+
+std::int64_t LeesEdwardsScenario::cycles_left() const {
+  if (phase_ == Phase::compress) return -1;
+  return cfg_.measure_cycles + (phase_ == Phase::settle ? cfg_.settle_cycles : 0);
+}
+
+namespace {
+
+/// Contradictions between the Lees–Edwards keys (and with time.dt).
+void check_lees_edwards(const config::Tree& t, const LeesEdwardsConfig& e) {
+  auto where = [&](const char* key) { return fmt::format("{} ({})", key, t.origin(key)); };
+  const double dt = t.get_real("time.dt"), d2min_interval = t.get_real("analysis.d2min_interval");
+  const std::int64_t sample_every = t.get_int("analysis.sample_every");
+  if (t.get_bool("domain.periodic_x") || t.get_bool("domain.periodic_y"))
+    throw InputError("domain.periodic_x/periodic_y are for the particles scenario; the Lees–Edwards box is periodic by construction");
+  if (t.get_bool("physics.gravity"))
+    throw InputError(fmt::format("{} = true is not allowed with scenario.type = \"lees_edwards\" (a box periodic in y has no "
+                                 "floor); allowed: false", where("physics.gravity")));
+  if (e.d_min > e.d_max)
+    throw InputError(fmt::format("lees_edwards.d_min = {} is larger than lees_edwards.d_max = {}: need d_min ≤ d_max", e.d_min, e.d_max));
+  if (!e.oscillatory && e.shear_rate == 0.0)
+    throw InputError(fmt::format("{} = 0 with lees_edwards.mode = \"steady\": allowed a non-zero rate in [-10, 10]",
+                                 where("lees_edwards.shear_rate")));
+  const double spc = e.oscillatory ? e.period / dt : e.window / (std::fabs(e.shear_rate) * dt);
+  if (spc < 100.0)
+    throw InputError(fmt::format("a cycle of the Lees–Edwards shear is {:.3g} time steps ({}): allowed at least 100; "
+                                 "raise lees_edwards.{} or lower time.dt", spc,
+                                 e.oscillatory ? "period / time.dt" : "window / (|shear_rate| time.dt)",
+                                 e.oscillatory ? "period" : "window (or lower |shear_rate|)"));
+  if (spc > kMaxRunSteps)
+    throw InputError(fmt::format("a cycle of the Lees–Edwards shear is {:.3g} time steps: allowed at most {:.0e}", spc, kMaxRunSteps));
+  if (static_cast<double>(sample_every) > spc)
+    throw InputError(fmt::format("{} = {} steps is longer than a cycle of the shear ({:.0f} steps): allowed "
+                                 "analysis.sample_every ≤ {:.0f}", where("analysis.sample_every"), sample_every, spc, spc));
+  if (d2min_interval * spc < 1.0)
+    throw InputError(fmt::format("analysis.d2min_interval = {} of a cycle is shorter than one time step", d2min_interval));
+}
+
+/// The [lees_edwards] keys.
+LeesEdwardsConfig resolve_lees_edwards(const config::Tree& t) {
+  LeesEdwardsConfig le;
+  le.n_particles = t.get_int("lees_edwards.n_particles");
+  le.d_min = t.get_real("lees_edwards.d_min");
+  le.d_max = t.get_real("lees_edwards.d_max");
+  le.phi_init = t.get_real("lees_edwards.phi_init");
+  le.aspect = t.get_real("lees_edwards.aspect");
+  le.oscillatory = t.get_string("lees_edwards.mode") == "oscillatory";
+  le.shear_rate = t.get_real("lees_edwards.shear_rate");
+  le.amplitude = t.get_real("lees_edwards.amplitude");
+  le.period = t.get_real("lees_edwards.period");
+  le.window = t.get_real("lees_edwards.window");
+  le.constant_stress = t.get_string("lees_edwards.normal") == "stress";
+  le.p_target = t.get_real("lees_edwards.p_target");
+  le.servo_damping = t.get_real("lees_edwards.servo_damping");
+  le.compress_max_time = t.get_real("lees_edwards.compress_max_time");
+  le.compress_ke_tol = t.get_real("lees_edwards.compress_ke_tol");
+  le.compress_p_tol = t.get_real("lees_edwards.compress_p_tol");
+  le.compress_hold_time = t.get_real("lees_edwards.compress_hold_time");
+  le.settle_cycles = t.get_int("lees_edwards.settle_cycles");
+  le.measure_cycles = t.get_int("lees_edwards.measure_cycles");
+  check_lees_edwards(t, le);
+  return le;
+}
+
+}  // namespace
+
+ScenarioType lees_edwards_scenario_type() {
+  ScenarioType st;
+  st.name = "lees_edwards";
+  st.resolve = [](const config::Tree& t) { return std::any(resolve_lees_edwards(t)); };
+  st.make = [](const ScenarioContext& ctx, const std::any& c) -> std::unique_ptr<Scenario> {
+    return std::make_unique<LeesEdwardsScenario>(ctx, scenario_config_as<LeesEdwardsConfig>(c, "lees_edwards"));
+  };
+  st.resume_keys = {"lees_edwards.measure_cycles"};
+  return st;
 }
 
 }  // namespace wetdem

@@ -16,7 +16,25 @@
 
 namespace wetdem {
 
-class LeesEdwardsScenario final : public Scenario {
+/// scenario.type = "lees_edwards": a fully periodic pack sheared by Lees–Edwards boundaries
+/// (docs/experiments/lees_edwards.md).
+struct LeesEdwardsConfig {
+  // [lees_edwards]
+  std::int64_t n_particles = 400;
+  double d_min = 0.8, d_max = 1.2, aspect = 1.0, phi_init = 0.5;
+  bool oscillatory = false;    ///< mode = "oscillatory" (else "steady")
+  double shear_rate = 1e-3;    ///< γ̇ of the steady mode, 1/τc
+  double amplitude = 0.1;      ///< γ0 of the oscillatory mode (strain)
+  double period = 2000;        ///< T of the oscillatory mode, τc
+  double window = 0.5;         ///< strain per statistics window of the steady mode
+  bool constant_stress = true; ///< normal = "stress" (else "volume": ly fixed after compression)
+  double p_target = 0.1;       ///< normal stress p_yy: the compression's target, and the shear's with "stress"
+  double servo_damping = 1.0;  ///< d ly/dt = (p_yy − p_target) / servo_damping
+  double compress_max_time = 5000, compress_ke_tol = 1e-7, compress_p_tol = 0.01, compress_hold_time = 20;
+  std::int64_t settle_cycles = 1, measure_cycles = 4;
+};
+
+class LeesEdwardsScenario final : public Scenario, public ScenarioCycles, public ScenarioExtension, public ScenarioReport {
  public:
   LeesEdwardsScenario(const ScenarioContext& ctx, const LeesEdwardsConfig& cfg);
 
@@ -35,23 +53,40 @@ class LeesEdwardsScenario final : public Scenario {
   bool samples_regularly() const override { return true; }
   double fill_sample(Sample& s, const Domain& dom) const override;
 
-  const CycleClock* clock() const override { return &clock_; }
-  const ShearBoxState* shear_box() const override { return &box_; }
   double streaming_vx(double y) const override;
   Phase phase() const override { return phase_; }
   const std::vector<PhaseRecord>& history() const override { return history_; }
   bool finished() const override { return phase_ == Phase::done; }
   bool on_sample(const Particles& p, std::int64_t step, double dt_since_last) override;
-  bool on_cycle_end(std::int64_t step, const CycleRow& row) override;
-  bool reopen() override;
-  std::int64_t measure_cycles_done() const override;
 
   std::string check_health(const Particles& p, std::int64_t step, double t) const override;
   void save(io::FieldWriter& w) const override;
   void load(io::FieldReader& r) override;
+
+  ScenarioCycles* cycles() override { return this; }
+  const ScenarioCycles* cycles() const override { return this; }
+  ScenarioExtension* extension() override { return this; }
+  const ScenarioReport* report() const override { return this; }
+
+  // ScenarioCycles
+  const CycleClock& clock() const override { return clock_; }
+  bool on_cycle_end(std::int64_t step, const CycleRow& row) override;
+  std::int64_t cycles_left() const override;
+
+  // ScenarioExtension
+  const char* extend_key() const override { return "lees_edwards.measure_cycles"; }
+  std::int64_t extend_wanted() const override { return cfg_.measure_cycles; }
+  std::int64_t measure_cycles_done() const override;
+  bool reopen() override;
+
+  // ScenarioReport
+  const ShearBoxState* shear_box() const override { return &box_; }
   std::vector<std::pair<std::string, double>> summary_values() const override;
 
  private:
+  /// The state's field list, written once for save() and load() (io/binio.hpp).
+  template <class A, class S>
+  static void state_fields(A& a, S& s);
   void start_phase(Phase ph, std::int64_t step, std::string reason);
   double strain_at(std::int64_t step) const;  ///< γ imposed at the end of `step`
   bool shearing() const { return phase_ == Phase::settle || phase_ == Phase::measure; }

@@ -1,8 +1,13 @@
 #include "scenario/particle_file_scenario.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
+#include "core/error.hpp"
 #include "io/particle_csv.hpp"
 
 namespace wetdem {
@@ -76,6 +81,74 @@ void ParticleFileScenario::load(io::FieldReader& r) {
   dfx_prev_ = std::move(fx);
   dfy_prev_ = std::move(fy);
   driven_work_ = work;
+}
+
+std::string ParticleFileScenario::check_initial(const Particles& p) const {
+  // a periodic box must be more than twice the interaction range (largest diameter plus
+  // the bridge reach), or a particle would meet a neighbour and one of its images at once
+  // (or itself): minimum-image physics would be silently wrong
+  if ((!cfg_.periodic_x && !cfg_.periodic_y) || p.size() == 0) return {};
+  const double dmax = *std::max_element(p.d.begin(), p.d.end());
+  const double dmin = *std::min_element(p.d.begin(), p.d.end());
+  const double reach = ctx_.bridge_reach ? std::max(ctx_.bridge_reach(dmin), ctx_.bridge_reach(dmax)) : 0.0;
+  const double need = 2.0 * (dmax + reach);
+  for (const auto& [on, axis, lo, hi] : {std::tuple{cfg_.periodic_x, "x", cfg_.xlo, cfg_.xhi}, std::tuple{cfg_.periodic_y, "y", cfg_.ylo, cfg_.yhi}})
+    if (on && !(hi - lo > need))
+      return fmt::format("domain.{0}hi − domain.{0}lo = {1} is too small for this pack: a periodic box must be wider "
+                         "than twice the interaction range, 2 × (largest diameter {2} + bridge reach {3:.4g}) = {4:.4g}, "
+                         "or a particle would meet a neighbour and its image at once; enlarge the box",
+                         axis, hi - lo, dmax, reach, need);
+  return {};
+}
+
+namespace {
+
+/// The [particles] and [domain] keys, and their contradictions.
+ParticleFileConfig resolve_particle_file(const config::Tree& t) {
+  ParticleFileConfig c;
+  auto where = [&](const char* key) { return fmt::format("{} ({})", key, t.origin(key)); };
+  c.file = t.get_string("particles.file");
+  if (!c.file.empty() && c.file[0] != '/' && t.base_dir != ".") c.file = t.base_dir + "/" + c.file;
+  c.periodic_x = t.get_bool("domain.periodic_x");
+  c.periodic_y = t.get_bool("domain.periodic_y");
+  c.xlo = t.get_real("domain.xlo");
+  c.xhi = t.get_real("domain.xhi");
+  c.ylo = t.get_real("domain.ylo");
+  c.yhi = t.get_real("domain.yhi");
+  c.area = t.get_real("domain.area");
+  const double t_end = t.get_real("time.t_end");
+  if (c.file.empty())
+    throw InputError("scenario.type = \"particles\" needs particles.file (a CSV with columns x,y,vx,vy,omega,d,group)");
+  if (!(t_end > 0.0)) throw InputError(fmt::format("scenario.type = \"particles\" needs time.t_end > 0 (got {})", t_end));
+  if (c.periodic_x && !(c.xhi > c.xlo))
+    throw InputError(fmt::format("domain.periodic_x needs domain.xhi > domain.xlo (got xlo = {}, xhi = {})", c.xlo, c.xhi));
+  if (c.periodic_y && !(c.yhi > c.ylo))
+    throw InputError(fmt::format("domain.periodic_y needs domain.yhi > domain.ylo (got ylo = {}, yhi = {})", c.ylo, c.yhi));
+  if (c.area > 0 && c.periodic_x && c.periodic_y)
+    throw InputError(fmt::format("{} = {}: a box periodic in x and y takes the stress tensor's area from the box, "
+                                 "(xhi − xlo)(yhi − ylo) = {}; domain.area is for open or half-periodic boxes: remove it",
+                                 where("domain.area"), c.area, (c.xhi - c.xlo) * (c.yhi - c.ylo)));
+  if (!t.get_string("shear_cell.packing").empty())
+    throw InputError("shear_cell.packing is for scenario.type = \"shear_cell\"; the particles scenario reads particles.file");
+  return c;
+}
+
+}  // namespace
+
+ScenarioType particle_file_scenario_type() {
+  ScenarioType st;
+  st.name = "particles";
+  st.resolve = [](const config::Tree& t) { return std::any(resolve_particle_file(t)); };
+  st.make = [](const ScenarioContext& ctx, const std::any& c) -> std::unique_ptr<Scenario> {
+    return std::make_unique<ParticleFileScenario>(ctx, scenario_config_as<ParticleFileConfig>(c, "particles"));
+  };
+  // a resume or --from takes the particles from the checkpoint: the file is not read again
+  st.with_particles = [](const ScenarioContext& ctx, const std::any& c, std::vector<ParticleSpec> specs) -> std::unique_ptr<Scenario> {
+    return std::make_unique<ParticleFileScenario>(ctx, scenario_config_as<ParticleFileConfig>(c, "particles"), std::move(specs));
+  };
+  st.from_fixed_keys = {"particles.file", "domain.periodic_x", "domain.periodic_y", "domain.xlo",
+                        "domain.xhi",     "domain.ylo",        "domain.yhi"};
+  return st;
 }
 
 }  // namespace wetdem

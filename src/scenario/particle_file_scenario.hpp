@@ -7,7 +7,19 @@
 
 namespace wetdem {
 
-class ParticleFileScenario final : public Scenario {
+/// scenario.type = "particles": particles from a CSV file (io/particle_csv.hpp), optional
+/// periodic directions; fixed and driven groups keep their velocity.
+struct ParticleFileConfig {
+  std::string file;  ///< particles.file, resolved path
+  // [domain]
+  bool periodic_x = false, periodic_y = false;
+  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
+  /// domain.area: the area of the stress tensor for a box that is not periodic in both
+  /// directions (0: none, the stress columns are nan); a fully periodic box uses lx × ly
+  double area = 0;
+};
+
+class ParticleFileScenario final : public Scenario, public ScenarioExtension {
  public:
   /// Reads the particles from cfg.file at build().
   ParticleFileScenario(const ScenarioContext& ctx, const ParticleFileConfig& cfg) : ctx_(ctx), cfg_(cfg) {}
@@ -29,11 +41,13 @@ class ParticleFileScenario final : public Scenario {
   bool samples_regularly() const override { return false; }
   double fill_sample(Sample& s, const Domain& dom) const override;
 
+  std::string check_initial(const Particles& p) const override;
   double driven_work() const override { return driven_work_; }
-  std::string restart_as_new_run(const Particles& p) override {
+  ScenarioExtension* extension() override { return this; }
+  std::optional<std::string> restart_as_new_run(const Particles& p) override {
     (void)p;
     driven_work_ = 0;
-    return {};
+    return std::string();
   }
   void save(io::FieldWriter& w) const override;
   void load(io::FieldReader& r) override;

@@ -2,61 +2,77 @@
 
 #include <fmt/format.h>
 
-#include <functional>
 #include <limits>
 
 #include "core/error.hpp"
-#include "scenario/lees_edwards_scenario.hpp"
-#include "scenario/particle_file_scenario.hpp"
-#include "scenario/shear_cell_scenario.hpp"
 
 namespace wetdem {
+
+// The built-in scenario types, in the order of scenario.type's choices
+// (io/config_registry.cpp). Each function is in its scenario's own .cpp; a new scenario
+// adds its line here.
+ScenarioType shear_cell_scenario_type();
+ScenarioType particle_file_scenario_type();
+ScenarioType lees_edwards_scenario_type();
+
+namespace {
+
+std::vector<ScenarioType>& registry() {
+  static std::vector<ScenarioType> r = [] {
+    std::vector<ScenarioType> v;
+    for (ScenarioType (*make)() : {shear_cell_scenario_type, particle_file_scenario_type, lees_edwards_scenario_type})
+      v.push_back(make());
+    return v;
+  }();
+  return r;
+}
+
+}  // namespace
 
 const std::vector<PhaseRecord>& Scenario::history() const {
   static const std::vector<PhaseRecord> none;
   return none;
 }
 
+double Scenario::fill_sample(Sample& s, const Domain& dom) const {
+  (void)dom;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s.p1 = s.p2 = s.p_cf = s.gap = nan;
+  return nan;
+}
+
 double Scenario::driven_work() const { return std::numeric_limits<double>::quiet_NaN(); }
 
-namespace {
+double ScenarioReport::cell_width() const { return std::numeric_limits<double>::quiet_NaN(); }
 
-struct Entry {
-  const char* type;
-  std::function<std::unique_ptr<Scenario>(const ScenarioContext&, const ShearCellConfig&, const ParticleFileConfig&,
-                                          const LeesEdwardsConfig&)>
-      make;
-};
+const std::vector<ScenarioType>& scenario_types() { return registry(); }
 
-/// The registry of scenarios, keyed by scenario.type. A new scenario adds its entry here
-/// (and its config struct to scenario_config.hpp, filled by resolve()).
-const std::vector<Entry>& registry() {
-  static const std::vector<Entry> r = {
-      {"shear_cell", [](const ScenarioContext& ctx, const ShearCellConfig& c, const ParticleFileConfig&,
-                        const LeesEdwardsConfig&) { return std::make_unique<ShearCellScenario>(ctx, c); }},
-      {"particles", [](const ScenarioContext& ctx, const ShearCellConfig&, const ParticleFileConfig& c,
-                       const LeesEdwardsConfig&) { return std::make_unique<ParticleFileScenario>(ctx, c); }},
-      {"lees_edwards", [](const ScenarioContext& ctx, const ShearCellConfig&, const ParticleFileConfig&,
-                          const LeesEdwardsConfig& c) { return std::make_unique<LeesEdwardsScenario>(ctx, c); }},
-  };
-  return r;
+void register_scenario(ScenarioType type) {
+  if (type.name.empty() || !type.make) throw RuntimeError("register_scenario: a scenario type needs a name and a factory");
+  for (const ScenarioType& t : registry())
+    if (t.name == type.name) throw RuntimeError(fmt::format("register_scenario: scenario.type \"{}\" is registered already", type.name));
+  registry().push_back(std::move(type));
 }
 
-}  // namespace
-
-std::unique_ptr<Scenario> make_scenario(const std::string& type, const ScenarioContext& ctx, const ShearCellConfig& cell,
-                                        const ParticleFileConfig& particles, const LeesEdwardsConfig& lees_edwards) {
+std::string scenario_type_list() {
   std::string known;
-  for (const Entry& e : registry()) {
-    if (type == e.type) return e.make(ctx, cell, particles, lees_edwards);
-    known += known.empty() ? fmt::format("\"{}\"", e.type) : fmt::format(", \"{}\"", e.type);
-  }
-  throw InputError(fmt::format("scenario.type = \"{}\" is not a scenario; allowed: {}", type, known));
+  for (const ScenarioType& t : registry()) known += fmt::format("{}\"{}\"", known.empty() ? "" : ", ", t.name);
+  return known;
 }
 
-std::unique_ptr<Scenario> make_particles_scenario(const ScenarioContext& ctx, const ParticleFileConfig& particles,
-                                                  std::vector<ParticleSpec> specs) {
-  return std::make_unique<ParticleFileScenario>(ctx, particles, std::move(specs));
+const ScenarioType* find_scenario_type(const std::string& name) {
+  for (const ScenarioType& t : registry())
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+const ScenarioType& scenario_type(const std::string& name) {
+  if (const ScenarioType* t = find_scenario_type(name)) return *t;
+  throw InputError(fmt::format("scenario.type = \"{}\" is not a scenario; allowed: {}", name, scenario_type_list()));
+}
+
+std::unique_ptr<Scenario> make_scenario(const std::string& type, const ScenarioContext& ctx, const std::any& config) {
+  return scenario_type(type).make(ctx, config);
 }
 
 }  // namespace wetdem

@@ -24,6 +24,34 @@
 
 namespace wetdem {
 
+/// scenario.type = "shear_cell": the paper's cell (docs/model.md §6).
+struct ShearCellConfig {
+  // [shear_cell] geometry and the initial pack
+  double lx = 47, ly = 17, d_min = 0.8, d_max = 1.2, wall_d = 1.0, wall_spacing = 1.0, grid_spacing = 0,
+         init_speed = 0.1;
+  std::int64_t n_particles = 0;
+  /// shear_cell.packing: a CSV (io/particle_csv.hpp) of the system particles, resolved
+  /// path; empty: the cell generates its pack on a grid
+  std::string packing;
+  double packing_max_overlap = 0.4;  ///< health.max_overlap: how far a packed disk may press into a wall
+  // [walls]
+  double wall_mass = 0, wall_damping = 1.0;
+  // [protocol]
+  double p_init = 0.2, period = 2000, alpha_max_deg = 4;
+  bool first_down = false;  ///< protocol.first_direction = "down"
+  double compress_max_time = 5000, compress_ke_tol = 1e-8, compress_v_tol = 1e-4, compress_p_tol = 0.01,
+         compress_hold_time = 20;
+  std::int64_t servo_min_cycles = 1, servo_max_cycles = 2, fixed_min_cycles = 1, fixed_max_cycles = 2,
+               measure_cycles = 3;
+  double servo_tol = 2e-3, fixed_tol = 0.02;
+  // derived
+  double alpha_max = 0;  ///< radians
+};
+
+/// The paper's protocol period T = 2π h_max / v_max (docs/model.md §6): a run with another
+/// period, or fewer than 15 measure cycles, is a shortened protocol.
+double paper_period();
+
 /// The four walls; the value is the particle's `wall` index (Particles::wall).
 enum class WallId : std::int32_t { bottom = 0, top = 1, left = 2, right = 3 };
 inline constexpr int kNumWalls = 4;

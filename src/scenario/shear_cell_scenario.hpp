@@ -5,7 +5,7 @@
 
 namespace wetdem {
 
-class ShearCellScenario final : public Scenario {
+class ShearCellScenario final : public Scenario, public ScenarioCycles, public ScenarioExtension, public ScenarioReport {
  public:
   ShearCellScenario(const ScenarioContext& ctx, const ShearCellConfig& cfg) : ctx_(ctx), cfg_(cfg) {}
   /// With these system particles as its packing (a resume, which takes them from the
@@ -27,22 +27,39 @@ class ShearCellScenario final : public Scenario {
   bool samples_regularly() const override { return true; }
   double fill_sample(Sample& s, const Domain& dom) const override;
 
-  const CycleClock* clock() const override { return &proto_.clock(); }
   Phase phase() const override { return proto_.phase(); }
   const std::vector<PhaseRecord>& history() const override { return proto_.history(); }
   bool finished() const override { return proto_.phase() == Phase::done; }
   bool on_sample(const Particles& p, std::int64_t step, double dt_since_last) override;
-  bool on_cycle_end(std::int64_t step, const CycleRow& row) override;
 
   std::string check_health(const Particles& p, std::int64_t step, double t) const override;
   void save(io::FieldWriter& w) const override { proto_.save(w); }
   void load(io::FieldReader& r) override { proto_.load(r); }
   double driven_work() const override { return proto_.wall(WallId::top).work + proto_.wall(WallId::bottom).work; }
-  bool reopen() override { return proto_.reopen(); }
-  std::int64_t measure_cycles_done() const override { return proto_.measure_cycles_done(); }
-  std::string restart_as_new_run(const Particles& p) override;
 
+  ScenarioCycles* cycles() override { return this; }
+  const ScenarioCycles* cycles() const override { return this; }
+  ScenarioExtension* extension() override { return this; }
+  const ScenarioReport* report() const override { return this; }
+
+  // ScenarioCycles
+  const CycleClock& clock() const override { return proto_.clock(); }
+  bool on_cycle_end(std::int64_t step, const CycleRow& row) override;
+  std::int64_t cycles_left() const override;
+
+  // ScenarioExtension
+  const char* extend_key() const override { return "protocol.measure_cycles"; }
+  std::int64_t extend_wanted() const override { return cfg_.measure_cycles; }
+  std::int64_t measure_cycles_done() const override { return proto_.measure_cycles_done(); }
+  bool reopen() override { return proto_.reopen(); }
+  std::optional<std::string> restart_as_new_run(const Particles& p) override;
+
+  // ScenarioReport
   const WallState* wall(WallId w) const override { return &proto_.wall(w); }
+  double cell_width() const override { return cfg_.lx; }
+  std::string shortened_note() const override;
+  std::string shortened_banner() const override;
+
   ShearProtocol& protocol_state() { return proto_; }
   const ShearProtocol& protocol_state() const { return proto_; }
   const ShearCellGeometry& geometry() const { return geo_; }

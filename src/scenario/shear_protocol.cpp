@@ -261,107 +261,62 @@ std::int64_t ShearProtocol::measure_cycles_done() const {
   return wetdem::measure_cycles_done(phase_, cycles_in_phase_, history_);
 }
 
-void ShearProtocol::save(io::FieldWriter& w) const {
-  w.section("shear_protocol");
+template <class A, class S>
+void ShearProtocol::state_fields(A& a, S& s, const ShearProtocol& built) {
+  constexpr bool reads = io::reads<A>;
+  a.section("shear_protocol");
   for (const WallId id : {WallId::bottom, WallId::top, WallId::left, WallId::right}) {
-    const WallState& ws = wall(id);
-    w.section(wall_name(id));
-    w.field("begin", ws.begin);
-    w.field("end", ws.end);
-    w.field("moving", ws.moving);
-    w.field("outward", ws.outward);
-    w.field("servo", ws.servo);
-    w.field("sheared", ws.sheared);
-    w.field("base", ws.base);
-    w.field("vel", ws.vel);
-    w.field("acc", ws.acc);
-    w.field("mass", ws.mass);
-    w.field("force_x", ws.force_x);
-    w.field("force_y", ws.force_y);
-    w.field("pressure", ws.pressure);
-    w.field("work", ws.work);
+    auto& ws = s.wall(id);
+    a.section(wall_name(id));
+    a.field("begin", ws.begin);
+    a.field("end", ws.end);
+    a.field("moving", ws.moving);
+    a.field("outward", ws.outward);
+    a.field("servo", ws.servo);
+    a.field("sheared", ws.sheared);
+    a.field("base", ws.base);
+    a.field("vel", ws.vel);
+    a.field("acc", ws.acc);
+    a.field("mass", ws.mass);
+    a.field("force_x", ws.force_x);
+    a.field("force_y", ws.force_y);
+    a.field("pressure", ws.pressure);
+    a.field("work", ws.work);
+    if constexpr (reads)
+      if (ws.begin != built.wall(id).begin || ws.end != built.wall(id).end)
+        a.bad("begin", "of the wall differs from the run's config: the checkpoint belongs to another run");
   }
-  w.field("shape", shape_);
-  w.field("y_prev", y_prev_);
-  w.field("fx_prev", fx_prev_);
-  w.field("fy_prev", fy_prev_);
-  w.field("phase", phase_);
-  w.field("shear_start", clock_.shear_start());
-  w.field("cycles_in_phase", cycles_in_phase_);
-  w.field("hold_time", hold_time_);
-  w.field("last_gap_mean", last_gap_mean_);
-  w.field("last_p_mean", last_p_mean_);
-  w.field("have_last", have_last_);
-  w.field("h_now", h_now_);
-  save_phase_history(w, history_);
+  a.field("shape", s.shape_);
+  a.field("y_prev", s.y_prev_);
+  a.field("fx_prev", s.fx_prev_);
+  a.field("fy_prev", s.fy_prev_);
+  if constexpr (reads) {
+    const std::size_t nw = built.shape_.size();
+    if (s.shape_.size() != nw || s.y_prev_.size() != nw || s.fx_prev_.size() != nw || s.fy_prev_.size() != nw)
+      a.bad("shape", "has another number of wall particles than the run's config");
+  }
+  a.field("phase", s.phase_);
+  if constexpr (reads)
+    if (static_cast<std::int32_t>(s.phase_) < 0 || static_cast<std::int32_t>(s.phase_) > static_cast<std::int32_t>(Phase::free))
+      a.bad("phase", "is not a phase");
+  std::int64_t shear_start = s.clock_.shear_start();
+  a.field("shear_start", shear_start);
+  if constexpr (reads) s.clock_.start(shear_start);
+  a.field("cycles_in_phase", s.cycles_in_phase_);
+  a.field("hold_time", s.hold_time_);
+  a.field("last_gap_mean", s.last_gap_mean_);
+  a.field("last_p_mean", s.last_p_mean_);
+  a.field("have_last", s.have_last_);
+  a.field("h_now", s.h_now_);
+  phase_history_fields(a, s.history_);
 }
+
+void ShearProtocol::save(io::FieldWriter& w) const { state_fields(w, *this, *this); }
 
 void ShearProtocol::load(io::FieldReader& r) {
   ShearProtocol s = *this;  // parse into a copy: *this changes only if all of it is good
-  r.section("shear_protocol");
-  for (const WallId id : {WallId::bottom, WallId::top, WallId::left, WallId::right}) {
-    WallState& ws = s.wall(id);
-    r.section(wall_name(id));
-    r.field("begin", ws.begin);
-    r.field("end", ws.end);
-    r.field("moving", ws.moving);
-    r.field("outward", ws.outward);
-    r.field("servo", ws.servo);
-    r.field("sheared", ws.sheared);
-    r.field("base", ws.base);
-    r.field("vel", ws.vel);
-    r.field("acc", ws.acc);
-    r.field("mass", ws.mass);
-    r.field("force_x", ws.force_x);
-    r.field("force_y", ws.force_y);
-    r.field("pressure", ws.pressure);
-    r.field("work", ws.work);
-    if (ws.begin != wall(id).begin || ws.end != wall(id).end)
-      r.bad("begin", "of the wall differs from the run's config: the checkpoint belongs to another run");
-  }
-  r.field("shape", s.shape_);
-  r.field("y_prev", s.y_prev_);
-  r.field("fx_prev", s.fx_prev_);
-  r.field("fy_prev", s.fy_prev_);
-  const std::size_t nw = shape_.size();
-  if (s.shape_.size() != nw || s.y_prev_.size() != nw || s.fx_prev_.size() != nw || s.fy_prev_.size() != nw)
-    r.bad("shape", "has another number of wall particles than the run's config");
-  r.field("phase", s.phase_);
-  if (static_cast<std::int32_t>(s.phase_) < 0 || static_cast<std::int32_t>(s.phase_) > static_cast<std::int32_t>(Phase::free))
-    r.bad("phase", "is not a phase");
-  s.clock_.start(r.get<std::int64_t>("shear_start"));
-  r.field("cycles_in_phase", s.cycles_in_phase_);
-  r.field("hold_time", s.hold_time_);
-  r.field("last_gap_mean", s.last_gap_mean_);
-  r.field("last_p_mean", s.last_p_mean_);
-  r.field("have_last", s.have_last_);
-  r.field("h_now", s.h_now_);
-  load_phase_history(r, s.history_);
+  state_fields(r, s, *this);
   *this = std::move(s);
-}
-
-void save_phase_history(io::FieldWriter& w, const std::vector<PhaseRecord>& history) {
-  w.field("n_phases", static_cast<std::uint64_t>(history.size()));
-  for (const PhaseRecord& h : history) {
-    w.field("phase", h.phase);
-    w.field("start_step", h.start_step);
-    w.field("end_step", h.end_step);
-    w.field("cycles", h.cycles);
-    w.field("reason", h.reason);
-  }
-}
-
-void load_phase_history(io::FieldReader& r, std::vector<PhaseRecord>& history) {
-  const auto nh = r.get<std::uint64_t>("n_phases");
-  if (nh > 1000) r.bad("n_phases", "is not plausible");
-  history.assign(static_cast<std::size_t>(nh), PhaseRecord{});
-  for (PhaseRecord& h : history) {
-    r.field("phase", h.phase);
-    r.field("start_step", h.start_step);
-    r.field("end_step", h.end_step);
-    r.field("cycles", h.cycles);
-    r.field("reason", h.reason);
-  }
 }
 
 }  // namespace wetdem

@@ -52,11 +52,26 @@ struct PhaseRecord {
   std::string reason;
 };
 
-/// A scenario's phase history in its checkpoint (n_phases, then each record's fields), the
-/// one field list of every scenario that has phases.
-void save_phase_history(io::FieldWriter& w, const std::vector<PhaseRecord>& h);
-/// Reads what save_phase_history wrote; refuses an implausible count (r.bad).
-void load_phase_history(io::FieldReader& r, std::vector<PhaseRecord>& h);
+/// The phase history as checkpoint fields (a count, then each record), one list for both
+/// directions (io::FieldWriter with a const vector, io::FieldReader); the reader refuses
+/// an implausible count (r.bad).
+template <class A, class H>
+void phase_history_fields(A& a, H& history) {
+  std::uint64_t n = history.size();
+  a.field("n_phases", n);
+  if constexpr (io::reads<A>) {
+    if (n > 1000) a.bad("n_phases", "is not plausible");
+    history.assign(static_cast<std::size_t>(n), PhaseRecord{});
+  }
+  for (auto& h : history) {
+    a.field("phase", h.phase);
+    a.field("start_step", h.start_step);
+    a.field("end_step", h.end_step);
+    a.field("cycles", h.cycles);
+    a.field("reason", h.reason);
+  }
+}
+
 /// Measured cycles completed by a scenario now in `phase` (`cycles` into it) with this
 /// history: those of the measure phase, running or just ended; 0 before it.
 std::int64_t measure_cycles_done(Phase phase, std::int64_t cycles, const std::vector<PhaseRecord>& h);
@@ -115,6 +130,10 @@ class ShearProtocol {
   void load(io::FieldReader& r);
 
  private:
+  /// The checkpoint's field list, written once for save() and load(); `built` is the
+  /// protocol of the run's config that a loaded layout must match.
+  template <class A, class S>
+  static void state_fields(A& a, S& s, const ShearProtocol& built);
   void start_phase(Phase ph, std::int64_t step, const std::string& reason_prev);
   double h_at_phase(double phi) const;
   double hdot_at_phase(double phi) const;

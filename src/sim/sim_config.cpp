@@ -9,166 +9,17 @@
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "io/h5md.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/shear_cell.hpp"
 
 namespace wetdem {
 
-double SimConfig::paper_period() {
-  // docs/model.md §6: T = 2π h_max / v_max, h_max = 23.5 tan 4°, v_max = 1e-4 π / 2
-  const double hmax = 23.5 * std::tan(4.0 * std::numbers::pi / 180.0);
-  const double vmax = 1e-4 * std::numbers::pi / 2.0;
-  return 2.0 * std::numbers::pi * hmax / vmax;
-}
-
-namespace {
-
-/// A run must count its steps in 64-bit integers with room to spare.
-constexpr double kMaxSteps = 1e15;
-
-/// Contradictions between the shear-cell keys (and with time.dt).
-void check_shear_cell(const config::Tree& t, const SimConfig& c) {
-  auto where = [&](const char* key) { return fmt::format("{} ({})", key, t.origin(key)); };
-  if (c.particles.periodic_x || c.particles.periodic_y)
-    throw InputError("domain.periodic_x/periodic_y are for the particles scenario; the shear cell has walls");
-  if (c.particles.area > 0)
-    throw InputError(fmt::format("{} = {} is for the particles scenario; the shear cell's stress area is Lx × gap",
-                                 where("domain.area"), c.particles.area));
-  if (c.cell.d_min > c.cell.d_max)
-    throw InputError(fmt::format("shear_cell.d_min = {} is larger than shear_cell.d_max = {}: need d_min ≤ d_max", c.cell.d_min, c.cell.d_max));
-  if (c.cell.wall_spacing > c.cell.wall_d)
-    throw InputError(fmt::format("shear_cell.wall_spacing = {} exceeds shear_cell.wall_d = {}: the walls would have gaps; "
-                                 "allowed wall_spacing ≤ wall_d", c.cell.wall_spacing, c.cell.wall_d));
-  const double gs = c.cell.grid_spacing > 0 ? c.cell.grid_spacing : c.cell.d_max;
-  if (gs < c.cell.d_max)
-    throw InputError(fmt::format("shear_cell.grid_spacing = {} is smaller than d_max = {}: the initial grid would overlap",
-                                 gs, c.cell.d_max));
-  if (gs > c.cell.lx || gs > c.cell.ly)
-    throw InputError(fmt::format("shear_cell.grid_spacing = {} does not fit the box {} x {}", gs, c.cell.lx, c.cell.ly));
-  const double hmax = 0.5 * c.cell.lx * std::tan(c.cell.alpha_max_deg * std::numbers::pi / 180.0);
-  if (hmax > 0.25 * c.cell.ly)
-    throw InputError(fmt::format("protocol.alpha_max_deg = {} bends the walls by {:.3g} (half the width × tan α_m), more "
-                                 "than a quarter of shear_cell.ly = {}: the walls would cross the pack; reduce alpha_max_deg",
-                                 c.cell.alpha_max_deg, hmax, c.cell.ly));
-  if (c.cell.servo_min_cycles > c.cell.servo_max_cycles)
-    throw InputError(fmt::format("protocol.servo_min_cycles = {} > protocol.servo_max_cycles = {}: need servo_min_cycles ≤ "
-                                 "servo_max_cycles", c.cell.servo_min_cycles, c.cell.servo_max_cycles));
-  if (c.cell.fixed_min_cycles > c.cell.fixed_max_cycles)
-    throw InputError(fmt::format("protocol.fixed_min_cycles = {} > protocol.fixed_max_cycles = {}: need fixed_min_cycles ≤ "
-                                 "fixed_max_cycles", c.cell.fixed_min_cycles, c.cell.fixed_max_cycles));
-  // sizes: the builder places nx × ny grid sites and rows of lx / wall_spacing wall particles
-  constexpr double kMaxSites = 1e8, kMaxWall = 1e7;
-  const double sites = std::floor(c.cell.lx / gs + 1e-9) * std::floor(c.cell.ly / gs + 1e-9);
-  if (sites > kMaxSites)
-    throw InputError(fmt::format("the shear cell {} x {} with grid spacing {} has {:.3g} grid sites: allowed at most {:.0e}; "
-                                 "raise shear_cell.grid_spacing (or d_max) or shrink shear_cell.lx/ly",
-                                 c.cell.lx, c.cell.ly, gs, sites, kMaxSites));
-  const double wall_n = std::max(c.cell.lx, c.cell.ly + 4.0 * c.cell.wall_d) / c.cell.wall_spacing;
-  if (wall_n > kMaxWall)
-    throw InputError(fmt::format("{} = {} makes walls of {:.3g} particles: allowed at most {:.0e}; raise wall_spacing (≤ wall_d)",
-                                 where("shear_cell.wall_spacing"), c.cell.wall_spacing, wall_n, kMaxWall));
-  if (c.cell.period / c.dt > kMaxSteps)
-    throw InputError(fmt::format("{} = {} is {:.3g} time steps of time.dt = {}: allowed at most {:.0e} steps per cycle",
-                                 where("protocol.period"), c.cell.period, c.cell.period / c.dt, c.dt, kMaxSteps));
-  if (c.cell.compress_max_time / c.dt > kMaxSteps)
-    throw InputError(fmt::format("{} = {} is {:.3g} time steps of time.dt = {}: allowed at most {:.0e} steps",
-                                 where("protocol.compress_max_time"), c.cell.compress_max_time, c.cell.compress_max_time / c.dt, c.dt,
-                                 kMaxSteps));
-  // servo walls: the damping −γ M v is integrated explicitly (unstable for γ dt > 4),
-  // and a light wall pressed by its N particle contacts oscillates at sqrt(N kn / M)
-  if (c.cell.wall_damping * c.dt > 2.0)
-    throw InputError(fmt::format("{} = {} with time.dt = {} gives damping × dt = {:.3g}: the servo wall integration is "
-                                 "unstable above 2; allowed walls.damping ≤ {:.6g}",
-                                 where("walls.damping"), c.cell.wall_damping, c.dt, c.cell.wall_damping * c.dt, 2.0 / c.dt));
-  if (c.cell.wall_mass > 0) {
-    const double n_wall = std::floor(c.cell.lx / c.cell.wall_spacing + 0.5) + 1.0;
-    const double m_min = n_wall * units::kn_sim() * c.dt * c.dt;
-    if (c.cell.wall_mass < m_min)
-      throw InputError(fmt::format("{} = {} is too light for time.dt = {}: a wall of {:.0f} particles, each touching the pack, "
-                                   "would oscillate faster than the time step resolves; allowed walls.mass ≥ {:.4g} "
-                                   "(N × kn × dt²), or 0 (the default: N = {:.0f})",
-                                   where("walls.mass"), c.cell.wall_mass, c.dt, n_wall, m_min, n_wall));
-  }
-  if (c.cell.period < 100.0 * c.dt)
-    throw InputError(fmt::format("protocol.period = {} is shorter than 100 time steps (time.dt = {}): allowed period ≥ {}",
-                                 c.cell.period, c.dt, 100.0 * c.dt));
-  const double steps_per_cycle = std::llround(c.cell.period / c.dt);
-  if (c.d2min_interval * steps_per_cycle < 1.0)
-    throw InputError(fmt::format("analysis.d2min_interval = {} of a period is shorter than one time step", c.d2min_interval));
-  if (static_cast<double>(c.sample_every) > steps_per_cycle)
-    throw InputError(fmt::format("{} = {} steps is longer than a shear cycle ({} steps = protocol.period / time.dt): the "
-                                 "cycle means would have no samples; allowed analysis.sample_every ≤ {}",
-                                 where("analysis.sample_every"), c.sample_every, steps_per_cycle, steps_per_cycle));
-}
-
-/// Contradictions between the Lees–Edwards keys (and with time.dt).
-void check_lees_edwards(const config::Tree& t, const SimConfig& c) {
-  auto where = [&](const char* key) { return fmt::format("{} ({})", key, t.origin(key)); };
-  const LeesEdwardsConfig& e = c.lees_edwards;
-  if (c.particles.periodic_x || c.particles.periodic_y)
-    throw InputError("domain.periodic_x/periodic_y are for the particles scenario; the Lees–Edwards box is periodic by construction");
-  if (c.gravity)
-    throw InputError(fmt::format("{} = true is not allowed with scenario.type = \"lees_edwards\" (a box periodic in y has no "
-                                 "floor); allowed: false", where("physics.gravity")));
-  if (e.d_min > e.d_max)
-    throw InputError(fmt::format("lees_edwards.d_min = {} is larger than lees_edwards.d_max = {}: need d_min ≤ d_max", e.d_min, e.d_max));
-  if (!e.oscillatory && e.shear_rate == 0.0)
-    throw InputError(fmt::format("{} = 0 with lees_edwards.mode = \"steady\": allowed a non-zero rate in [-10, 10]",
-                                 where("lees_edwards.shear_rate")));
-  const double spc = e.oscillatory ? e.period / c.dt : e.window / (std::fabs(e.shear_rate) * c.dt);
-  if (spc < 100.0)
-    throw InputError(fmt::format("a cycle of the Lees–Edwards shear is {:.3g} time steps ({}): allowed at least 100; "
-                                 "raise lees_edwards.{} or lower time.dt", spc,
-                                 e.oscillatory ? "period / time.dt" : "window / (|shear_rate| time.dt)",
-                                 e.oscillatory ? "period" : "window (or lower |shear_rate|)"));
-  if (spc > kMaxSteps)
-    throw InputError(fmt::format("a cycle of the Lees–Edwards shear is {:.3g} time steps: allowed at most {:.0e}", spc, kMaxSteps));
-  if (static_cast<double>(c.sample_every) > spc)
-    throw InputError(fmt::format("{} = {} steps is longer than a cycle of the shear ({:.0f} steps): allowed "
-                                 "analysis.sample_every ≤ {:.0f}", where("analysis.sample_every"), c.sample_every, spc, spc));
-  if (c.d2min_interval * spc < 1.0)
-    throw InputError(fmt::format("analysis.d2min_interval = {} of a cycle is shorter than one time step", c.d2min_interval));
-}
-
-/// The [lees_edwards] keys.
-LeesEdwardsConfig resolve_lees_edwards(const config::Tree& t) {
-  LeesEdwardsConfig le;
-  le.n_particles = t.get_int("lees_edwards.n_particles");
-  le.d_min = t.get_real("lees_edwards.d_min");
-  le.d_max = t.get_real("lees_edwards.d_max");
-  le.phi_init = t.get_real("lees_edwards.phi_init");
-  le.aspect = t.get_real("lees_edwards.aspect");
-  le.oscillatory = t.get_string("lees_edwards.mode") == "oscillatory";
-  le.shear_rate = t.get_real("lees_edwards.shear_rate");
-  le.amplitude = t.get_real("lees_edwards.amplitude");
-  le.period = t.get_real("lees_edwards.period");
-  le.window = t.get_real("lees_edwards.window");
-  le.constant_stress = t.get_string("lees_edwards.normal") == "stress";
-  le.p_target = t.get_real("lees_edwards.p_target");
-  le.servo_damping = t.get_real("lees_edwards.servo_damping");
-  le.compress_max_time = t.get_real("lees_edwards.compress_max_time");
-  le.compress_ke_tol = t.get_real("lees_edwards.compress_ke_tol");
-  le.compress_p_tol = t.get_real("lees_edwards.compress_p_tol");
-  le.compress_hold_time = t.get_real("lees_edwards.compress_hold_time");
-  le.settle_cycles = t.get_int("lees_edwards.settle_cycles");
-  le.measure_cycles = t.get_int("lees_edwards.measure_cycles");
-  return le;
-}
-
-}  // namespace
+double SimConfig::paper_period() { return wetdem::paper_period(); }
 
 SimConfig resolve(const config::Tree& t) {
   SimConfig c;
   c.scenario = t.get_string("scenario.type");
   c.seed = static_cast<std::uint64_t>(t.get_int("scenario.seed"));
-  c.particles.file = t.get_string("particles.file");
-  if (!c.particles.file.empty() && c.particles.file[0] != '/' && t.base_dir != ".")
-    c.particles.file = t.base_dir + "/" + c.particles.file;
-  c.particles.periodic_x = t.get_bool("domain.periodic_x");
-  c.particles.periodic_y = t.get_bool("domain.periodic_y");
-  c.particles.xlo = t.get_real("domain.xlo");
-  c.particles.xhi = t.get_real("domain.xhi");
-  c.particles.ylo = t.get_real("domain.ylo");
-  c.particles.yhi = t.get_real("domain.yhi");
-  c.particles.area = t.get_real("domain.area");
   c.kn_paper = t.get_real("material.kn");
   c.restitution = t.get_real("material.restitution");
   c.capillary = t.get_bool("capillary.enabled");
@@ -196,38 +47,6 @@ SimConfig resolve(const config::Tree& t) {
   c.diameter_m = t.get_real("physical.diameter");
   c.density = t.get_real("physical.density");
   c.g_phys = t.get_real("physical.g");
-  c.lees_edwards = resolve_lees_edwards(t);
-  c.cell.lx = t.get_real("shear_cell.lx");
-  c.cell.ly = t.get_real("shear_cell.ly");
-  c.cell.d_min = t.get_real("shear_cell.d_min");
-  c.cell.d_max = t.get_real("shear_cell.d_max");
-  c.cell.wall_d = t.get_real("shear_cell.wall_d");
-  c.cell.wall_spacing = t.get_real("shear_cell.wall_spacing");
-  c.cell.grid_spacing = t.get_real("shear_cell.grid_spacing");
-  c.cell.init_speed = t.get_real("shear_cell.init_speed");
-  c.cell.n_particles = t.get_int("shear_cell.n_particles");
-  c.cell.packing = t.get_string("shear_cell.packing");
-  if (!c.cell.packing.empty() && c.cell.packing[0] != '/' && t.base_dir != ".")
-    c.cell.packing = t.base_dir + "/" + c.cell.packing;
-  c.cell.packing_max_overlap = t.get_real("health.max_overlap");
-  c.cell.wall_mass = t.get_real("walls.mass");
-  c.cell.wall_damping = t.get_real("walls.damping");
-  c.cell.p_init = t.get_real("protocol.p_init");
-  c.cell.period = t.get_real("protocol.period");
-  c.cell.alpha_max_deg = t.get_real("protocol.alpha_max_deg");
-  c.cell.first_down = t.get_string("protocol.first_direction") == "down";
-  c.cell.compress_max_time = t.get_real("protocol.compress_max_time");
-  c.cell.compress_ke_tol = t.get_real("protocol.compress_ke_tol");
-  c.cell.compress_v_tol = t.get_real("protocol.compress_v_tol");
-  c.cell.compress_p_tol = t.get_real("protocol.compress_p_tol");
-  c.cell.compress_hold_time = t.get_real("protocol.compress_hold_time");
-  c.cell.servo_min_cycles = t.get_int("protocol.servo_min_cycles");
-  c.cell.servo_max_cycles = t.get_int("protocol.servo_max_cycles");
-  c.cell.servo_tol = t.get_real("protocol.servo_tol");
-  c.cell.fixed_min_cycles = t.get_int("protocol.fixed_min_cycles");
-  c.cell.fixed_max_cycles = t.get_int("protocol.fixed_max_cycles");
-  c.cell.fixed_tol = t.get_real("protocol.fixed_tol");
-  c.cell.measure_cycles = t.get_int("protocol.measure_cycles");
   c.sample_every = t.get_int("analysis.sample_every");
   c.d2min_interval = t.get_real("analysis.d2min_interval");
   c.d2min_radius = t.get_real("analysis.d2min_radius");
@@ -252,32 +71,17 @@ SimConfig resolve(const config::Tree& t) {
   auto where = [&](const char* key) { return fmt::format("{} ({})", key, t.origin(key)); };
 
   // ---- bounds that involve the time step ----
-  if (c.t_end / c.dt > kMaxSteps)
+  if (c.t_end / c.dt > kMaxRunSteps)
     throw InputError(fmt::format("{} = {} is {:.3g} time steps of time.dt = {}: allowed at most {:.0e} steps (time.t_end ≤ {:.6g})",
-                                 where("time.t_end"), c.t_end, c.t_end / c.dt, c.dt, kMaxSteps, kMaxSteps * c.dt));
+                                 where("time.t_end"), c.t_end, c.t_end / c.dt, c.dt, kMaxRunSteps, kMaxRunSteps * c.dt));
 
-  // ---- contradictions between keys ----
-  if (c.scenario == "particles") {
-    if (c.particles.file.empty())
-      throw InputError("scenario.type = \"particles\" needs particles.file (a CSV with columns x,y,vx,vy,omega,d,group)");
-    if (!(c.t_end > 0.0))
-      throw InputError(fmt::format("scenario.type = \"particles\" needs time.t_end > 0 (got {})", c.t_end));
-    if (c.particles.periodic_x && !(c.particles.xhi > c.particles.xlo))
-      throw InputError(fmt::format("domain.periodic_x needs domain.xhi > domain.xlo (got xlo = {}, xhi = {})", c.particles.xlo, c.particles.xhi));
-    if (c.particles.periodic_y && !(c.particles.yhi > c.particles.ylo))
-      throw InputError(fmt::format("domain.periodic_y needs domain.yhi > domain.ylo (got ylo = {}, yhi = {})", c.particles.ylo, c.particles.yhi));
-    if (c.particles.area > 0 && c.particles.periodic_x && c.particles.periodic_y)
-      throw InputError(fmt::format("{} = {}: a box periodic in x and y takes the stress tensor's area from the box, "
-                                   "(xhi − xlo)(yhi − ylo) = {}; domain.area is for open or half-periodic boxes: remove it",
-                                   where("domain.area"), c.particles.area,
-                                   (c.particles.xhi - c.particles.xlo) * (c.particles.yhi - c.particles.ylo)));
-    if (!t.get_string("shear_cell.packing").empty())
-      throw InputError("shear_cell.packing is for scenario.type = \"shear_cell\"; the particles scenario reads particles.file");
-  } else if (c.scenario == "lees_edwards") {
-    check_lees_edwards(t, c);
-  } else {
-    check_shear_cell(t, c);
-  }
+  // ---- the scenario: its registry entry fills and checks its config (an unknown type is
+  // refused, naming the registered ones) ----
+  const ScenarioType* type = find_scenario_type(c.scenario);
+  if (!type)
+    throw InputError(fmt::format("{} = \"{}\" is not a scenario: allowed {}", where("scenario.type"), c.scenario,
+                                 scenario_type_list()));
+  if (type->resolve) c.scenario_config = type->resolve(t);
 
   // ---- derived ----
   c.kn = units::kn_sim();
@@ -293,7 +97,6 @@ SimConfig resolve(const config::Tree& t) {
   c.bridge.cos_theta = std::cos(c.bridge.theta);
   c.bridge.volume = c.volume;
   c.bridge.rupture = c.rupture;
-  c.cell.alpha_max = c.cell.alpha_max_deg * std::numbers::pi / 180.0;
   return c;
 }
 

@@ -2,12 +2,15 @@
 // The typed configuration of a run: one field per config key (io/config_registry.cpp),
 // plus the quantities derived from them (σ in simulation units, ηn, ...). Built once
 // from a config::Tree by resolve(), which also checks contradictions between keys. The
-// sections of each scenario are its own structs (scenario/scenario_config.hpp).
+// sections of each scenario are its own struct, filled and checked by its registry entry
+// (ScenarioType::resolve, scenario/scenario.hpp) and held here without its type.
+#include <any>
 #include <cstdint>
 #include <string>
 
 #include "contact/laws/capillary.hpp"
 #include "io/config.hpp"
+#include "core/error.hpp"
 #include "scenario/scenario_config.hpp"
 #include "state/particles.hpp"
 
@@ -17,8 +20,9 @@ struct SimConfig {
   // [scenario]
   std::string scenario = "shear_cell";
   std::uint64_t seed = 1;
-  // [particles], [domain]: the particles scenario
-  ParticleFileConfig particles;
+  /// The config of the scenario: its ScenarioType::resolve's result (ShearCellConfig for
+  /// "shear_cell", ...); read it with scenario_as<T>().
+  std::any scenario_config;
   // [material]
   double kn_paper = 4000, restitution = 0.5, mu = 0.25, kt_over_kn = 6.0 / 7.0, eta_t_over_eta_n = 1.0;
   MassScaling mass_scaling = MassScaling::d2;
@@ -37,10 +41,6 @@ struct SimConfig {
   std::string formation = "contact";  ///< contact | distance (docs/model.md §3.3)
   // [physical]
   double diameter_m = 5e-4, density = 2500, g_phys = 9.81;
-  // [shear_cell], [walls], [protocol]: the shear-cell scenario
-  ShearCellConfig cell;
-  // [lees_edwards]: the Lees–Edwards scenario
-  LeesEdwardsConfig lees_edwards;
   // [analysis]
   std::int64_t sample_every = 10, alpha_bins = 9;
   double d2min_interval = 1.0 / 72.0, d2min_radius = 2.5;
@@ -73,6 +73,18 @@ struct SimConfig {
 
   /// Paper protocol values used to say whether a run is shortened.
   static double paper_period();
+
+  /// The scenario's config as its type T (tests and tools that know the scenario);
+  /// RuntimeError when the run's scenario has another.
+  template <class T>
+  const T& scenario_as() const {
+    if (const T* c = std::any_cast<T>(&scenario_config)) return *c;
+    throw RuntimeError("SimConfig::scenario_as: scenario.type = \"" + scenario + "\" has another config type");
+  }
+  template <class T>
+  T& scenario_as() {
+    return const_cast<T&>(static_cast<const SimConfig*>(this)->scenario_as<T>());
+  }
 };
 
 /// Build and validate. Throws InputError naming the keys involved.

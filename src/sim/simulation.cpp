@@ -18,17 +18,26 @@ namespace wetdem {
 
 namespace {
 ScenarioContext context_of(const SimConfig& c) {
-  return {c.dt, c.t_end, c.mass_scaling, c.g_sim, c.capillary ? capillary::force_at_contact(1.0, c.bridge) : 0.0};
+  ScenarioContext ctx{c.dt, c.t_end, c.mass_scaling, c.g_sim, c.capillary ? capillary::force_at_contact(1.0, c.bridge) : 0.0, {}};
+  if (c.capillary) ctx.bridge_reach = [b = c.bridge](double d) { return capillary::s_max(d, b); };
+  return ctx;
+}
+
+std::unique_ptr<Scenario> scenario_with(const SimConfig& c, const std::vector<ParticleSpec>& specs) {
+  const ScenarioType& type = scenario_type(c.scenario);
+  if (!type.with_particles)
+    throw RuntimeError(fmt::format("scenario.type = \"{}\" makes its own particles: it cannot be given them", c.scenario));
+  return type.with_particles(context_of(c), c.scenario_config, specs);
 }
 }  // namespace
 
 Simulation::Simulation(const SimConfig& cfg)
-    : cfg_(cfg), scen_(make_scenario(cfg.scenario, context_of(cfg), cfg.cell, cfg.particles, cfg.lees_edwards)), rng_(cfg.seed) {
+    : cfg_(cfg), scen_(make_scenario(cfg.scenario, context_of(cfg), cfg.scenario_config)), rng_(cfg.seed) {
   setup();
 }
 
 Simulation::Simulation(const SimConfig& cfg, const std::vector<ParticleSpec>& specs)
-    : cfg_(cfg), scen_(make_particles_scenario(context_of(cfg), cfg.particles, specs)), rng_(cfg.seed) {
+    : cfg_(cfg), scen_(scenario_with(cfg, specs)), rng_(cfg.seed) {
   setup();
 }
 
@@ -72,7 +81,7 @@ void Simulation::setup() {
 
   nb_ = NeighborBuilder(cfg_.skin, cfg_.sort);
   scen_->attach(p_);
-  if (const CycleClock* clk = scen_->clock()) {
+  if (const CycleClock* clk = clock()) {
     stats_.configure(static_cast<int>(cfg_.alpha_bins), clk->amplitude());
     d2_steps_ = std::max<std::int64_t>(1, std::llround(cfg_.d2min_interval * static_cast<double>(clk->steps_per_cycle())));
   }
@@ -118,7 +127,8 @@ bool Simulation::finished() const {
 }
 
 bool Simulation::reopen() {
-  if (!scen_->finished() || !scen_->clock() || !scen_->reopen()) return false;
+  ScenarioExtension* ext = scen_->extension();
+  if (!scen_->finished() || !clock() || !ext || !ext->reopen()) return false;
   // what diagnostics() does at a cycle end that does not end the run
   StepEvents ev;
   stats_.begin_cycle(stats_.state().cycle + 1, scen_->phase(), step_, stored());
@@ -127,8 +137,10 @@ bool Simulation::reopen() {
 }
 
 std::string Simulation::start_as_new_run() {
-  const std::string why = scen_->restart_as_new_run(p_);
-  if (!why.empty()) return why;
+  ScenarioExtension* ext = scen_->extension();
+  const std::optional<std::string> why = ext ? ext->restart_as_new_run(p_) : std::nullopt;
+  if (!why) return fmt::format("scenario \"{}\" cannot start a new run from another run's state", scen_->type());
+  if (!why->empty()) return *why;
   dom_ = scen_->domain();
   step_ = 0;
   last_sample_step_ = 0;
@@ -229,7 +241,7 @@ StepEvents Simulation::step() {
 }
 
 void Simulation::diagnostics(StepEvents& ev, const StepTotals& tot, double ew, bool sample) {
-  const CycleClock* clk = scen_->clock();
+  const CycleClock* clk = clock();
   const bool cycling = clk && stats_.active();
   if (cycling) stats_.add_step(tot, ew, clk->alpha_at(step_), clk->rising_at(step_));
   if (sample) {
@@ -251,7 +263,7 @@ void Simulation::diagnostics(StepEvents& ev, const StepTotals& tot, double ew, b
   ev.cycle_row = stats_.end_cycle(step_, st, ev.bin_rows);
   ev.cycle_ended = true;
   const Phase before = scen_->phase();
-  const bool done = scen_->on_cycle_end(step_, ev.cycle_row);
+  const bool done = scen_->cycles()->on_cycle_end(step_, ev.cycle_row);
   ev.phase_changed = ev.phase_changed || scen_->phase() != before;
   if (done) {
     ev.done = true;
@@ -265,7 +277,7 @@ void Simulation::d2min_step(StepEvents& ev) {
   // D²min (diag/d2min.cpp) takes neighbourhoods in open coordinates: not in a periodic box
   // (its cycles report nan)
   if (dom_.periodic()) return;
-  const CycleClock& clk = *scen_->clock();
+  const CycleClock& clk = *clock();
   const std::int64_t spc = clk.steps_per_cycle();
   const std::int64_t off = clk.offset_in_cycle(step_);
   if (d2_.active && step_ - d2_.start_step == d2_steps_) {

@@ -63,7 +63,9 @@ class Simulation {
  public:
   /// Build the scenario of the config (scenario.type).
   explicit Simulation(const SimConfig& cfg);
-  /// The particles scenario with explicit particle specs (tests, benchmarks, resume).
+  /// The scenario of the config with these particles in place of those it would make
+  /// (ScenarioType::with_particles: tests, benchmarks, a resume). Throws RuntimeError for
+  /// a scenario that makes its own.
   Simulation(const SimConfig& cfg, const std::vector<ParticleSpec>& specs);
   /// Any scenario (one not in the registry yet, tests); `cfg` supplies the rest.
   Simulation(const SimConfig& cfg, std::unique_ptr<Scenario> scenario);
@@ -103,7 +105,10 @@ class Simulation {
   Scenario& scenario() { return *scen_; }
   const Scenario& scenario() const { return *scen_; }
   /// The scenario's cycle clock (nullptr: no cycles).
-  const CycleClock* clock() const { return scen_->clock(); }
+  const CycleClock* clock() const {
+    const ScenarioCycles* c = scen_->cycles();
+    return c ? &c->clock() : nullptr;
+  }
   std::int64_t step_count() const { return step_; }
   double time() const { return static_cast<double>(step_) * cfg_.dt; }
   std::int64_t end_step() const { return end_step_; }

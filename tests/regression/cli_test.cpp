@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/rng.hpp"
+#include "scenario/scenario.hpp"
 #include "support/test_support.hpp"
 
 using namespace wetdem;
@@ -31,6 +32,18 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
 }
 
 }  // namespace
+
+TEST(Cli, AnUnknownScenarioTypeIsRefusedWithTheRegisteredTypes) {
+  // never validated or run as another scenario: exit 2, the key, the value and every
+  // registered type named, nothing written
+  const std::string dir = test::temp_dir("cli_gas");
+  std::string log;
+  EXPECT_EQ(test::run_cli("run --out " + dir + "/out --set scenario.type=gas", &log), 2) << log;
+  EXPECT_NE(log.find("scenario.type"), std::string::npos) << log;
+  EXPECT_NE(log.find("\"gas\""), std::string::npos) << log;
+  for (const ScenarioType& t : scenario_types()) EXPECT_NE(log.find("\"" + t.name + "\""), std::string::npos) << t.name << ": " << log;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}
 
 TEST(Cli, TwoDiskParticlesScenarioFromTheReadme) {
   const std::string out = test::temp_dir("two_disks");

@@ -53,12 +53,12 @@ TEST(ShearCell, WallsLeaveNoGapAtAnyShape) {
   Simulation sim(c);
   auto& pr = as_shear_cell(sim.scenario()).protocol_state();
   auto& p = sim.particles();
-  pr.wall(WallId::bottom).pressure = pr.wall(WallId::top).pressure = c.cell.p_init;
+  pr.wall(WallId::bottom).pressure = pr.wall(WallId::top).pressure = c.scenario_as<ShearCellConfig>().p_init;
   ASSERT_TRUE(pr.compress_sample(0, 0.0, 1.0));  // straight to shearing, baselines fixed
   const std::int64_t spc = pr.clock().steps_per_cycle();
   for (std::int64_t n : {std::int64_t{0}, spc / 4 - 1, spc / 2, 3 * spc / 4 - 1}) {
     pr.move_walls(p, n);
-    const double dmin_gap = c.cell.wall_d + c.cell.d_min;
+    const double dmin_gap = c.scenario_as<ShearCellConfig>().wall_d + c.scenario_as<ShearCellConfig>().d_min;
     for (int w = 0; w < 4; ++w) {
       const auto& ws = pr.wall(static_cast<WallId>(w));
       for (std::int32_t k = ws.begin + 1; k < ws.end; ++k)
@@ -83,12 +83,12 @@ TEST(ShearCell, WallShapeAndVelocityMatchTheFormulas) {
   Simulation sim(c);
   auto& pr = as_shear_cell(sim.scenario()).protocol_state();
   auto& p = sim.particles();
-  pr.wall(WallId::bottom).pressure = pr.wall(WallId::top).pressure = c.cell.p_init;
+  pr.wall(WallId::bottom).pressure = pr.wall(WallId::top).pressure = c.scenario_as<ShearCellConfig>().p_init;
   const std::int64_t n0 = 1000;
   ASSERT_TRUE(pr.compress_sample(n0, 0.0, 1.0));
   EXPECT_EQ(pr.phase(), Phase::shear_fixed);
-  const double T = pr.clock().period_effective(), Lx = c.cell.lx, am = c.cell.alpha_max, dt = c.dt;
-  EXPECT_NEAR(T, c.cell.period, dt);
+  const double T = pr.clock().period_effective(), Lx = c.scenario_as<ShearCellConfig>().lx, am = c.scenario_as<ShearCellConfig>().alpha_max, dt = c.dt;
+  EXPECT_NEAR(T, c.scenario_as<ShearCellConfig>().period, dt);
   const double cb = pr.wall(WallId::bottom).base, ct = pr.wall(WallId::top).base;
   for (std::int64_t k : {std::int64_t{0}, std::int64_t{1}, std::int64_t{777}, pr.clock().steps_per_cycle() / 4,
                          pr.clock().steps_per_cycle() / 3, pr.clock().steps_per_cycle() - 1, 5 * pr.clock().steps_per_cycle() + 123}) {
@@ -135,7 +135,7 @@ TEST(ShearCell, CycleAndAlphaBookkeepingFollowTheTime) {
                              "protocol.period=100"});
   Simulation sim(c);
   auto& pr = as_shear_cell(sim.scenario()).protocol_state();
-  pr.wall(WallId::bottom).pressure = pr.wall(WallId::top).pressure = c.cell.p_init;
+  pr.wall(WallId::bottom).pressure = pr.wall(WallId::top).pressure = c.scenario_as<ShearCellConfig>().p_init;
   const std::int64_t n0 = 333;
   ASSERT_TRUE(pr.compress_sample(n0, 0.0, 1.0));
   const std::int64_t spc = pr.clock().steps_per_cycle();
@@ -149,8 +149,8 @@ TEST(ShearCell, CycleAndAlphaBookkeepingFollowTheTime) {
   EXPECT_FALSE(pr.clock().is_cycle_end(n0 + spc - 1));
   EXPECT_FALSE(pr.clock().is_cycle_end(n0));
   // a cycle: 0 rising to α_m at T/4, falling to −α_m at 3T/4, rising back to 0
-  EXPECT_NEAR(pr.clock().alpha_at(n0 + spc / 4), c.cell.alpha_max, 1e-12);
-  EXPECT_NEAR(pr.clock().alpha_at(n0 + 3 * spc / 4), -c.cell.alpha_max, 1e-12);
+  EXPECT_NEAR(pr.clock().alpha_at(n0 + spc / 4), c.scenario_as<ShearCellConfig>().alpha_max, 1e-12);
+  EXPECT_NEAR(pr.clock().alpha_at(n0 + 3 * spc / 4), -c.scenario_as<ShearCellConfig>().alpha_max, 1e-12);
   EXPECT_NEAR(pr.clock().alpha_at(n0 + spc), 0.0, 1e-15);
   EXPECT_TRUE(pr.clock().rising_at(n0 + 10));
   EXPECT_FALSE(pr.clock().rising_at(n0 + spc / 2));
@@ -174,7 +174,7 @@ Rest compress(bool wet, double P) {
   SimConfig c = resolve(test::tree({wet ? "capillary.enabled=true" : "capillary.enabled=false", fmt::format("protocol.p_init={}", P)}));
   Simulation sim(c);
   Rest r;
-  while (sim.phase() == Phase::compress && sim.time() < c.cell.compress_max_time + 1) {
+  while (sim.phase() == Phase::compress && sim.time() < c.scenario_as<ShearCellConfig>().compress_max_time + 1) {
     const StepEvents ev = sim.step();
     if (ev.sampled) r.s = ev.sample;
   }
@@ -233,7 +233,7 @@ TEST(ShearCell, WithGravityTheBottomServoCarriesTheWeight) {
   SimConfig c = resolve(test::tree({"capillary.enabled=false", "physics.gravity=true", fmt::format("protocol.p_init={}", P)}));
   Simulation sim(c);
   Sample s;
-  while (sim.phase() == Phase::compress && sim.time() < c.cell.compress_max_time + 1) {
+  while (sim.phase() == Phase::compress && sim.time() < c.scenario_as<ShearCellConfig>().compress_max_time + 1) {
     const StepEvents ev = sim.step();
     if (ev.sampled) s = ev.sample;
   }
@@ -241,7 +241,7 @@ TEST(ShearCell, WithGravityTheBottomServoCarriesTheWeight) {
   EXPECT_EQ(proto.history()[0].reason, "at rest");
   double w = 0;
   for (std::size_t k = 0; k < sim.particles().n_system; ++k) w += sim.particles().m[k] * c.g_sim;
-  const double lx = c.cell.lx;
+  const double lx = c.scenario_as<ShearCellConfig>().lx;
   EXPECT_NEAR(proto.target_pressure(WallId::bottom), P + w / lx, 1e-15);
   EXPECT_NEAR(s.p1 / P, 1.0, 0.02);
   EXPECT_NEAR(s.p2 / (P + w / lx), 1.0, 0.02);
@@ -254,12 +254,12 @@ TEST(ShearCell, FirstDirectionDownMirrorsTheCycle) {
                                "protocol.period=100", fmt::format("protocol.first_direction={}", dir)});
     Simulation sim(c);
     auto& pr = as_shear_cell(sim.scenario()).protocol_state();
-    pr.wall(WallId::bottom).pressure = pr.wall(WallId::top).pressure = c.cell.p_init;
+    pr.wall(WallId::bottom).pressure = pr.wall(WallId::top).pressure = c.scenario_as<ShearCellConfig>().p_init;
     ASSERT_TRUE(pr.compress_sample(0, 0.0, 1.0));
     const std::int64_t spc = pr.clock().steps_per_cycle();
     const double sgn = std::string(dir) == "down" ? -1.0 : 1.0;
-    EXPECT_NEAR(pr.clock().alpha_at(spc / 4), sgn * c.cell.alpha_max, 1e-12);
-    EXPECT_NEAR(pr.clock().alpha_at(3 * spc / 4), -sgn * c.cell.alpha_max, 1e-12);
+    EXPECT_NEAR(pr.clock().alpha_at(spc / 4), sgn * c.scenario_as<ShearCellConfig>().alpha_max, 1e-12);
+    EXPECT_NEAR(pr.clock().alpha_at(3 * spc / 4), -sgn * c.scenario_as<ShearCellConfig>().alpha_max, 1e-12);
     EXPECT_EQ(pr.clock().rising_at(10), sgn > 0);  // "up" branch means dα/dt > 0 in both cases
     // the wall centre moves in the direction of α
     auto& p = sim.particles();
