@@ -74,7 +74,21 @@ TEST(OutputSchema, RowsAndHeadersAreTheFilesFormat) {
   b.p_cf = 0.2;
   b.steps = 12;
   EXPECT_EQ(run::alpha_bins_schema().row(b), "2,shear_fixed,down,4,-0.4444444444444444,0.4444444444444444,1e-09,0,0,0,0,nan,0,0.2,0,12\n");
-  EXPECT_EQ(run::timeseries_schema().names().size(), 52u);  // 41 + e_bf, e_l_paper + the group columns (fixed_fx … driven_work) + the Lees–Edwards box (strain … cohesion_number)
+  // timeseries.csv keeps the columns it has, in their order: a new column is appended to
+  // the schema (then docs/outputs.md is regenerated), never renamed, moved or removed, so
+  // that a reader of an older run finds each column where it was
+  const std::string kept =
+      "t,step,phase,cycle,alpha,e_kin,e_kin_rot,e_el_n,e_el_t,e_cap,e_cap_overlap,e_grav,e_w,e_bb,e_damp_n,"
+      "e_damp_t,e_slip,e_l_direct,e_l_balance,residual,n_contacts,n_bridges,n_formed,n_ruptured,"
+      "max_overlap,p1,p2,p_cf,p_stress,sxx,sxy,syy,gap,top_y,top_vy,top_fy,bottom_y,bottom_vy,bottom_fy,"
+      "e_bf,e_l_paper,fixed_fx,fixed_fy,driven_fx,driven_fy,driven_work,strain,shear_rate,box_ly,mu_eff,"
+      "inertial_number,cohesion_number";
+  std::string head;
+  for (const std::string& n : run::timeseries_schema().names()) {
+    if (head.size() >= kept.size()) break;
+    head += (head.empty() ? "" : ",") + n;
+  }
+  EXPECT_EQ(head, kept);
   EXPECT_EQ(run::final_state_schema().header(), "id,x,y,vx,vy,omega,d,group\n");
 }
 
