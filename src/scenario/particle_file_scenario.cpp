@@ -63,24 +63,23 @@ double ParticleFileScenario::fill_sample(Sample& s, const Domain& dom) const {
   return cfg_.area > 0 ? cfg_.area : nan;
 }
 
-void ParticleFileScenario::save(io::FieldWriter& w) const {
-  w.section("particles_scenario");
-  w.field("driven_fx_prev", dfx_prev_);
-  w.field("driven_fy_prev", dfy_prev_);
-  w.field("driven_work", driven_work_);
+template <class A, class S>
+void ParticleFileScenario::state_fields(A& a, S& s, const ParticleFileScenario& built) {
+  a.section("particles_scenario");
+  a.field("driven_fx_prev", s.dfx_prev_);
+  a.field("driven_fy_prev", s.dfy_prev_);
+  a.field("driven_work", s.driven_work_);
+  if constexpr (io::reads<A>)
+    if (s.dfx_prev_.size() != built.dfx_prev_.size() || s.dfy_prev_.size() != built.dfy_prev_.size())
+      a.bad("driven_fx_prev", "has another number of non-system particles than the run's config");
 }
 
+void ParticleFileScenario::save(io::FieldWriter& w) const { state_fields(w, *this, *this); }
+
 void ParticleFileScenario::load(io::FieldReader& r) {
-  std::vector<double> fx, fy;
-  r.section("particles_scenario");
-  r.field("driven_fx_prev", fx);
-  r.field("driven_fy_prev", fy);
-  const auto work = r.get<double>("driven_work");
-  if (fx.size() != dfx_prev_.size() || fy.size() != dfy_prev_.size())
-    r.bad("driven_fx_prev", "has another number of non-system particles than the run's config");
-  dfx_prev_ = std::move(fx);
-  dfy_prev_ = std::move(fy);
-  driven_work_ = work;
+  ParticleFileScenario s = *this;  // parse into a copy: *this changes only if all of it is good
+  state_fields(r, s, *this);
+  *this = std::move(s);
 }
 
 std::string ParticleFileScenario::check_initial(const Particles& p) const {

@@ -53,6 +53,11 @@ class ParticleFileScenario final : public Scenario, public ScenarioExtension {
   void load(io::FieldReader& r) override;
 
  private:
+  /// The checkpoint's field list, written once for save() and load(); `built` is the
+  /// scenario of the run's config that a loaded layout must match.
+  template <class A, class S>
+  static void state_fields(A& a, S& s, const ParticleFileScenario& built);
+
   ScenarioContext ctx_;
   ParticleFileConfig cfg_;
   std::vector<ParticleSpec> specs_;

@@ -104,7 +104,7 @@ TEST(Scenario, RegistryKnowsTheShearCellAndParticlesAndRefusesOthers) {
   }
 }
 
-TEST(Scenario, EveryChoiceOfScenarioTypeIsRegisteredAndEveryBuiltInTypeIsAChoice) {
+TEST(Scenario, EveryChoiceOfScenarioTypeIsRegisteredAndEveryRegisteredTypeIsAChoice) {
   // the config key lists the types (docs/config.md, the "not allowed" message); resolve()
   // asks the registry: a choice without its entry would be refused by resolve, never
   // validated as another scenario
@@ -116,8 +116,12 @@ TEST(Scenario, EveryChoiceOfScenarioTypeIsRegisteredAndEveryBuiltInTypeIsAChoice
     EXPECT_TRUE(t->resolve && t->make) << name;
     EXPECT_EQ(resolve(test::tree({"scenario.type=" + name, "particles.file=x.csv", "time.t_end=1"})).scenario, name);
   }
-  for (const char* name : {"shear_cell", "particles", "lees_edwards"})
-    EXPECT_NE(std::find(k->choices.begin(), k->choices.end(), name), k->choices.end()) << name;
+  // every type registered by src/ (not by a test: test_*) can be named in a config
+  for (const ScenarioType& t : scenario_types()) {
+    if (t.name.rfind("test_", 0) == 0) continue;
+    EXPECT_NE(std::find(k->choices.begin(), k->choices.end(), t.name), k->choices.end())
+        << t.name << " is registered but not among scenario.type's choices (io/config_registry.cpp)";
+  }
   EXPECT_EQ(find_scenario_type("gas"), nullptr);
 }
 
