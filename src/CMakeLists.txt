@@ -27,7 +27,7 @@ wetdem_layer(contact neighbor contact/force_pass.cpp contact/bridge_setup.cpp co
              contact/arch/kernels_scalar.cpp)
 wetdem_layer(integrate contact integrate/velocity_verlet.cpp)
 wetdem_layer(io integrate io/config_registry.cpp io/config_toml.cpp io/config_validate.cpp io/config_render.cpp
-             io/files.cpp io/json.cpp io/particle_csv.cpp io/snapshot.cpp io/h5md.cpp)
+             io/files.cpp io/json.cpp io/particle_csv.cpp io/snapshot.cpp io/h5md.cpp io/gsd.cpp)
 target_link_libraries(wd_io PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 # HDF5 only for the H5MD trajectory writer (io/h5md.cpp; output.h5md)
 if(WETDEM_HDF5)

@@ -215,6 +215,8 @@ std::vector<KeyDef> make_registry() {
   r.push_back(string("output.snapshot_format", "vtp", {"vtp", "lammps", "both"}, "snapshot format: VTK PolyData, LAMMPS dump, or both"));
   r.push_back(boolean("output.h5md", false,
                       "also write every snapshot's particles (position, velocity, force, spin) to OUT/trajectory.h5 in the H5MD 1.1 layout (needs a build with libhdf5-dev)"));
+  r.push_back(boolean("output.gsd", false,
+                      "also write every snapshot (positions, velocities, diameters, a type per group, the ledger and stored energies as log data) to OUT/trajectory.gsd in HOOMD's GSD format (OVITO, freud, gsd)"));
   r.push_back(string("output.vtk_encoding", "ascii", {"ascii", "base64"},
                      "data encoding of the .vtp snapshots: ascii text (default), or base64 (VTK inline binary: exact bits, about 25% smaller and much faster to read for large packs)"));
   r.push_back(boolean("output.progress", true, "progress lines on the terminal (also --quiet)"));

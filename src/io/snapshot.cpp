@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -287,6 +288,19 @@ std::string lammps_dump(const SnapshotFrame& f) {
   return s;
 }
 
+FrameBox frame_box(const Particles& p, const Domain& dom) {
+  FrameBox b{1e300, -1e300, 1e300, -1e300};
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    b.xlo = std::min(b.xlo, p.x[k] - 0.5 * p.d[k]);
+    b.xhi = std::max(b.xhi, p.x[k] + 0.5 * p.d[k]);
+    b.ylo = std::min(b.ylo, p.y[k] - 0.5 * p.d[k]);
+    b.yhi = std::max(b.yhi, p.y[k] + 0.5 * p.d[k]);
+  }
+  if (dom.periodic_x) b.xlo = dom.xlo, b.xhi = dom.xhi;
+  if (dom.periodic_y) b.ylo = dom.ylo, b.yhi = dom.yhi;
+  return b;
+}
+
 void SnapshotWriter::open(bool resume, std::int64_t count, std::uint64_t off_index, std::uint64_t off_dump) {
   io::make_dirs(out_ + "/snapshots");
   count_ = resume ? count : 0;
@@ -307,6 +321,7 @@ void SnapshotWriter::open(bool resume, std::int64_t count, std::uint64_t off_ind
     dump_.open(out_ + "/snapshots/dump.lammpstrj", resume ? off_dump : 0);
   }
   if (h5md_) h5_.open(out_ + "/trajectory.h5", resume, count_);
+  if (gsd_) gsd_file_.open(out_ + "/trajectory.gsd", resume, count_);
   open_ = true;
 }
 
@@ -320,6 +335,7 @@ void SnapshotWriter::write(const SnapshotFrame& f) {
   }
   io::write_atomic(out_ + "/snapshots/contacts_" + tag + ".csv", contacts_csv(f));
   if (h5_.is_open()) h5_.write(f);
+  if (gsd_file_.is_open()) gsd_file_.write(f);
   if (dump_.is_open()) {
     dump_.write(lammps_dump(f));
     io::write_atomic(out_ + "/snapshots/contacts_" + tag + ".dump", contacts_dump_local(f));
@@ -348,12 +364,14 @@ void SnapshotWriter::flush() {
   if (index_.is_open()) index_.flush();
   if (dump_.is_open()) dump_.flush();
   h5_.flush();
+  gsd_file_.flush();
 }
 
 void SnapshotWriter::finish() {
   if (index_.is_open()) index_.finish();
   if (dump_.is_open()) dump_.finish();
   h5_.close();
+  gsd_file_.close();
 }
 
 }  // namespace wetdem

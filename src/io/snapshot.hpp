@@ -10,6 +10,8 @@
 //   OUT/snapshots/dump.lammpstrj        LAMMPS dump text (OVITO), format "lammps"/"both";
 //   OUT/trajectory.h5                   output.h5md = true: every snapshot's particles in one
 //       H5MD file (io/h5md.hpp);
+//   OUT/trajectory.gsd                  output.gsd = true: every snapshot in HOOMD's GSD format
+//       (io/gsd.hpp);
 //   OUT/snapshots/contacts_NNNNNN.csv   the contact table (every snapshot, any format): one
 //       row per touching or bridged pair with ids, contact point, normal, forces, overlap,
 //       S, contact and bridge flags (contacts_csv());
@@ -27,6 +29,7 @@
 
 #include "contact/contact_table.hpp"
 #include "io/files.hpp"
+#include "io/gsd.hpp"
 #include "io/h5md.hpp"
 #include "neighbor/domain.hpp"
 #include "state/particles.hpp"
@@ -50,6 +53,14 @@ struct SnapshotData {
 SnapshotData snapshot_data(const Particles& p, const std::vector<contact::ContactRecord>& contacts,
                            const std::vector<double>& d2min);
 
+/// A scalar of the run at the frame, for the trajectory files' observables (H5MD
+/// observables/, GSD log/): name and unit as in timeseries.csv (unit words of
+/// docs/outputs.md, e.g. "energy").
+struct FrameObservable {
+  std::string name, unit;
+  double value = 0;
+};
+
 /// Everything one snapshot writes (built from a Simulation by sim/snapshot_frame.hpp).
 struct SnapshotFrame {
   const Particles& p;
@@ -57,12 +68,21 @@ struct SnapshotFrame {
   double time = 0, alpha = 0;  ///< α in radians
   std::int64_t cycle = 0, step = 0;
   SnapshotData data;
+  /// Filled by the run layer when a trajectory file is written (else empty).
+  std::vector<FrameObservable> observables;
 };
+
+/// The box of a trajectory frame: the periodic extent along a periodic direction, the
+/// particles' bounding box (radii included) along a walled one.
+struct FrameBox {
+  double xlo, xhi, ylo, yhi;
+};
+FrameBox frame_box(const Particles& p, const Domain& dom);
 
 class SnapshotWriter {
  public:
-  SnapshotWriter(std::string out_dir, std::string format, std::string vtk_encoding = "ascii", bool h5md = false)
-      : out_(std::move(out_dir)), format_(std::move(format)), encoding_(std::move(vtk_encoding)), h5md_(h5md) {}
+  SnapshotWriter(std::string out_dir, std::string format, std::string vtk_encoding = "ascii", bool h5md = false, bool gsd = false)
+      : out_(std::move(out_dir)), format_(std::move(format)), encoding_(std::move(vtk_encoding)), h5md_(h5md), gsd_(gsd) {}
   void open(bool resume, std::int64_t count, std::uint64_t off_index, std::uint64_t off_dump);
   void write(const SnapshotFrame& f);
   void flush();
@@ -76,6 +96,8 @@ class SnapshotWriter {
   std::string out_, format_, encoding_;
   bool h5md_ = false;  ///< output.h5md: also OUT/trajectory.h5 (io/h5md.hpp)
   H5mdWriter h5_;
+  bool gsd_ = false;  ///< output.gsd: also OUT/trajectory.gsd (io/gsd.hpp)
+  GsdWriter gsd_file_;
   bool open_ = false;
   std::int64_t count_ = 0;
   io::StreamFile index_, dump_;

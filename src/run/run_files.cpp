@@ -5,7 +5,8 @@
 namespace wetdem::run {
 
 RunFiles::RunFiles(const std::string& out, const SimConfig& cfg, bool cycles)
-    : cycles_(cycles), snapshots_on_(cfg.snapshot_every > 0 || cfg.final_snapshot), out_(out), snaps_(out, cfg.snapshot_format, cfg.vtk_encoding, cfg.h5md) {}
+    : cycles_(cycles), snapshots_on_(cfg.snapshot_every > 0 || cfg.final_snapshot), trajectory_(cfg.h5md || cfg.gsd), out_(out),
+      snaps_(out, cfg.snapshot_format, cfg.vtk_encoding, cfg.h5md, cfg.gsd) {}
 
 void RunFiles::open(bool resume, const RunnerState& rs) {
   ts_.open(out_ + "/" + timeseries_schema().file(), resume ? rs.off_timeseries : 0);
@@ -19,6 +20,17 @@ void RunFiles::open(bool resume, const RunnerState& rs) {
     }
   }
   if (snapshots_on_) snaps_.open(resume, rs.snapshot_count, rs.off_snap_index, rs.off_dump);
+}
+
+void RunFiles::snapshot(const Simulation& sim) {
+  SnapshotFrame f = snapshot_frame(sim);
+  if (trajectory_) {
+    // the energy columns read only the stored energies and the ledger, not the sample
+    const TimeseriesRow row(sim, sim.make_sample(sim.last_totals()));
+    for (const auto& c : timeseries_schema().columns())
+      if (c.unit == "energy") f.observables.push_back({c.name, c.unit, cell_number(c.get(row))});
+  }
+  snaps_.write(f);
 }
 
 void RunFiles::timeseries(const Simulation& sim, const Sample& s) { ts_.write(timeseries_schema().row(TimeseriesRow(sim, s))); }

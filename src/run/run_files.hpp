@@ -20,7 +20,9 @@ class RunFiles {
   void timeseries(const Simulation& sim, const Sample& s);
   /// A cycle ended: its cycles.csv row and alpha_bins.csv rows.
   void cycle(const StepEvents& ev);
-  void snapshot(const Simulation& sim) { snaps_.write(snapshot_frame(sim)); }
+  /// A snapshot; with a trajectory file (output.h5md, output.gsd) its frame carries the
+  /// ledger and stored energies (timeseries.csv's energy columns) as observables.
+  void snapshot(const Simulation& sim);
   bool snapshots_on() const { return snapshots_on_; }
   /// Flush everything to disk and record the lengths in rs.
   void flush(RunnerState& rs);
@@ -28,7 +30,7 @@ class RunFiles {
   void finish();
 
  private:
-  bool cycles_, snapshots_on_;
+  bool cycles_, snapshots_on_, trajectory_;
   std::string out_;
   io::StreamFile ts_, cyc_, bins_;
   SnapshotWriter snaps_;

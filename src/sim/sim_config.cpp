@@ -241,6 +241,7 @@ SimConfig resolve(const config::Tree& t) {
     throw InputError(fmt::format("output.h5md ({}) = true is not allowed by this build: it was built without HDF5; allowed: false. "
                                  "Install libhdf5-dev and rebuild (CMake finds it), or leave output.h5md at false",
                                  t.origin("output.h5md")));
+  c.gsd = t.get_bool("output.gsd");
   c.final_snapshot = t.get_bool("output.final_snapshot");
   c.progress = t.get_bool("output.progress");
   c.skin = t.get_real("neighbor.skin");

@@ -49,6 +49,7 @@ struct SimConfig {
   std::string snapshot_format = "vtp";
   std::string vtk_encoding = "ascii";  ///< output.vtk_encoding: ascii or base64
   bool h5md = false;                   ///< output.h5md: OUT/trajectory.h5
+  bool gsd = false;                    ///< output.gsd: OUT/trajectory.gsd
   bool final_snapshot = true;
   bool progress = true;
   // [neighbor]

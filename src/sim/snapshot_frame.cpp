@@ -10,7 +10,7 @@ SnapshotFrame snapshot_frame(const Simulation& sim) {
     d2.resize(p.n_system);
     for (std::size_t k = 0; k < p.n_system; ++k) d2[k] = last[static_cast<std::size_t>(sim.slot_of_id(p.id[k]))];
   }
-  SnapshotFrame f{p, sim.domain(), sim.time(), sim.alpha(), sim.cycle(), sim.step_count(), {}};
+  SnapshotFrame f{p, sim.domain(), sim.time(), sim.alpha(), sim.cycle(), sim.step_count(), {}, {}};
   f.data = snapshot_data(p, contact::contact_table(p, sim.pairs(), sim.domain(), sim.force_params()), d2);
   return f;
 }
