@@ -41,6 +41,14 @@ void attr_ints(hid_t obj, const char* name, const std::vector<int>& v) {
   H5Sclose(sp);
 }
 
+void attr_int(hid_t obj, const char* name, int v) {
+  const hid_t sp = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(obj, name, H5T_NATIVE_INT, sp, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, H5T_NATIVE_INT, &v);
+  H5Aclose(a);
+  H5Sclose(sp);
+}
+
 void attr_string(hid_t obj, const char* name, const std::string& s) {
   const hid_t t = H5Tcopy(H5T_C_S1);
   H5Tset_size(t, s.size() + 1);
@@ -69,17 +77,19 @@ void attr_strings(hid_t obj, const char* name, const std::vector<std::string>& v
 }
 
 template <class T>
-void fixed_dataset(hid_t g, const char* name, hid_t type, const std::vector<T>& v) {
+void fixed_dataset(hid_t g, const char* name, hid_t type, const std::vector<T>& v, const char* unit = nullptr) {
   const hsize_t n = v.size();
   const hid_t sp = H5Screate_simple(1, &n, nullptr);
   const hid_t d = H5Dcreate2(g, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  if (unit) attr_string(d, "unit", unit);
   H5Dclose(d);
   H5Sclose(sp);
 }
 
-/// A time series dataset: [0 (unlimited)] + inner dims, chunked one frame at a time.
-hid_t series(hid_t g, const char* name, hid_t type, const std::vector<hsize_t>& inner) {
+/// A time series dataset: [0 (unlimited)] + inner dims, chunked one frame at a time, with
+/// its `unit` attribute (H5MD units module) unless `unit` is null.
+hid_t series(hid_t g, const char* name, hid_t type, const std::vector<hsize_t>& inner, const char* unit = nullptr) {
   std::vector<hsize_t> dims{0}, maxd{H5S_UNLIMITED}, chunk{1};
   for (auto d : inner) {
     dims.push_back(d);
@@ -92,7 +102,26 @@ hid_t series(hid_t g, const char* name, hid_t type, const std::vector<hsize_t>& 
   const hid_t d = H5Dcreate2(g, name, type, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
   H5Pclose(pl);
   H5Sclose(sp);
+  if (unit && d >= 0) attr_string(d, "unit", unit);
   return d;
+}
+
+// Unit strings of the H5MD units module ("symbol[power] ..."), in wetdem's unit system
+// (h5md/modules/units: system = "wetdem"): d_bar the mean diameter, m_bar its mass, tau_c
+// the collision time (docs/model.md §1).
+constexpr const char* kLength = "d_bar";
+constexpr const char* kTime = "tau_c";
+constexpr const char* kVelocity = "d_bar tau_c-1";
+constexpr const char* kForce = "m_bar d_bar tau_c-2";
+constexpr const char* kSpin = "tau_c-1";
+
+/// The unit string of a timeseries.csv unit word (docs/outputs.md); empty: dimensionless.
+std::string unit_string(const std::string& word) {
+  if (word == "energy") return "m_bar d_bar+2 tau_c-2";
+  if (word == "pressure") return "m_bar tau_c-2";
+  if (word == "τc") return kTime;
+  if (word == "d̄") return kLength;
+  return "";
 }
 
 /// Append one frame (`data` holds the inner dims' values) to a series dataset.
@@ -132,7 +161,9 @@ struct H5mdWriter::Impl {
   hid_t file = -1;
   bool created = false;  ///< the layout exists (made at the first frame of a new file)
   std::int64_t frames = 0;
-  hid_t step = -1, time = -1, pos = -1, vel = -1, force = -1, spin = -1;
+  hid_t step = -1, time = -1, pos = -1, vel = -1, force = -1, spin = -1, edges = -1, offset = -1;
+  std::vector<hid_t> obs;  ///< /observables/NAME/value, in the order of the frames' observables
+  std::vector<std::string> obs_names;
 
   void open_series() {
     step = H5Dopen2(file, "/particles/all/position/step", H5P_DEFAULT);
@@ -141,7 +172,9 @@ struct H5mdWriter::Impl {
     vel = H5Dopen2(file, "/particles/all/velocity/value", H5P_DEFAULT);
     force = H5Dopen2(file, "/particles/all/force/value", H5P_DEFAULT);
     spin = H5Dopen2(file, "/particles/all/spin/value", H5P_DEFAULT);
-    if (step < 0 || time < 0 || pos < 0 || vel < 0 || force < 0 || spin < 0)
+    edges = H5Dopen2(file, "/particles/all/box/edges/value", H5P_DEFAULT);
+    offset = H5Dopen2(file, "/particles/all/box/offset/value", H5P_DEFAULT);
+    if (step < 0 || time < 0 || pos < 0 || vel < 0 || force < 0 || spin < 0 || edges < 0 || offset < 0)
       throw RuntimeError(fmt::format("{}: not the H5MD trajectory of this run (a dataset is missing); remove it to start it again", path));
   }
 
@@ -150,6 +183,12 @@ struct H5mdWriter::Impl {
     const auto n = static_cast<hsize_t>(p.size());
     const hid_t h5md = H5Gcreate2(file, "h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     attr_ints(h5md, "version", {1, 1});
+    const hid_t modules = H5Gcreate2(h5md, "modules", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t units = H5Gcreate2(modules, "units", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    attr_ints(units, "version", {1, 0});
+    attr_string(units, "system", "wetdem");
+    H5Gclose(units);
+    H5Gclose(modules);
     const hid_t author = H5Gcreate2(h5md, "author", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     attr_string(author, "name", "wetdem user");
     H5Gclose(author);
@@ -161,19 +200,8 @@ struct H5mdWriter::Impl {
     const hid_t parts = H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const hid_t all = H5Gcreate2(parts, "all", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const hid_t box = H5Gcreate2(all, "box", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    attr_ints(box, "dimension", {2});
+    attr_int(box, "dimension", 2);
     attr_strings(box, "boundary", {f.dom.periodic_x ? "periodic" : "none", f.dom.periodic_y ? "periodic" : "none"});
-    double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      xlo = std::min(xlo, p.x[k] - 0.5 * p.d[k]);
-      xhi = std::max(xhi, p.x[k] + 0.5 * p.d[k]);
-      ylo = std::min(ylo, p.y[k] - 0.5 * p.d[k]);
-      yhi = std::max(yhi, p.y[k] + 0.5 * p.d[k]);
-    }
-    if (f.dom.periodic_x) xlo = f.dom.xlo, xhi = f.dom.xhi;
-    if (f.dom.periodic_y) ylo = f.dom.ylo, yhi = f.dom.yhi;
-    fixed_dataset(box, "edges", H5T_NATIVE_DOUBLE, std::vector<double>{xhi - xlo, yhi - ylo});
-    fixed_dataset(box, "offset", H5T_NATIVE_DOUBLE, std::vector<double>{xlo, ylo});
     H5Gclose(box);
     std::vector<std::int32_t> id(n), species(n);
     std::vector<double> dia(n);
@@ -185,32 +213,66 @@ struct H5mdWriter::Impl {
     }
     fixed_dataset(all, "id", H5T_NATIVE_INT32, id);
     fixed_dataset(all, "species", H5T_NATIVE_INT32, species);
-    fixed_dataset(all, "diameter", H5T_NATIVE_DOUBLE, dia);
+    fixed_dataset(all, "diameter", H5T_NATIVE_DOUBLE, dia, kLength);
     const hid_t gp = H5Gcreate2(all, "position", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     H5Dclose(series(gp, "step", H5T_NATIVE_INT64, {}));
-    H5Dclose(series(gp, "time", H5T_NATIVE_DOUBLE, {}));
-    H5Dclose(series(gp, "value", H5T_NATIVE_DOUBLE, {n, 2}));
+    H5Dclose(series(gp, "time", H5T_NATIVE_DOUBLE, {}, kTime));
+    H5Dclose(series(gp, "value", H5T_NATIVE_DOUBLE, {n, 2}, kLength));
     H5Gclose(gp);
-    for (const char* g : {"velocity", "force", "spin"}) {
-      const hid_t gg = H5Gcreate2(all, g, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    // every other element shares the position's step and time (hard links)
+    auto element = [&](hid_t parent, const char* name, const std::vector<hsize_t>& inner, const char* unit) {
+      const hid_t gg = H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
       H5Lcreate_hard(file, "/particles/all/position/step", gg, "step", H5P_DEFAULT, H5P_DEFAULT);
       H5Lcreate_hard(file, "/particles/all/position/time", gg, "time", H5P_DEFAULT, H5P_DEFAULT);
-      if (std::string(g) == "spin") H5Dclose(series(gg, "value", H5T_NATIVE_DOUBLE, {n}));
-      else H5Dclose(series(gg, "value", H5T_NATIVE_DOUBLE, {n, 2}));
+      H5Dclose(series(gg, "value", H5T_NATIVE_DOUBLE, inner, unit));
       H5Gclose(gg);
-    }
+    };
+    element(all, "velocity", {n, 2}, kVelocity);
+    element(all, "force", {n, 2}, kForce);
+    element(all, "spin", {n}, kSpin);
+    // the box moves with the walls (and the Lees–Edwards servo): edges and the lower
+    // corner (offset, not an H5MD element: positions are offset + [0, edges)) per frame
+    const hid_t box2 = H5Gopen2(all, "box", H5P_DEFAULT);
+    element(box2, "edges", {2}, kLength);
+    element(box2, "offset", {2}, kLength);
+    H5Gclose(box2);
     H5Gclose(all);
     H5Gclose(parts);
+    // the ledger and stored energies (timeseries.csv's energy columns), one element each
+    if (!f.observables.empty()) {
+      const hid_t og = H5Gcreate2(file, "observables", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      for (const auto& o : f.observables) {
+        const std::string u = unit_string(o.unit);
+        element(og, o.name.c_str(), {}, u.empty() ? nullptr : u.c_str());
+      }
+      H5Gclose(og);
+    }
     open_series();
     created = true;
   }
 
+  /// The observables' datasets, opened at the first frame written (a resumed file: cut
+  /// back to the frames kept, as the others were at open).
+  void open_observables(const SnapshotFrame& f) {
+    for (const auto& o : f.observables) {
+      const hid_t d = H5Dopen2(file, ("/observables/" + o.name + "/value").c_str(), H5P_DEFAULT);
+      if (d < 0)
+        throw RuntimeError(fmt::format("{}: not the H5MD trajectory of this run (observable {} is missing); remove it to start it again", path, o.name));
+      cut(d, frames);
+      obs.push_back(d);
+      obs_names.push_back(o.name);
+    }
+  }
+
   void close_series() {
-    for (hid_t* d : {&step, &time, &pos, &vel, &force, &spin})
+    for (hid_t* d : {&step, &time, &pos, &vel, &force, &spin, &edges, &offset})
       if (*d >= 0) {
         H5Dclose(*d);
         *d = -1;
       }
+    for (hid_t d : obs) H5Dclose(d);
+    obs.clear();
+    obs_names.clear();
   }
 };
 
@@ -234,7 +296,7 @@ void H5mdWriter::open(const std::string& path, bool resume, std::int64_t frames)
     if (m.file < 0)
       throw RuntimeError(fmt::format("cannot reopen {} to continue it (a damaged HDF5 file?); remove it or set output.h5md = false", path));
     m.open_series();
-    for (hid_t d : {m.step, m.time, m.pos, m.vel, m.force, m.spin}) cut(d, frames);
+    for (hid_t d : {m.step, m.time, m.pos, m.vel, m.force, m.spin, m.edges, m.offset}) cut(d, frames);
     m.created = true;
     m.frames = frames;
     return;
@@ -248,6 +310,7 @@ void H5mdWriter::write(const SnapshotFrame& f) {
   Impl& m = *impl_;
   if (m.file < 0) return;
   if (!m.created) m.create_layout(f);
+  if (m.obs.size() != f.observables.size()) m.open_observables(f);
   const Particles& p = f.p;
   const std::size_t n = p.size();
   std::vector<double> pos(2 * n), vel(2 * n), force(2 * n), spin(n);
@@ -270,6 +333,15 @@ void H5mdWriter::write(const SnapshotFrame& f) {
   append(m.vel, H5T_NATIVE_DOUBLE, m.frames, vel.data(), m.path);
   append(m.force, H5T_NATIVE_DOUBLE, m.frames, force.data(), m.path);
   append(m.spin, H5T_NATIVE_DOUBLE, m.frames, spin.data(), m.path);
+  const FrameBox b = frame_box(p, f.dom);
+  const double edges[2] = {b.xhi - b.xlo, b.yhi - b.ylo}, offset[2] = {b.xlo, b.ylo};
+  append(m.edges, H5T_NATIVE_DOUBLE, m.frames, edges, m.path);
+  append(m.offset, H5T_NATIVE_DOUBLE, m.frames, offset, m.path);
+  for (std::size_t k = 0; k < m.obs.size(); ++k) {
+    if (f.observables[k].name != m.obs_names[k])
+      throw RuntimeError(fmt::format("cannot write {}: the frame's observable {} is not the file's {}", m.path, f.observables[k].name, m.obs_names[k]));
+    append(m.obs[k], H5T_NATIVE_DOUBLE, m.frames, &f.observables[k].value, m.path);
+  }
   ++m.frames;
 }
 
