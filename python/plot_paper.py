@@ -269,7 +269,9 @@ def main(argv=None):
     ap.add_argument("--fig3-run", help="run directory name (in the sweep) for Fig. 3")
     ap.add_argument("--formats", default="png,pdf", help="comma-separated file types (default png,pdf)")
     ap.add_argument("-q", "--quiet", action="store_true", help="no messages")
-    a = ap.parse_args(argv)
+    # `wetdem plot DIR -- --totals` (docs/sweeps.md): a "--" only separates wetdem's
+    # options from the script's, as for render.py
+    a = ap.parse_args([x for x in (sys.argv[1:] if argv is None else argv) if x != "--"])
     only = set(ALL if not a.only else [s.strip() for s in a.only.split(",") if s.strip()])
     bad = only - set(ALL)
     if bad:

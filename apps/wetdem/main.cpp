@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -93,9 +94,9 @@ int main(int argc, char** argv) {
   outputs->add_flag("--markdown", markdown, "print the column tables of docs/outputs.md");
 
   std::string dir;
-  auto* plot = app.add_subcommand("plot", "draw the paper's figures (PNG, PDF) from a run or sweep directory");
+  auto* plot = app.add_subcommand("plot", "draw the paper's figures (PNG, PDF) from a run or sweep directory (options: wetdem plot --help)");
   plot->add_option("dir", dir, "run or sweep output directory")->required();
-  auto* render = app.add_subcommand("render", "draw pictures of the pack (PNG) and a movie of a cycle (MP4)");
+  auto* render = app.add_subcommand("render", "draw pictures of the pack (PNG) and a movie of a cycle (MP4) (options: wetdem render --help)");
   render->add_option("dir", dir, "run output directory with snapshots")->required();
   // everything after DIR goes to the script unchanged (options included, in order)
   plot->prefix_command();
@@ -105,10 +106,20 @@ int main(int argc, char** argv) {
   // write fails with EFBIG and the run stops with exit 1 naming the file, as on a full disk.
   std::signal(SIGXFSZ, SIG_IGN);
 
+  // `wetdem plot DIR -- --totals` (docs/sweeps.md): a "--" would make CLI11 refuse the
+  // options after it, which all go to the script anyway; it is dropped
+  std::vector<char*> args(argv, argv + argc);
+  if (argc > 2 && (std::string(argv[1]) == "plot" || std::string(argv[1]) == "render"))
+    args.erase(std::remove_if(args.begin() + 2, args.end(), [](const char* a) { return std::string(a) == "--"; }), args.end());
   try {
-    app.parse(argc, argv);
+    app.parse(static_cast<int>(args.size()), args.data());
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
+    // plot and render hand their options to a Python script: its options are part of the help
+    if (rc == 0 && e.get_name() == "CallForHelp") {
+      if (plot->parsed()) return wetdem::tools::print_script_help("plot_paper.py");
+      if (render->parsed()) return wetdem::tools::print_script_help("render.py");
+    }
     return rc == 0 ? 0 : 2;
   }
 

@@ -115,4 +115,23 @@ int run_python(const std::string& script, const std::string& dir, const std::vec
   return spawn(args, false);
 }
 
+int print_script_help(const std::string& script) {
+  const std::string path = python_dir() + "/" + script;
+  std::fflush(stdout);
+  if (!std::filesystem::exists(path)) {
+    std::printf("\n(the options after DIR are those of %s, which is not installed here)\n", script.c_str());
+    return 0;
+  }
+  std::printf("\nOptions after DIR go to the script %s unchanged (a \"--\" before them is allowed):\n\n", script.c_str());
+  std::fflush(stdout);
+  try {
+    const PythonChoice py = choose_python();
+    if (spawn({py.path, path, "--help"}, false) != 0)
+      std::printf("(%s --help failed with %s: python3-numpy, python3-matplotlib and python3-pandas are needed)\n", script.c_str(), py.path.c_str());
+  } catch (const RuntimeError& e) {
+    std::printf("(%s)\n", e.what());
+  }
+  return 0;
+}
+
 }  // namespace wetdem::tools

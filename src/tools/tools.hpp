@@ -19,6 +19,11 @@ PythonChoice choose_python();
 /// Run python/<script> DIR [extra...]; returns the script's exit code.
 int run_python(const std::string& script, const std::string& dir, const std::vector<std::string>& extra, const char* argv0);
 
+/// Print the options of python/<script> (its --help, under a heading), for `wetdem plot
+/// --help` and `wetdem render --help`; a note instead when the script or a python3 with
+/// its packages is missing. Returns 0.
+int print_script_help(const std::string& script);
+
 /// Where the scripts are looked for, in order: $WETDEM_PYTHON_DIR; <prefix>/share/wetdem/python
 /// for a binary in <prefix>/bin (installed); the source tree's python/ (compiled in; left out
 /// when $WETDEM_NO_SOURCE_TREE is set).
