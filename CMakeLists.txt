@@ -9,6 +9,11 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# -march=native binds the binary to this CPU's instruction set: for the build machine only.
+# A package for other machines (cpack, scripts/ci_install.sh) is configured with
+# -DWETDEM_NATIVE=OFF (preset "package"): the compiler's portable baseline, and the SIMD pair
+# loops still picked at run time for the CPU the binary runs on (WETDEM_SIMD); cpack refuses
+# a native build.
 option(WETDEM_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 option(WETDEM_OPENMP "Use OpenMP threads" ON)
 option(WETDEM_MPI "Build the MPI sweep driver" ON)
@@ -156,9 +161,49 @@ install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wetdem/examples
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md ARCHITECTURE.md LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
-# A Debian package of the same files (cpack -G DEB in the build directory). For a package
-# meant for other machines configure with -DWETDEM_NATIVE=OFF: -march=native binds the
-# binary to this CPU (the SIMD loops are still picked at run time).
+# The man page: made from `wetdem --help` and its subcommands' help by Debian's help2man
+# (cmake/WetdemManPage.cmake) at build time, installed as share/man/man1/wetdem.1.gz;
+# skipped with a message when help2man is missing.
+find_program(HELP2MAN help2man)
+if(HELP2MAN)
+  add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/man/wetdem.1.gz
+                     COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
+                     COMMAND ${CMAKE_COMMAND} -DWETDEM=$<TARGET_FILE:wetdem> -DHELP2MAN=${HELP2MAN} -DOUT=${PROJECT_BINARY_DIR}/man
+                             -P ${PROJECT_SOURCE_DIR}/cmake/WetdemManPage.cmake
+                     DEPENDS wetdem ${PROJECT_SOURCE_DIR}/cmake/WetdemManPage.cmake ${PROJECT_SOURCE_DIR}/python/plot_paper.py
+                             ${PROJECT_SOURCE_DIR}/python/render.py
+                     COMMENT "Man page wetdem.1 (help2man)" VERBATIM)
+  add_custom_target(wetdem_manpage ALL DEPENDS ${PROJECT_BINARY_DIR}/man/wetdem.1.gz)
+  install(FILES ${PROJECT_BINARY_DIR}/man/wetdem.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+else()
+  message(STATUS "help2man not found: no man page (apt install help2man to get it)")
+endif()
+
+# The package's copyright file (share/doc/wetdem/copyright) in the machine-readable
+# debian/copyright format, with LICENSE as its license text.
+file(READ ${PROJECT_SOURCE_DIR}/LICENSE _license)
+string(REGEX REPLACE "\n+$" "" _license "${_license}")
+string(REGEX MATCH "Copyright \\(c\\) [^\n]*" _copyright_line "${_license}")
+string(REGEX REPLACE "^Copyright \\(c\\) " "" _copyright_holder "${_copyright_line}")
+string(REGEX REPLACE "\n\n" "\n.\n" _license_body "${_license}")
+string(REGEX REPLACE "\n" "\n " _license_body "${_license_body}")
+file(WRITE ${PROJECT_BINARY_DIR}/copyright
+     "Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/\n"
+     "Upstream-Name: wetdem\n"
+     "Source: the wetdem source tree (git archive)\n\n"
+     "Files: *\n"
+     "Copyright: ${_copyright_holder}\n"
+     "License: BSD-3-Clause\n"
+     " ${_license_body}\n")
+install(FILES ${PROJECT_BINARY_DIR}/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# A Debian package of the same files (cpack -G DEB in the build directory), configured with
+# -DWETDEM_NATIVE=OFF (see above; the CPack options file written here refuses a native build).
+# Depends: the Python packages the plot and render scripts import, and the shared libraries
+# the binary links (dpkg-shlibdeps: fmt, toml++, libgomp, HDF5 and Open MPI when linked).
+# Recommends ffmpeg (wetdem render --movie); Suggests python3-vtk9 (only for reading
+# base64-encoded .vtp snapshots in render), openmpi-bin (mpirun for MPI sweeps) and
+# python3-gsd / python3-h5py (reading trajectory.gsd / trajectory.h5 from Python).
 set(CPACK_PACKAGE_NAME wetdem)
 set(CPACK_PACKAGE_VENDOR "the wetdem authors")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "2D discrete-element simulator of sheared wet and dry granular packs")
@@ -169,6 +214,15 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "the wetdem authors")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy, python3-matplotlib")
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-vtk9, ffmpeg")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy, python3-matplotlib, python3-pandas")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "ffmpeg")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-vtk9, openmpi-bin, python3-gsd, python3-h5py")
+set(CPACK_PROJECT_CONFIG_FILE ${PROJECT_BINARY_DIR}/WetdemCPackOptions.cmake)
+if(WETDEM_NATIVE AND NOT WETDEM_FUZZ)
+  file(WRITE ${PROJECT_BINARY_DIR}/WetdemCPackOptions.cmake
+       "message(FATAL_ERROR \"cpack: this build is -march=native (WETDEM_NATIVE=ON), which binds the package to the build \"\n"
+       "                    \"machine's CPU; configure with -DWETDEM_NATIVE=OFF (cmake --preset package) for a package\")\n")
+else()
+  file(WRITE ${PROJECT_BINARY_DIR}/WetdemCPackOptions.cmake "# a portable build (WETDEM_NATIVE=OFF): cpack may package it\n")
+endif()
 include(CPack)

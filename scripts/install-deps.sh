@@ -4,6 +4,8 @@
 # benchmark comparison, clang for the fuzzers) are installed by the scripts that use them.
 # The Python module (python/wetdem) needs pybind11-dev, python3-dev and python3-pandas; its
 # notebook test needs python3-nbclient and python3-ipykernel (the python3 Jupyter kernel).
+# The trajectory tests read trajectory.gsd with python3-gsd and trajectory.h5 with
+# python3-h5py; help2man makes the man page at build time.
 set -euo pipefail
 SUDO=""
 [ "$(id -u)" = 0 ] || SUDO="sudo"
@@ -17,6 +19,7 @@ PKGS=(
   libxsimd-dev nlohmann-json3-dev
   libhdf5-dev
   pybind11-dev python3-dev python3-pandas python3-nbclient python3-nbformat python3-ipykernel
+  python3-gsd python3-h5py help2man
 )
 missing=()
 for p in "${PKGS[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p"); done
