@@ -29,7 +29,7 @@ check_prefix() {
   test -f "$P/share/doc/wetdem/LICENSE" && test -f "$P/share/doc/wetdem/outputs.md"
   grep -q "^License: BSD-3-Clause" "$P/share/doc/wetdem/copyright" || { echo "ci_install: no copyright file" >&2; exit 1; }
   if [ -n "$HAVE_MAN" ]; then
-    zcat "$P/share/man/man1/wetdem.1.gz" | grep -q -- "--totals" || { echo "ci_install: man page missing or without plot's options" >&2; exit 1; }
+    zcat "$P/share/man/man1/wetdem.1.gz" | grep -- "--totals" > /dev/null || { echo "ci_install: man page missing or without plot's options" >&2; exit 1; }
   fi
   # no way back to the source tree (WETDEM_NO_SOURCE_TREE): the scripts must come from the prefix
   (cd "$W" && env -u WETDEM_PYTHON_DIR WETDEM_NO_SOURCE_TREE=1 "$P/bin/wetdem" --version && env -u WETDEM_PYTHON_DIR WETDEM_NO_SOURCE_TREE=1 "$P/bin/wetdem" run "${SHORT[@]}" --out run)
@@ -37,8 +37,8 @@ check_prefix() {
   (cd "$W" && env -u WETDEM_PYTHON_DIR WETDEM_NO_SOURCE_TREE=1 "$P/bin/wetdem" plot run --formats png -q)
   ls "$W"/run/figures/*.png > /dev/null
   # the scripts' options in the help, and the documented "--" form (docs/sweeps.md)
-  (cd "$W" && env -u WETDEM_PYTHON_DIR WETDEM_NO_SOURCE_TREE=1 "$P/bin/wetdem" plot --help) | grep -q -- "--totals"
-  (cd "$W" && env -u WETDEM_PYTHON_DIR WETDEM_NO_SOURCE_TREE=1 "$P/bin/wetdem" render --help) | grep -q -- "--movie"
+  (cd "$W" && env -u WETDEM_PYTHON_DIR WETDEM_NO_SOURCE_TREE=1 "$P/bin/wetdem" plot --help) | grep -- "--totals" > /dev/null
+  (cd "$W" && env -u WETDEM_PYTHON_DIR WETDEM_NO_SOURCE_TREE=1 "$P/bin/wetdem" render --help) | grep -- "--movie" > /dev/null
   (cd "$W" && env -u WETDEM_PYTHON_DIR WETDEM_NO_SOURCE_TREE=1 "$P/bin/wetdem" plot run -- --totals --formats png --out totals -q)
   ls "$W"/totals/*.png > /dev/null
   (cd "$W" && env -u WETDEM_PYTHON_DIR WETDEM_NO_SOURCE_TREE=1 "$P/bin/wetdem" render run --out pack.png)
@@ -71,12 +71,15 @@ DEPENDS=$(dpkg-deb -f "$DEB" Depends)
 for want in python3-pandas python3-numpy python3-matplotlib libfmt libgomp1 libtomlplusplus; do
   grep -q "$want" <<< "$DEPENDS" || { echo "ci_install: Depends lacks $want: $DEPENDS" >&2; exit 1; }
 done
-if readelf -d "$PKG/apps/wetdem/wetdem" | grep -q "libhdf5"; then grep -q libhdf5 <<< "$DEPENDS" || { echo "ci_install: Depends lacks HDF5" >&2; exit 1; }; fi
-if readelf -d "$PKG/apps/wetdem/wetdem" | grep -q "libmpi"; then grep -q libopenmpi <<< "$DEPENDS" || { echo "ci_install: Depends lacks Open MPI" >&2; exit 1; }; fi
-if dpkg-deb -f "$DEB" Recommends | grep -q vtk; then echo "ci_install: the package recommends VTK" >&2; exit 1; fi
-dpkg-deb -c "$DEB" | grep -q "usr/share/doc/wetdem/copyright$"
+if readelf -d "$PKG/apps/wetdem/wetdem" | grep "libhdf5" > /dev/null; then grep -q libhdf5 <<< "$DEPENDS" || { echo "ci_install: Depends lacks HDF5" >&2; exit 1; }; fi
+if readelf -d "$PKG/apps/wetdem/wetdem" | grep "libmpi" > /dev/null; then grep -q libopenmpi <<< "$DEPENDS" || { echo "ci_install: Depends lacks Open MPI" >&2; exit 1; }; fi
+if dpkg-deb -f "$DEB" Recommends | grep vtk > /dev/null; then echo "ci_install: the package recommends VTK" >&2; exit 1; fi
+CONTENTS=$(dpkg-deb -c "$DEB")  # (grep -q on the pipe would stop dpkg-deb with SIGPIPE)
+grep -q "usr/share/doc/wetdem/copyright$" <<< "$CONTENTS" || { echo "ci_install: the package has no copyright file" >&2; exit 1; }
 HAVE_MAN=$(cache "$PKG" HELP2MAN | grep -v NOTFOUND || true)
-if [ -n "$HAVE_MAN" ]; then dpkg-deb -c "$DEB" | grep -q "usr/share/man/man1/wetdem.1.gz$"; fi
+if [ -n "$HAVE_MAN" ]; then
+  grep -q "usr/share/man/man1/wetdem.1.gz$" <<< "$CONTENTS" || { echo "ci_install: the package has no man page" >&2; exit 1; }
+fi
 dpkg-deb -x "$DEB" "$TMP/debroot"
 check_prefix "$TMP/debroot/usr"
 # a source tarball without .git configures, and reports the commit as unknown
