@@ -10,8 +10,9 @@ snapshots of snapshots/index.csv (same steps); the last frame's positions (+ the
 box origin), velocities, diameters and types are final_state.csv's; the box is 2D; every
 frame's log values (the ledger and stored energies) equal timeseries.csv's row of the
 same step. Then a run killed (SIGKILL) and resumed: its file equals, frame by frame, that
-of the same run without the kill, and a file cut in the middle of a frame (a killed
-writer) still opens with its complete frames.
+of the same run without the kill; an extended run's (--resume --set) is a fresh longer
+run's, byte for byte; and a file with a half-written frame at its end (a killed writer)
+still opens with its complete frames.
 
 Run by CTest with WETDEM_BINARY set; exits non-zero on the first failed check.
 """
@@ -164,6 +165,19 @@ def main():
         else:
             print("note: the run ended before it could be killed; resume not checked")
             p.wait()
+
+        # extended (--resume --set protocol.measure_cycles=2, docs/extend.md): the file is cut
+        # back to the run's grid and continued, the same bytes as a fresh run with 2 cycles
+        ext = os.path.join(tmp, "ext")
+        shutil.copytree(ref, ext)
+        r = subprocess.run([BIN, "run", "--resume", ext, "-q", "--set", "protocol.measure_cycles=2"], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        two = os.path.join(tmp, "two")
+        run(two, SHORT + ["--set", "protocol.measure_cycles=2"])
+        same_frames(os.path.join(two, "trajectory.gsd"), os.path.join(ext, "trajectory.gsd"))
+        with open(os.path.join(two, "trajectory.gsd"), "rb") as a, open(os.path.join(ext, "trajectory.gsd"), "rb") as b:
+            assert a.read() == b.read(), "an extended run's trajectory.gsd differs from a fresh run's"
+        print("ok: an extended run's trajectory.gsd is the fresh longer run's, byte for byte")
     print("test_gsd: OK")
 
 
