@@ -128,6 +128,14 @@ int main(int argc, char** argv) {
           throw wetdem::InputError("--resume takes the config from the checkpoint: give no CONFIG with it (--set may change "
                                    "its end conditions, docs/extend.md; for other changes: wetdem run CONFIG --from DIR --out NEW)");
         if (from_opt->count() > 0) throw wetdem::InputError("--from starts a new run; --resume continues the run in its directory");
+        if (out_opt->count() > 0) {
+          std::error_code ec;
+          if (!std::filesystem::equivalent(out_dir, resume_dir, ec))
+            throw wetdem::InputError(fmt::format("--resume '{}' --out '{}': a resumed run continues in its own directory and "
+                                                 "writes nowhere else; give no --out (to start a new run from its state in "
+                                                 "another directory: --from {} --out {})",
+                                                 resume_dir, out_dir, resume_dir, out_dir));
+        }
         opt.resume = true;
         opt.resume_sets = sets;
         opt.out_dir = resume_dir;

@@ -95,12 +95,19 @@ config::Tree make_tree(const std::optional<std::string>& file, const py::dict& o
   return t;
 }
 
+/// OpenMP threads as the CLI takes them (--threads: 1 to 1024); anything else is an InputError.
+int checked_threads(int n) {
+  if (n < 1 || n > 1024)
+    throw InputError("threads = " + std::to_string(n) + ": allowed 1 to 1024 (the CLI's --threads range)");
+  return n;
+}
+
 /// The Simulation as Python sees it: the simulator plus the config tree it was built from
 /// and the last sample (pressures and stress tensor) a step produced.
 class PySimulation {
  public:
   PySimulation(const std::optional<std::string>& file, const py::dict& overrides, int threads)
-      : tree_(make_tree(file, overrides)), cfg_(resolve(tree_)), threads_(threads < 1 ? 1 : threads) {
+      : tree_(make_tree(file, overrides)), cfg_(resolve(tree_)), threads_(checked_threads(threads)) {
     try {
       sim_ = std::make_unique<Simulation>(cfg_);
     } catch (const RuntimeError& e) {
@@ -181,7 +188,7 @@ class PySimulation {
   std::int64_t last_sample_step() const { return sample_step_; }
   int threads() const { return threads_; }
   void set_threads(int n) {
-    threads_ = n < 1 ? 1 : n;
+    threads_ = checked_threads(n);
     sim_->set_threads(threads_);
   }
 

@@ -18,6 +18,7 @@
 
 #include "core/error.hpp"
 #include "io/config_internal.hpp"
+#include "io/files.hpp"
 
 namespace wetdem::config {
 
@@ -231,12 +232,7 @@ void parse_toml(const std::string& text, const std::string& source_name, Tree& t
 }
 
 void parse_file(const std::string& path, Tree& tree) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(fmt::format("config file '{}' is a directory; give a TOML file", path));
-  const auto st = std::filesystem::status(path, ec);
-  if (!ec && (st.type() == std::filesystem::file_type::character || st.type() == std::filesystem::file_type::block))
-    throw InputError(fmt::format("config file '{}' is a device, not a file; give a TOML file", path));
+  io::check_input_file(path, "config file", "a TOML file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("cannot read config file '{}': {}", path, std::strerror(errno)));
   std::stringstream ss;
@@ -249,9 +245,13 @@ void parse_file(const std::string& path, Tree& tree) {
 void apply_override(const std::string& assignment, Tree& tree) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError(fmt::format("--set '{}': expected key=value, e.g. --set material.mu=0.3", assignment));
+    throw InputError(fmt::format("--set '{}': expected key=value, e.g. --set material.mu=0.3", io::shortened(assignment)));
   std::string key = assignment.substr(0, eq);
   std::string val = assignment.substr(eq + 1);
+  // one key, one line: a line break would smuggle more TOML (a [section], other keys) in
+  if (assignment.find_first_of("\n\r") != std::string::npos)
+    throw InputError(fmt::format("--set '{}': the assignment holds a line break; a --set is one line, one key=value (give "
+                                 "each key its own --set, or write them in a TOML file)", io::shortened(assignment)));
   auto trim = [](std::string& s) {
     s.erase(0, s.find_first_not_of(" \t"));
     s.erase(s.find_last_not_of(" \t") + 1);
@@ -259,7 +259,7 @@ void apply_override(const std::string& assignment, Tree& tree) {
   trim(key);
   trim(val);
   const KeyDef* k = find_key(key);
-  const std::string origin = "--set " + key;
+  const std::string origin = "--set " + io::shortened(key);
   if (!k) {
     throw unknown_key(origin, key);
   }
@@ -275,11 +275,11 @@ void apply_override(const std::string& assignment, Tree& tree) {
     if (k->type == Type::string) {
       // a bare word; it goes into config.toml (and checkpoints) as a TOML string
       if (invalid_utf8_at(val) != std::string::npos)
-        throw InputError(fmt::format("{}: value '{}' is not valid UTF-8", origin, val));
+        throw InputError(fmt::format("{}: value '{}' is not valid UTF-8", origin, io::shortened(val)));
       tree.set(key, val, origin);
       return;
     }
-    throw InputError(fmt::format("{}: value '{}' is not {} (allowed: {})", origin, val, type_name(k->type), allowed(*k)));
+    throw InputError(fmt::format("{}: value '{}' is not {} (allowed: {})", origin, io::shortened(val), type_name(k->type), allowed(*k)));
   }
   tree.set(key, from_node(*t.get("v"), *k, origin), origin);
 }

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "io/config_internal.hpp"
+#include "io/files.hpp"
 
 namespace wetdem::config {
 
@@ -55,8 +56,9 @@ std::string suggest(const std::string& key) {
 namespace detail {
 
 /// "unknown key" with a suggestion, or else the keys of its section (or the sections).
-InputError unknown_key(const std::string& origin, const std::string& key) {
-  const std::string s = suggest(key);
+InputError unknown_key(const std::string& origin, const std::string& key_in) {
+  const std::string key = io::shortened(key_in);  // a key of megabytes is neither echoed nor compared whole
+  const std::string s = key_in.size() > 200 ? std::string() : suggest(key);
   if (!s.empty()) return InputError(fmt::format("{}: unknown key '{}' (did you mean '{}'?)", origin, key, s));
   const auto dot = key.find('.');
   const std::string sec = dot == std::string::npos ? key : key.substr(0, dot);
@@ -87,7 +89,7 @@ void Tree::set(const std::string& key, Value v, const std::string& origin) {
   if (k->type == Type::string && !k->choices.empty()) {
     const auto& s = std::get<std::string>(v);
     if (std::find(k->choices.begin(), k->choices.end(), s) == k->choices.end())
-      throw InputError(fmt::format("{}: key '{}' = \"{}\" is not allowed: {}", origin, key, s, allowed(*k)));
+      throw InputError(fmt::format("{}: key '{}' = \"{}\" is not allowed: {}", origin, key, io::shortened(s), allowed(*k)));
   }
   values_[key] = {std::move(v), origin};
 }

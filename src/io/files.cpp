@@ -111,7 +111,35 @@ void make_dirs(const std::string& path) {
   }
 }
 
-bool file_exists(const std::string& path) { return fs::exists(path); }
+bool file_exists(const std::string& path) {
+  std::error_code ec;
+  return fs::exists(path, ec);
+}
+
+std::string shortened(const std::string& s, std::size_t max) {
+  if (s.size() <= max) return s;
+  std::size_t cut = max / 2;
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+  return fmt::format("{}… ({} characters)", s.substr(0, cut), s.size());
+}
+
+void check_input_file(const std::string& path, const std::string& what, const char* kind) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int e = errno;
+    if (e == ENAMETOOLONG)
+      throw InputError(fmt::format("{} '{}': the path is too long for the system ({} characters; {}); give {}", what,
+                                   shortened(path), path.size(), std::strerror(e), kind));
+    if (e == ENOENT) return;  // the caller's own read says so, in its words
+    throw InputError(fmt::format("cannot read {} '{}': {}", what, shortened(path), std::strerror(e)));
+  }
+  if (S_ISDIR(st.st_mode)) throw InputError(fmt::format("{} '{}' is a directory, not {}", what, shortened(path), kind));
+  if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode))
+    throw InputError(fmt::format("{} '{}' is a device, not {}", what, shortened(path), kind));
+  if (!S_ISREG(st.st_mode))
+    throw InputError(fmt::format("{} '{}' is {}, not a regular file: give {} (reading it could block forever)", what,
+                                 shortened(path), S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)" : "a socket", kind));
+}
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -26,7 +26,15 @@ void remove_stale_temporaries(const std::string& dir, bool (*ours)(const std::st
 /// Create a directory (and parents). Throws InputError if impossible (e.g. not writable);
 /// then nothing of the path that did not exist before is left.
 void make_dirs(const std::string& path);
-bool file_exists(const std::string& path);
+bool file_exists(const std::string& path);  ///< false also for a path the system cannot look up (too long, ...)
+/// Refuse (InputError) an input path `what` ("config file", "particles.file") that is not a
+/// regular file: too long for the system, a directory, or a FIFO, socket or device (reading
+/// one would block or never end). A missing file passes (the caller reports it in its words).
+/// `kind`: what it should be ("a TOML file").
+void check_input_file(const std::string& path, const std::string& what, const char* kind);
+/// `s` for an error message: whole when short, else its start and its length (a value of
+/// megabytes is never echoed back whole).
+std::string shortened(const std::string& s, std::size_t max = 160);
 std::string read_file(const std::string& path);
 
 class StreamFile {

@@ -11,6 +11,7 @@
 
 #ifdef WETDEM_HAVE_HDF5
 #include <hdf5.h>
+#include <sys/stat.h>
 
 #include "io/snapshot.hpp"
 #include "wetdem_version.hpp"
@@ -133,6 +134,21 @@ struct H5mdWriter::Impl {
   bool created = false;  ///< the layout exists (made at the first frame of a new file)
   std::int64_t frames = 0;
   hid_t step = -1, time = -1, pos = -1, vel = -1, force = -1, spin = -1;
+  dev_t dev = 0;  ///< the file written (device, inode): it must still be the one at `path`
+  ino_t ino = 0;
+
+  void remember_file() {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0) dev = st.st_dev, ino = st.st_ino;
+  }
+  /// A trajectory removed or replaced while the run writes it would take its frames with it
+  /// (HDF5 writes on into the removed file): a failure to write, not a complete run.
+  void check_in_place() const {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0 || st.st_dev != dev || st.st_ino != ino)
+      throw RuntimeError(fmt::format("cannot write {}: the file was removed or replaced while the run wrote it (the frames "
+                                     "since went with the removed file)", path));
+  }
 
   void open_series() {
     step = H5Dopen2(file, "/particles/all/position/step", H5P_DEFAULT);
@@ -227,6 +243,11 @@ bool H5mdWriter::is_open() const { return impl_->file >= 0; }
 void H5mdWriter::open(const std::string& path, bool resume, std::int64_t frames) {
   Impl& m = *impl_;
   m.path = path;
+  // no HDF5 clean-up at exit: a file whose close failed (a full disk) stays in HDF5's tables,
+  // and closing it again at exit crashes the process (SIGSEGV in H5F__close_cb) after its
+  // error was reported; every file is closed explicitly (close()), so nothing is lost
+  static const bool no_atexit = H5dont_atexit() >= 0;
+  (void)no_atexit;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions with the file's name, not HDF5's stack dump
   // a resumed run whose trajectory was removed starts a new one from the resumed frame
   if (resume && frames > 0 && std::filesystem::exists(path)) {
@@ -237,11 +258,13 @@ void H5mdWriter::open(const std::string& path, bool resume, std::int64_t frames)
     for (hid_t d : {m.step, m.time, m.pos, m.vel, m.force, m.spin}) cut(d, frames);
     m.created = true;
     m.frames = frames;
+    m.remember_file();
     return;
   }
   m.file = checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create the file", path);
   m.created = false;
   m.frames = 0;
+  m.remember_file();
 }
 
 void H5mdWriter::write(const SnapshotFrame& f) {
@@ -274,15 +297,19 @@ void H5mdWriter::write(const SnapshotFrame& f) {
 }
 
 void H5mdWriter::flush() {
-  if (impl_->file >= 0) check(H5Fflush(impl_->file, H5F_SCOPE_GLOBAL), "flush", impl_->path);
+  if (impl_->file < 0) return;
+  check(H5Fflush(impl_->file, H5F_SCOPE_GLOBAL), "flush", impl_->path);
+  impl_->check_in_place();
 }
 
 void H5mdWriter::close() {
   Impl& m = *impl_;
   if (m.file < 0) return;
   m.close_series();
-  H5Fclose(m.file);
+  const herr_t rc = H5Fclose(m.file);
   m.file = -1;
+  check(rc, "close the file", m.path);
+  m.check_in_place();
 }
 
 #else  // no HDF5

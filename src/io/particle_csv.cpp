@@ -93,7 +93,7 @@ std::vector<ParticleSpec> parse_particles_csv(const std::string& text, const std
       const std::size_t skip = s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+' ? 1 : 0;
       const auto r = std::from_chars(s.data() + skip, s.data() + s.size(), x);
       if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(x))
-        throw InputError(fmt::format("{}:{}: column '{}' = '{}' is not a finite number", name, lineno, cols[c], s));
+        throw InputError(fmt::format("{}:{}: column '{}' = '{}' is not a finite number", name, lineno, cols[c], shortened(s)));
       v[c] = x;
     }
     p.x = v[0];
@@ -123,14 +123,8 @@ std::vector<ParticleSpec> parse_particles_csv(const std::string& text, const std
 }
 
 std::vector<ParticleSpec> read_particles_csv(const std::string& path) {
+  check_input_file(path, "particles.file", "a CSV file");
   if (!file_exists(path)) throw InputError(fmt::format("particles.file '{}' does not exist", path));
-  if (std::filesystem::is_directory(path)) throw InputError(fmt::format("particles.file '{}' is a directory, not a CSV file", path));
-  {
-    std::error_code ec;
-    const auto t = std::filesystem::status(path, ec).type();
-    if (!ec && (t == std::filesystem::file_type::character || t == std::filesystem::file_type::block))
-      throw InputError(fmt::format("particles.file '{}' is a device, not a CSV file", path));
-  }
   return parse_particles_csv(read_file(path), path);
 }
 

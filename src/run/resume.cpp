@@ -192,7 +192,10 @@ RunLock::RunLock(const std::string& out) {
   // a POSIX record lock (fcntl): released by the kernel when the holder dies, and F_GETLK
   // names the holder's pid without writing anything into the file
   const std::string path = out + "/" + kRunLock;
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  out_ = out;
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  created_ = fd_ >= 0;
+  if (!created_) fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw InputError(fmt::format("cannot create the lock file '{}': {}", path, std::strerror(errno)));
   struct flock fl {};
   fl.l_type = F_WRLCK;
@@ -222,13 +225,25 @@ long run_lock_holder(const std::string& out) {
 }
 
 RunLock::~RunLock() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  // a refused start in a directory that holds no run (a --resume of the wrong directory)
+  // leaves nothing of wetdem's there: the lock file it made goes (still held: no one else
+  // can be running there)
+  std::error_code ec;
+  if (created_ && !fs::exists(out_ + "/" + kRunMark, ec)) ::unlink((out_ + "/" + kRunLock).c_str());
+  ::close(fd_);
 }
 
 // ---------------------------------------------------------------- directories
 
 void make_out_dirs(const std::string& out, bool snapshots_on) {
   std::error_code ec;
+  // OUT/snapshots as a link to another directory (a user's): never written or cleared through
+  const std::string snap = out + "/snapshots";
+  if (fs::is_symlink(snap, ec))
+    throw InputError(fmt::format("--out '{}': '{}' is a symbolic link (to '{}'), not a directory of this run; wetdem never "
+                                 "writes or removes files through a linked directory: remove the link (or make it a real "
+                                 "directory) or choose another --out", out, snap, fs::read_symlink(snap, ec).string()));
   const bool existed = fs::exists(out, ec);
   io::make_dirs(out);
   if (!snapshots_on) return;
@@ -247,7 +262,7 @@ void clear_previous_run(const std::string& out) {
     if (is_run_file(it->path().filename().string()) && it->path().filename() != kRunMark) old.push_back(it->path());
   io::remove_stale_temporaries(out, is_run_file);
   const std::string snap = out + "/snapshots";
-  if (fs::is_directory(snap, ec)) {
+  if (fs::is_directory(snap, ec) && !fs::is_symlink(snap, ec)) {  // never through a linked directory
     for (fs::directory_iterator it(snap, ec), end; !ec && it != end; it.increment(ec))
       if (is_snapshot_file(it->path().filename().string())) old.push_back(it->path());
     io::remove_stale_temporaries(snap, is_snapshot_file);

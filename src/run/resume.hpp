@@ -98,6 +98,8 @@ class RunLock {
 
  private:
   int fd_ = -1;
+  std::string out_;
+  bool created_ = false;  ///< this lock made OUT/.wetdem.lock: removed again if no run was started there (no mark)
 };
 
 /// The pid of the process holding the run lock of `out` (0: none, or no lock file); reads

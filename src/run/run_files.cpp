@@ -2,10 +2,37 @@
 
 #include "run/output_schemas.hpp"
 
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <utility>
+
+#include "core/error.hpp"
+
 namespace wetdem::run {
 
 RunFiles::RunFiles(const std::string& out, const SimConfig& cfg, bool cycles)
     : cycles_(cycles), snapshots_on_(cfg.snapshot_every > 0 || cfg.final_snapshot), out_(out), snaps_(out, cfg.snapshot_format, cfg.vtk_encoding, cfg.h5md) {}
+
+void check_stream_lengths(const std::string& out, const RunnerState& rs) {
+  const std::pair<std::string, std::uint64_t> streams[] = {{timeseries_schema().file(), rs.off_timeseries},
+                                                           {cycles_schema().file(), rs.off_cycles},
+                                                           {alpha_bins_schema().file(), rs.off_bins},
+                                                           {"snapshots/index.csv", rs.off_snap_index},
+                                                           {"snapshots/dump.lammpstrj", rs.off_dump}};
+  for (const auto& [name, offset] : streams) {
+    if (offset == 0) continue;
+    const std::string f = out + "/" + name, part = f + ".partial";
+    std::error_code ec;
+    const std::string& which = std::filesystem::exists(part, ec) ? part : f;
+    const auto size = std::filesystem::file_size(which, ec);
+    if (ec || size < offset)
+      throw InputError(fmt::format("--resume '{}': its checkpoint continues '{}' at byte {}, but the file {}: it was cut, "
+                                   "replaced or removed since, and this checkpoint cannot be used with it (nothing was "
+                                   "changed); start the run again, or restore the file",
+                                   out, which, offset, ec ? "is missing" : fmt::format("has only {} bytes", size)));
+  }
+}
 
 void RunFiles::open(bool resume, const RunnerState& rs) {
   ts_.open(out_ + "/" + timeseries_schema().file(), resume ? rs.off_timeseries : 0);

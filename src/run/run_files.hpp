@@ -12,6 +12,11 @@
 
 namespace wetdem::run {
 
+/// Before a resume touches anything: every stream the checkpoint continues (NAME.partial, or
+/// NAME where the run was finishing) must exist and be at least as long as the checkpoint
+/// records; else the checkpoint cannot be used with these files (InputError naming the file).
+void check_stream_lengths(const std::string& out, const RunnerState& rs);
+
 class RunFiles {
  public:
   RunFiles(const std::string& out, const SimConfig& cfg, bool cycles);

@@ -20,9 +20,11 @@
 #include "io/files.hpp"
 #include "run/output_schemas.hpp"
 #include "run/resume.hpp"
+#include "run/run_files.hpp"
 #include "run/scenario.hpp"
 #include "run/signals.hpp"
 #include "run/summary.hpp"
+#include "scenario/periodic_box.hpp"
 #include "scenario/shear_cell_scenario.hpp"
 #include "run/step_loop.hpp"
 #include "sim/checkpoint.hpp"
@@ -36,18 +38,14 @@ namespace wetdem {
 /// itself): minimum-image physics would be silently wrong.
 void check_periodic_box(const Simulation& sim, const SimConfig& c) {
   if (!c.particles.periodic_x && !c.particles.periodic_y) return;
-  const Particles& p = sim.particles();
-  if (p.size() == 0) return;
-  const double dmax = *std::max_element(p.d.begin(), p.d.end());
-  const double dmin = *std::min_element(p.d.begin(), p.d.end());
-  const double reach = c.capillary ? std::max(capillary::s_max(dmin, c.bridge), capillary::s_max(dmax, c.bridge)) : 0.0;
-  const double need = 2.0 * (dmax + reach);
+  if (sim.particles().size() == 0) return;
+  const InteractionRange range = interaction_range(sim.particles(), c.capillary, c.bridge);
   auto check = [&](bool on, const char* axis, double lo, double hi) {
-    if (on && !(hi - lo > need))
-      throw InputError(fmt::format("domain.{0}hi − domain.{0}lo = {1} is too small for this pack: a periodic box must be wider "
-                                   "than twice the interaction range, 2 × (largest diameter {2} + bridge reach {3:.4g}) = {4:.4g}, "
-                                   "or a particle would meet a neighbour and its image at once; enlarge the box",
-                                   axis, hi - lo, dmax, reach, need));
+    if (!on) return;
+    const std::string why = periodic_length_too_small(hi - lo, range);
+    if (!why.empty())
+      throw InputError(fmt::format("domain.{0}hi − domain.{0}lo = {1} is too small for this pack: {2}; enlarge the box", axis,
+                                   hi - lo, why));
   };
   check(c.particles.periodic_x, "x", c.particles.xlo, c.particles.xhi);
   check(c.particles.periodic_y, "y", c.particles.ylo, c.particles.yhi);
@@ -212,6 +210,44 @@ FromSource read_from_source(const std::string& dir, config::Tree& t, const std::
   return src;
 }
 
+/// The source of a run started `--from` that stopped before its first checkpoint, read
+/// from the provenance comments of its config.toml (empty: the run did not start --from).
+/// Its restart must start from that source's state again, never from the config alone:
+/// the source must still hold the checkpoint it started from (the same run id and step),
+/// else the resume is refused (InputError). `t`: the run's config (from its config.toml).
+std::optional<FromSource> branch_source_for_restart(const std::string& out, const std::string& config_text, config::Tree& t) {
+  std::string from, run_id;
+  long long step = -1;
+  std::istringstream in(config_text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] != '#') break;
+    const auto quoted = [&](const char* key, std::string& v) {
+      const std::string k = std::string("# provenance.") + key + " = \"";
+      if (line.rfind(k, 0) == 0 && line.size() > k.size() && line.back() == '"') v = line.substr(k.size(), line.size() - k.size() - 1);
+    };
+    quoted("from", from);
+    quoted("run_id", run_id);
+    if (line.rfind("# provenance.step = ", 0) == 0) step = std::atoll(line.c_str() + 20);
+  }
+  if (from.empty()) return std::nullopt;
+  const std::string why = fmt::format("--resume '{}': this run was started with --from '{}' and stopped before its first "
+                                      "checkpoint, so it can only start again from that run's state (step {}, run id {})",
+                                      out, from, step, run_id);
+  FromSource src;
+  try {
+    src = read_from_source(from, t, out, true);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}, which cannot be read now: {}; start a new run instead (wetdem run --from SOURCE --out NEW)",
+                                 why, e.what()));
+  }
+  const std::int64_t now = read_checkpoint_step(src.checkpoint);
+  if (src.run_id != run_id || now != step)
+    throw InputError(fmt::format("{}, but '{}' now holds another state (run id {}, step {}): it was continued or replaced "
+                                 "since; start a new run instead (wetdem run --from SOURCE --out NEW)",
+                                 why, from, src.run_id, now));
+  return src;
+}
+
 /// The new run's Simulation: the source's particles, pair history and scenario state,
 /// made a new run at step 0 (Simulation::start_as_new_run) and checked like a fresh one.
 std::unique_ptr<Simulation> build_from(const SimConfig& cfg, const FromSource& src, int threads) {
@@ -349,6 +385,8 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
   std::optional<FromSource> src;
   if (from) src = read_from_source(opt.from_dir, given_tree, out, opt.config_file_given);
   run::StartDecision start = run::decide_start(given_tree, out, opt.resume, setting);
+  // a branch killed before its first checkpoint starts again from its source's state
+  if (start.from_start && !setting) src = branch_source_for_restart(out, start.config_file_text, start.tree);
   std::vector<std::string> changes;
   if (setting) {
     if (start.from_start)
@@ -392,6 +430,7 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
     rs = start.rs;
     run::check_resume_binding(out, rs);
     load_checkpoint(start.checkpoint, *sim, rs);
+    run::check_stream_lengths(out, rs);  // before anything is changed
     run::remove_stale_files(out, snapshots_on);
     if (!changes.empty()) {
       // the provenance of a run started --from and its earlier changes stay in its header:
@@ -414,7 +453,7 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
     run::clear_previous_run(out);
     // started again from its config.toml: that file (whose hash the mark holds) stays the run's config
     rs.config_text = start.from_start ? start.config_file_text : config_toml_header() + cfg_text;
-    if (src) {
+    if (src && !start.from_start) {
       // where it came from: comments, so the file still reads back as the config (summary.json repeats them)
       const double t_src = static_cast<double>(read_checkpoint_step(src->checkpoint)) * resolve(src->tree).dt;
       rs.config_text = fmt::format("{}# provenance: a new run started (wetdem run --from) from the last state of another run\n"

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <tuple>
 
 #include "core/error.hpp"
+#include "scenario/periodic_box.hpp"
 
 namespace wetdem {
 
@@ -218,6 +220,18 @@ std::string LeesEdwardsScenario::check_health(const Particles& p, std::int64_t s
       return fmt::format("step {} (t = {:.6g}): particle id {} at y = {:.4g} is more than a box height (ly = {:.4g}) "
                          "outside the Lees–Edwards box: the integration blew up; lower time.dt or the shear rate",
                          step, t, p.id[k], p.y[k], ly);
+  // the box against the interaction range, at the start (a refusal, exit 2) and as the servo
+  // shrinks it: the same check as any periodic box's (periodic_box.hpp)
+  const InteractionRange range = interaction_range(p, ctx_.capillary, ctx_.bridge);
+  for (const auto& [side, what, len] : {std::tuple{"ly", "high", ly}, std::tuple{"lx", "wide", dom_.lx()}}) {
+    const std::string why = periodic_length_too_small(len, range);
+    if (!why.empty())
+      return fmt::format("step {} (t = {:.6g}): the Lees–Edwards box is {} = {:.4g} {}, too small for this pack: {}. Its box holds "
+                         "lees_edwards.n_particles = {} disks at lees_edwards.aspect = {} (lx/ly{}): raise n_particles, or "
+                         "bring aspect closer to 1",
+                         step, t, side, len, what, why, cfg_.n_particles, cfg_.aspect,
+                         step > 0 ? ", then the servo to lees_edwards.p_target changed ly" : "");
+  }
   return {};
 }
 

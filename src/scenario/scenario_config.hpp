@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "contact/laws/capillary.hpp"
 #include "state/particles.hpp"
 
 namespace wetdem {
@@ -70,6 +71,8 @@ struct ScenarioContext {
   MassScaling mass_scaling = MassScaling::d2;
   double gravity = 0;   ///< g in simulation units along −y (0: off)
   double cohesion_force = 0;  ///< F_c(0) of a pair of average disks (0 when dry): the cohesion number's scale
+  bool capillary = false;     ///< capillary.enabled: bridges reach beyond contact (a periodic box's size check)
+  capillary::Params bridge{}; ///< the bridge law (its rupture distance)
 };
 
 }  // namespace wetdem

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "diag/energy.hpp"
+#include "io/files.hpp"
 #include "io/particle_csv.hpp"
 
 namespace wetdem {
@@ -21,6 +22,7 @@ std::vector<ParticleSpec> ShearCellScenario::build(Rng& rng) {
     return specs;
   }
   if (cfg_.packing.empty()) return build_shear_cell(cfg_, ctx_.mass_scaling, rng, geo_);
+  io::check_input_file(cfg_.packing, "shear_cell.packing", "a CSV file");
   if (std::filesystem::is_directory(cfg_.packing))
     throw InputError(fmt::format("shear_cell.packing '{}' is a directory, not a CSV file", cfg_.packing));
   if (!std::filesystem::exists(cfg_.packing))

@@ -18,7 +18,8 @@ namespace wetdem {
 
 namespace {
 ScenarioContext context_of(const SimConfig& c) {
-  return {c.dt, c.t_end, c.mass_scaling, c.g_sim, c.capillary ? capillary::force_at_contact(1.0, c.bridge) : 0.0};
+  return {c.dt, c.t_end, c.mass_scaling, c.g_sim, c.capillary ? capillary::force_at_contact(1.0, c.bridge) : 0.0, c.capillary,
+          c.bridge};
 }
 }  // namespace
 

@@ -21,6 +21,7 @@
 
 #include "core/error.hpp"
 #include "io/files.hpp"
+#include "run/resume.hpp"
 
 namespace wetdem::sweep {
 
@@ -67,9 +68,13 @@ struct Running {
 
 pid_t spawn(const Job& job, Action action, const std::string& exe) {
   if (action == Action::fresh) {
+    // a rerun removes the files of the earlier run (wetdem's own names, as --force does) and
+    // the sweep's own (its config and log); a file the user put there stays
     std::error_code ec;
-    fs::remove_all(job.dir, ec);
-    if (ec) throw RuntimeError(fmt::format("cannot empty the run directory '{}': {}", job.dir, ec.message()));
+    if (fs::is_directory(job.dir, ec)) {
+      run::clear_previous_run(job.dir);
+      fs::remove(job.dir + "/run.log", ec);
+    }
     io::make_dirs(job.dir);
     io::write_atomic(job.dir + "/sweep_config.toml", job.config_text);
   }

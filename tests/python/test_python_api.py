@@ -191,6 +191,23 @@ def test_bad_overrides():
         pass
     else:
         raise AssertionError("a missing config file was accepted")
+    # threads as the CLI takes them (--threads 1 to 1024), at construction and as a property
+    two = {"scenario.type": "particles", "particles.file": os.path.join(SRC, "examples", "two_disks.csv"), "time.t_end": 1.0}
+    for n in (0, -3, 1025):
+        try:
+            wetdem.Simulation(overrides=two, threads=n)
+        except wetdem.InputError as e:
+            assert "allowed 1 to 1024" in str(e), str(e)
+        else:
+            raise AssertionError(f"threads={n} accepted at construction")
+        sim = wetdem.Simulation(overrides=two)
+        try:
+            sim.threads = n
+        except wetdem.InputError as e:
+            assert "allowed 1 to 1024" in str(e), str(e)
+        else:
+            raise AssertionError(f"sim.threads = {n} accepted")
+        assert sim.threads == 1, sim.threads
     print(f"bad overrides: {len(cases)} cases raise wetdem.InputError with the CLI's message")
 
 

@@ -1,0 +1,383 @@
+// Reliability III (issue 28): branches that resume exactly, boxes too small to be right,
+// and nothing of the user's ever touched — through the binary, as a hostile user would.
+//
+// Why: each test here is a failure found by trying; each drives the built `wetdem` (kills
+// it at a chosen moment, links its directories to a user's, fills its disk, ...) and
+// checks the exit code, the message and every byte the user owns.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/mount.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fmt/format.h>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "support/test_support.hpp"
+
+namespace fs = std::filesystem;
+using wetdem::test::read_text;
+using wetdem::test::run_cli;
+using wetdem::test::summary_without_timing;
+using wetdem::test::temp_dir;
+using wetdem::test::write_text;
+
+namespace {
+
+bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+/// A short shear cell (the issue's S, in a smaller cell): compression to t = 40, one cycle
+/// of each phase, T = 100.
+const char* kSmall =
+    "--set shear_cell.lx=20 --set shear_cell.ly=10 --set protocol.period=100 --set protocol.compress_max_time=40 "
+    "--set protocol.servo_max_cycles=1 --set protocol.fixed_max_cycles=1 --set protocol.measure_cycles=1";
+
+/// `sh -c CMD` in its own session (a signal to the group reaches only it).
+pid_t spawn_sh(const std::string& cmd) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::setsid();
+    ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int wait_rc(pid_t pid) {
+  int st = 0;
+  while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+/// Wait until `path` exists or the process ends (at most 120 s); true when it exists and
+/// the process still runs.
+bool wait_for_file(const std::string& path, pid_t pid) {
+  for (int k = 0; k < 240000; ++k) {
+    if (fs::exists(path)) return true;
+    int st = 0;
+    if (::waitpid(pid, &st, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  return false;
+}
+
+/// All files under `dir` (links not followed) with their contents.
+std::vector<std::pair<std::string, std::string>> contents(const std::string& dir) {
+  std::vector<std::pair<std::string, std::string>> v;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file() && !e.is_symlink()) v.emplace_back(fs::relative(e.path(), dir).string(), read_text(e.path().string()));
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+std::string json_field(const std::string& json, const std::string& key) {
+  const auto k = json.find("\"" + key + "\": ");
+  if (k == std::string::npos) return {};
+  auto a = k + key.size() + 4;
+  if (json[a] == '"') ++a;
+  const auto b = json.find_first_of("\",\n", a);
+  return json.substr(a, b - a);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- item 1
+
+TEST(Extend, FromBranchKilledBeforeItsFirstCheckpointResumesFromItsSourcesState) {
+  const std::string base = temp_dir("rel3_branch");
+  const std::string src = base + "/src", u = base + "/u", b = base + "/b", b2 = base + "/b2";
+  std::string out;
+  ASSERT_EQ(run_cli(fmt::format("run -q --out {} {}", src, kSmall), &out), 0) << out;
+  // the branch, uninterrupted (checkpoint.every at its default: none before its end)
+  const std::string branch = fmt::format("--from {} --set protocol.p_init=0.3", src);
+  ASSERT_EQ(run_cli(fmt::format("run -q {} --out {}", branch, u), &out), 0) << out;
+  // the same branch killed once its config.toml is written, before any checkpoint
+  const pid_t pid = spawn_sh(fmt::format("{} run -q {} --out {} > /dev/null 2>&1", WETDEM_BINARY, branch, b));
+  const bool running = wait_for_file(b + "/config.toml", pid);
+  ::kill(-pid, SIGKILL);
+  (void)wait_rc(pid);
+  ASSERT_TRUE(running) << "the branch ended before it could be killed";
+  ASSERT_FALSE(fs::exists(b + "/checkpoint.bin"));
+  fs::copy(b, b2, fs::copy_options::recursive);
+  // resumed: the source's state again, so the very run that was never stopped
+  ASSERT_EQ(run_cli("run -q --resume " + b, &out), 0) << out;
+  const std::string su = read_text(u + "/summary.json"), sb = read_text(b + "/summary.json");
+  EXPECT_FALSE(json_field(su, "state_hash").empty());
+  EXPECT_EQ(json_field(su, "state_hash"), json_field(sb, "state_hash"));
+  EXPECT_EQ(summary_without_timing(su), summary_without_timing(sb));
+  for (const char* f : {"timeseries.csv", "cycles.csv", "final_state.csv", "config.toml"})
+    EXPECT_TRUE(read_text(u + "/" + f) == read_text(b + "/" + f)) << f;
+  // the source gone: refused (exit 2), never a fresh start, nothing changed
+  fs::rename(src, base + "/src_moved");
+  const auto before = contents(b2);
+  EXPECT_EQ(run_cli("run -q --resume " + b2, &out), 2) << out;
+  EXPECT_TRUE(has(out, "started with --from")) << out;
+  EXPECT_TRUE(has(out, "no such run directory")) << out;
+  EXPECT_TRUE(before == contents(b2));
+  EXPECT_FALSE(fs::exists(b2 + "/summary.json"));
+  // the source continued since (another last state): refused too
+  fs::rename(base + "/src_moved", src);
+  ASSERT_EQ(run_cli("run -q --resume " + src + " --set protocol.measure_cycles=2", &out), 0) << out;
+  EXPECT_EQ(run_cli("run -q --resume " + b2, &out), 2) << out;
+  EXPECT_TRUE(has(out, "now holds another state")) << out;
+  EXPECT_TRUE(before == contents(b2));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 2
+
+TEST(Health, LeesEdwardsBoxSmallerThanTwiceTheInteractionRangeIsRefusedAndWatched) {
+  const std::string base = temp_dir("rel3_le_box");
+  std::string out;
+  const std::string le = "--set scenario.type=lees_edwards --set lees_edwards.compress_max_time=50 --set time.t_end=60";
+  // too small at the start: exit 2 naming the keys and the limit, nothing written
+  EXPECT_EQ(run_cli(fmt::format("run -q {} --set lees_edwards.n_particles=4 --out {}/a", le, base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "lees_edwards.n_particles = 4")) << out;
+  EXPECT_TRUE(has(out, "twice the interaction range, 2 × (largest diameter")) << out;
+  EXPECT_FALSE(fs::exists(base + "/a"));
+  EXPECT_EQ(run_cli(fmt::format("run -q {} --set lees_edwards.n_particles=60 --set lees_edwards.aspect=20 --out {}/b", le, base),
+                    &out), 2) << out;
+  EXPECT_TRUE(has(out, "ly = ")) << out;
+  EXPECT_TRUE(has(out, "lees_edwards.aspect = 20")) << out;
+  EXPECT_FALSE(fs::exists(base + "/b"));
+  // large enough at the start, too small once the servo has compressed it: a failed
+  // health check (exit 1), not a "complete" run with wrong physics
+  EXPECT_EQ(run_cli(fmt::format("run -q {} --set capillary.enabled=false --set lees_edwards.n_particles=16 "
+                                "--set lees_edwards.aspect=6 --set lees_edwards.phi_init=0.3 --out {}/c", le, base), &out), 1)
+      << out;
+  EXPECT_TRUE(has(out, "the Lees–Edwards box is ly = ")) << out;
+  EXPECT_TRUE(has(out, "then the servo")) << out;
+  const std::string sum = read_text(base + "/c/summary.json");
+  EXPECT_TRUE(has(sum, "\"failure\": \"health\"")) << sum;
+  // the particles scenario's box keeps its message (the same check)
+  write_text(base + "/two.csv", "x,y,vx,vy,omega,d,group\n0.5,0.5,0,0,0,1,system\n");
+  EXPECT_EQ(run_cli(fmt::format("run -q --set scenario.type=particles --set particles.file={}/two.csv --set domain.periodic_x=true "
+                                "--set domain.xlo=0 --set domain.xhi=1.5 --set domain.ylo=0 --set domain.yhi=10 "
+                                "--set time.t_end=1 --out {}/d", base, base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "domain.xhi − domain.xlo = 1.5 is too small for this pack: a periodic box must be wider")) << out;
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 3
+
+TEST(RunDir, ASymlinkedSnapshotsDirectoryIsNeverWrittenOrClearedThrough) {
+  const std::string base = temp_dir("rel3_snaplink");
+  const std::string run = base + "/run", mine = base + "/mine";
+  std::string out;
+  const std::string args = "--set scenario.type=particles --set time.t_end=2 --set output.snapshot_every=20 "
+                           "--set particles.file=" WETDEM_SOURCE_DIR_T "/examples/two_disks.csv";
+  ASSERT_EQ(run_cli(fmt::format("run -q {} --out {}", args, run), &out), 0) << out;
+  // the user's directory, with files of wetdem's snapshot names, linked in as snapshots/
+  fs::create_directories(mine);
+  write_text(mine + "/particles_000000.vtp", "my own file\n");
+  write_text(mine + "/index.csv", "mine\n");
+  fs::remove_all(run + "/snapshots");
+  fs::create_directory_symlink(mine, run + "/snapshots");
+  const auto before = contents(mine);
+  EXPECT_EQ(run_cli(fmt::format("run -q {} --force --out {}", args, run), &out), 2) << out;
+  EXPECT_TRUE(has(out, "is a symbolic link")) << out;
+  EXPECT_TRUE(before == contents(mine));
+  EXPECT_TRUE(fs::exists(run + "/summary.json"));  // the earlier run is not cleared either
+  // a fresh directory with the link: the same
+  fs::create_directories(base + "/fresh");
+  fs::create_directory_symlink(mine, base + "/fresh/snapshots");
+  EXPECT_EQ(run_cli(fmt::format("run -q {} --out {}/fresh", args, base), &out), 2) << out;
+  EXPECT_TRUE(before == contents(mine));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 4
+
+TEST(Sweep, ARerunRemovesOnlyWetdemsFilesFromTheRunDirectory) {
+  const std::string base = temp_dir("rel3_sweep_rerun");
+  const std::string sweep = base + "/sweep.toml", out_dir = base + "/out";
+  const auto plan = [&](double t_end) {
+    write_text(sweep, fmt::format("[sweep]\ndescription = \"rerun\"\n[set]\n\"scenario.type\" = \"particles\"\n\"particles.file\" = \"{}\"\n"
+                                  "\"time.t_end\" = {}\n[grid]\n\"material.mu\" = [0.3]\n",
+                                  WETDEM_SOURCE_DIR_T "/examples/two_disks.csv", t_end));
+  };
+  plan(1);
+  std::string out;
+  ASSERT_EQ(run_cli(fmt::format("sweep {} --out {} --jobs 1", sweep, out_dir), &out), 0) << out;
+  std::string run;
+  for (const auto& e : fs::directory_iterator(out_dir))
+    if (e.is_directory() && fs::exists(e.path() / "sweep_config.toml")) run = e.path().string();
+  ASSERT_FALSE(run.empty()) << out;
+  write_text(run + "/my_notes.txt", "the user's notes\n");
+  fs::create_directories(run + "/analysis");
+  write_text(run + "/analysis/fit.py", "print(1)\n");
+  // another config: the run is rerun from a clean start, the user's files stay
+  plan(2);
+  ASSERT_EQ(run_cli(fmt::format("sweep {} --out {} --jobs 1", sweep, out_dir), &out), 0) << out;
+  EXPECT_EQ(read_text(run + "/my_notes.txt"), "the user's notes\n");
+  EXPECT_EQ(read_text(run + "/analysis/fit.py"), "print(1)\n");
+  EXPECT_TRUE(has(read_text(run + "/sweep_config.toml"), "t_end = 2")) << read_text(run + "/sweep_config.toml");
+  EXPECT_TRUE(has(read_text(run + "/summary.json"), "\"status\": \"complete\""));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 5
+
+#ifdef WETDEM_TEST_HDF5
+TEST(H5md, AFullDiskFailsTheRunWithExit1NotACrash) {
+  // a real full disk at several sizes (the write fails in a snapshot, the checkpoint or the
+  // trajectory): a failure reported and exit 1, never a crash at exit (exit 139)
+  const std::string base = temp_dir("rel3_h5_full");
+  for (const char* size : {"512k", "1m", "2m"}) {
+    const std::string mnt = base + "/mnt_" + size;
+    fs::create_directories(mnt);
+    if (::mount("tmpfs", mnt.c_str(), "tmpfs", 0, (std::string("size=") + size).c_str()) != 0)
+      GTEST_SKIP() << "cannot mount a tmpfs here: " << std::strerror(errno);
+    std::string out;
+    const int rc = run_cli(fmt::format("run -q --set protocol.period=100 --set protocol.compress_max_time=100 "
+                                       "--set protocol.servo_max_cycles=1 --set protocol.fixed_max_cycles=1 "
+                                       "--set protocol.measure_cycles=1 --set output.h5md=true --set output.snapshot_every=200 "
+                                       "--out {}/out", mnt), &out);
+    EXPECT_EQ(rc, 1) << size << ": " << out;
+    EXPECT_TRUE(has(out, "No space left on device")) << size << ": " << out;
+    ::umount(mnt.c_str());
+  }
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 9
+
+TEST(H5md, ATrajectoryRemovedWhileTheRunWritesItFailsTheRun) {
+  const std::string base = temp_dir("rel3_h5_removed");
+  const std::string run = base + "/run";
+  const pid_t pid = spawn_sh(fmt::format("{} run -q --set protocol.period=100 --set protocol.compress_max_time=100 "
+                                         "--set protocol.servo_max_cycles=1 --set protocol.fixed_max_cycles=1 "
+                                         "--set protocol.measure_cycles=2 --set output.h5md=true --set output.snapshot_every=500 "
+                                         "--out {} > {}/log 2>&1", WETDEM_BINARY, run, base));
+  // once its layout is written (the first frame) and the run is under way
+  const bool running = wait_for_file(run + "/snapshots/particles_000001.vtp", pid);
+  fs::remove(run + "/trajectory.h5");
+  const int rc = wait_rc(pid);
+  ASSERT_TRUE(running) << "the run ended before its trajectory could be removed";
+  const std::string log = read_text(base + "/log");
+  EXPECT_EQ(rc, 1) << log;
+  EXPECT_TRUE(has(log, "trajectory.h5: the file was removed or replaced while the run wrote it")) << log;
+  EXPECT_TRUE(has(read_text(run + "/summary.json"), "\"failure\": \"io\""));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+#endif
+
+// ---------------------------------------------------------------- item 8
+
+TEST(BadInputRuntime, AFifoAsTheConfigOrParticleFileIsRefusedNotWaitedOn) {
+  const std::string base = temp_dir("rel3_fifo");
+  const std::string fifo = base + "/in.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  std::string out;
+  // `timeout`: a hang is the failure
+  EXPECT_EQ(run_cli(fmt::format("run {} --out {}/o", fifo, base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "is a FIFO (named pipe), not a regular file")) << out;
+  EXPECT_EQ(run_cli(fmt::format("run --set scenario.type=particles --set particles.file={} --set time.t_end=1 --out {}/o", fifo, base),
+                    &out), 2) << out;
+  EXPECT_TRUE(has(out, "particles.file '" + fifo + "' is a FIFO")) << out;
+  EXPECT_EQ(run_cli(fmt::format("run --set shear_cell.packing={} --out {}/o", fifo, base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "shear_cell.packing '" + fifo + "' is a FIFO")) << out;
+  EXPECT_FALSE(fs::exists(base + "/o"));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 10
+
+TEST(RunDir, ACheckpointWhoseStreamsAreShorterThanItSaysIsRefusedWithExit2) {
+  const std::string base = temp_dir("rel3_short_stream");
+  const std::string run = base + "/run";
+  std::string out;
+  // a run stopped at its end condition with its last checkpoint: the finished run extended
+  // would continue the streams from the checkpoint's lengths
+  ASSERT_EQ(run_cli(fmt::format("run -q {} --set checkpoint.every=700 --set output.every=300 --set time.t_end=40 --out {}", kSmall,
+                                run), &out), 0) << out;
+  // a stopped run (SIGINT writes a checkpoint), its timeseries cut behind the checkpoint's back
+  const pid_t pid = spawn_sh(fmt::format("{} run -q {} --set checkpoint.every=700 --set output.every=300 --set protocol.measure_cycles=5 "
+                                         "--out {}/b > /dev/null 2>&1", WETDEM_BINARY, kSmall, base));
+  const bool running = wait_for_file(base + "/b/checkpoint.bin", pid);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ::kill(-pid, SIGINT);
+  EXPECT_EQ(wait_rc(pid), 130);
+  ASSERT_TRUE(running);
+  fs::resize_file(base + "/b/timeseries.csv.partial", 40);
+  const auto before = contents(base + "/b");
+  EXPECT_EQ(run_cli("run -q --resume " + base + "/b", &out), 2) << out;
+  EXPECT_TRUE(has(out, "timeseries.csv.partial' at byte")) << out;
+  EXPECT_TRUE(has(out, "has only 40 bytes")) << out;
+  EXPECT_TRUE(before == contents(base + "/b"));
+  // the extension of the finished run with its cycles.csv removed: the same
+  fs::remove(run + "/cycles.csv");
+  const auto before_run = contents(run);
+  EXPECT_EQ(run_cli("run -q --resume " + run + " --set time.t_end=60", &out), 2) << out;
+  EXPECT_TRUE(has(out, "is missing")) << out;
+  EXPECT_TRUE(before_run == contents(run));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- items 11, 12
+
+TEST(BadInput, OverlongValuesAndLineBreaksAreRefusedNamingTheKeyAndQuotedShort) {
+  const std::string base = temp_dir("rel3_long");
+  std::string out;
+  // a particles.file of 200 000 characters (from a TOML file: a single argument that long is
+  // beyond the kernel's limit)
+  write_text(base + "/long.toml", fmt::format("[scenario]\ntype = \"particles\"\n[particles]\nfile = \"{}\"\n[time]\nt_end = 1\n",
+                                              std::string(200000, 'a')));
+  EXPECT_EQ(run_cli(fmt::format("run -q {}/long.toml --out {}/o", base, base), &out), 2) << out.substr(0, 600);
+  EXPECT_TRUE(has(out, "particles.file '")) << out.substr(0, 600);
+  EXPECT_TRUE(has(out, "the path is too long")) << out.substr(0, 600);
+  EXPECT_FALSE(has(out, "unexpected error"));
+  EXPECT_LT(out.size(), 2000u);
+  // a value of 10 MB: quoted shortened, with its length
+  write_text(base + "/big.toml", fmt::format("[scenario]\ntype = \"{}\"\n", std::string(10000000, 'x')));
+  EXPECT_EQ(run_cli(fmt::format("run -q {}/big.toml --out {}/o", base, base), &out), 2) << out.substr(0, 600);
+  EXPECT_TRUE(has(out, "scenario.type")) << out.substr(0, 600);
+  EXPECT_TRUE(has(out, "(10000000 characters)")) << out.substr(0, 600);
+  EXPECT_LT(out.size(), 2000u);
+  // a --set key or value of 100 000 characters
+  EXPECT_EQ(run_cli(fmt::format("run -q --set time.dt={} --out {}/o", std::string(100000, '7'), base), &out), 2) << out.substr(0, 600);
+  EXPECT_LT(out.size(), 2000u) << out.substr(0, 600);
+  EXPECT_EQ(run_cli(fmt::format("run -q --set {}=1 --out {}/o", std::string(100000, 'k'), base), &out), 2) << out.substr(0, 600);
+  EXPECT_LT(out.size(), 2000u) << out.substr(0, 600);
+  // a line break in --set smuggles TOML in
+  EXPECT_EQ(run_cli(fmt::format("run -q --set 'time.dt=0.002\n[material]\nkn = 1' --out {}/o", base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "holds a line break")) << out;
+  EXPECT_EQ(run_cli("config --set 'material.slip_rule=a\rb'", &out), 2) << out;
+  EXPECT_TRUE(has(out, "holds a line break")) << out;
+  EXPECT_FALSE(fs::exists(base + "/o"));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- items 15, 16
+
+TEST(RunDir, ARefusedResumeLeavesNothingAndResumeTakesNoOtherOut) {
+  const std::string base = temp_dir("rel3_resume_dirs");
+  const std::string empty = base + "/empty", run = base + "/run";
+  fs::create_directories(empty);
+  write_text(empty + "/notes.txt", "mine\n");
+  std::string out;
+  EXPECT_EQ(run_cli("run -q --resume " + empty, &out), 2) << out;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(empty)) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{"notes.txt"});
+  // --resume A --out B: refused (it would be ignored), B not made; --out A is A
+  ASSERT_EQ(run_cli(fmt::format("run -q --set scenario.type=particles --set time.t_end=1 --set particles.file={} --out {}",
+                                WETDEM_SOURCE_DIR_T "/examples/two_disks.csv", run), &out), 0) << out;
+  EXPECT_EQ(run_cli(fmt::format("run -q --resume {} --out {}/other", run, base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "a resumed run continues in its own directory")) << out;
+  EXPECT_FALSE(fs::exists(base + "/other"));
+  EXPECT_EQ(run_cli(fmt::format("run --resume {} --out {}/../run", run, run), &out), 0) << out;
+  EXPECT_TRUE(has(out, "already complete")) << out;
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
