@@ -81,6 +81,14 @@ std::vector<std::pair<std::string, std::string>> contents(const std::string& dir
   return v;
 }
 
+/// `wetdem ARGS` under `timeout 20` (exit 124 when it hangs), output in `out`.
+int run_timeout(const std::string& args, std::string* out) {
+  const std::string log = temp_dir("rel3_timeout_log") + "/log";
+  const int st = std::system(fmt::format("timeout -s KILL 20 {} {} > {} 2>&1", WETDEM_BINARY, args, log).c_str());
+  *out = read_text(log);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
 std::string json_field(const std::string& json, const std::string& key) {
   const auto k = json.find("\"" + key + "\": ");
   if (k == std::string::npos) return {};
@@ -280,13 +288,13 @@ TEST(BadInputRuntime, AFifoAsTheConfigOrParticleFileIsRefusedNotWaitedOn) {
   const std::string fifo = base + "/in.toml";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
   std::string out;
-  // `timeout`: a hang is the failure
-  EXPECT_EQ(run_cli(fmt::format("run {} --out {}/o", fifo, base), &out), 2) << out;
+  // under `timeout`: a hang is the failure (exit 124), not a test that never ends
+  EXPECT_EQ(run_timeout(fmt::format("run {} --out {}/o", fifo, base), &out), 2) << out;
   EXPECT_TRUE(has(out, "is a FIFO (named pipe), not a regular file")) << out;
-  EXPECT_EQ(run_cli(fmt::format("run --set scenario.type=particles --set particles.file={} --set time.t_end=1 --out {}/o", fifo, base),
-                    &out), 2) << out;
+  EXPECT_EQ(run_timeout(fmt::format("run --set scenario.type=particles --set particles.file={} --set time.t_end=1 --out {}/o", fifo,
+                                    base), &out), 2) << out;
   EXPECT_TRUE(has(out, "particles.file '" + fifo + "' is a FIFO")) << out;
-  EXPECT_EQ(run_cli(fmt::format("run --set shear_cell.packing={} --out {}/o", fifo, base), &out), 2) << out;
+  EXPECT_EQ(run_timeout(fmt::format("run --set shear_cell.packing={} --out {}/o", fifo, base), &out), 2) << out;
   EXPECT_TRUE(has(out, "shear_cell.packing '" + fifo + "' is a FIFO")) << out;
   EXPECT_FALSE(fs::exists(base + "/o"));
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
@@ -379,5 +387,49 @@ TEST(RunDir, ARefusedResumeLeavesNothingAndResumeTakesNoOtherOut) {
   EXPECT_FALSE(fs::exists(base + "/other"));
   EXPECT_EQ(run_cli(fmt::format("run --resume {} --out {}/../run", run, run), &out), 0) << out;
   EXPECT_TRUE(has(out, "already complete")) << out;
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 18
+
+TEST(Extend, ExtensionKilledInsideACheckpointWriteIsCompletedByResumingAgain) {
+  // the extension 1 -> 2 measure cycles SIGKILLed the moment its k-th checkpoint.new.bin
+  // appears (k = 1, 2: the switch's two writes; 3, 5: the extended run's own), i.e. while a
+  // checkpoint is being written; a plain --resume, then the same --resume --set, end with
+  // the bytes of a fresh run with 2 (config.toml apart: it records the change)
+  const std::string base = temp_dir("rel3_ext_ck_kill");
+  const std::string a = base + "/a", ref = base + "/ref";
+  const std::string outs = " --set output.every=300 --set output.snapshot_every=1300 --set checkpoint.every=700";
+  std::string out;
+  ASSERT_EQ(run_cli(fmt::format("run -q --out {} {}{}", a, kSmall, outs), &out), 0) << out;
+  ASSERT_EQ(run_cli(fmt::format("run -q --out {} {}{} --set protocol.measure_cycles=2", ref, kSmall, outs), &out), 0) << out;
+  for (const int k : {1, 2, 3, 5}) {
+    SCOPED_TRACE(fmt::format("killed at the appearance of checkpoint.new.bin number {}", k));
+    const std::string c = base + fmt::format("/c{}", k);
+    fs::copy(a, c, fs::copy_options::recursive);
+    const pid_t pid = spawn_sh(fmt::format("{} run -q --resume {} --set protocol.measure_cycles=2 > /dev/null 2>&1", WETDEM_BINARY, c));
+    int seen = 0;
+    bool present = false, ended = false;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (seen < k && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+      const bool now = fs::exists(c + "/checkpoint.new.bin");
+      if (now && !present) ++seen;
+      present = now;
+      int st = 0;
+      if (seen < k && ::waitpid(pid, &st, WNOHANG) == pid) {
+        ended = true;
+        break;
+      }
+    }
+    if (!ended) {
+      ::kill(-pid, SIGKILL);
+      (void)wait_rc(pid);
+    }
+    EXPECT_EQ(run_cli("run -q --resume " + c, &out), 0) << out;
+    EXPECT_EQ(run_cli("run -q --resume " + c + " --set protocol.measure_cycles=2", &out), 0) << out;
+    for (const char* f : {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv", "snapshots/index.csv"})
+      EXPECT_TRUE(read_text(ref + "/" + f) == read_text(c + "/" + f)) << f;
+    EXPECT_EQ(summary_without_timing(read_text(ref + "/summary.json")), summary_without_timing(read_text(c + "/summary.json")));
+  }
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
