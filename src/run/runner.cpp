@@ -19,6 +19,7 @@
 #include "io/files.hpp"
 #include "run/output_schemas.hpp"
 #include "run/resume.hpp"
+#include "run/run_files.hpp"
 #include "run/scenario.hpp"
 #include "run/signals.hpp"
 #include "run/summary.hpp"
@@ -191,6 +192,44 @@ FromSource read_from_source(const std::string& dir, config::Tree& t, const std::
   return src;
 }
 
+/// The source of a run started `--from` that stopped before its first checkpoint, read
+/// from the provenance comments of its config.toml (empty: the run did not start --from).
+/// Its restart must start from that source's state again, never from the config alone:
+/// the source must still hold the checkpoint it started from (the same run id and step),
+/// else the resume is refused (InputError). `t`: the run's config (from its config.toml).
+std::optional<FromSource> branch_source_for_restart(const std::string& out, const std::string& config_text, config::Tree& t) {
+  std::string from, run_id;
+  long long step = -1;
+  std::istringstream in(config_text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] != '#') break;
+    const auto quoted = [&](const char* key, std::string& v) {
+      const std::string k = std::string("# provenance.") + key + " = \"";
+      if (line.rfind(k, 0) == 0 && line.size() > k.size() && line.back() == '"') v = line.substr(k.size(), line.size() - k.size() - 1);
+    };
+    quoted("from", from);
+    quoted("run_id", run_id);
+    if (line.rfind("# provenance.step = ", 0) == 0) step = std::atoll(line.c_str() + 20);
+  }
+  if (from.empty()) return std::nullopt;
+  const std::string why = fmt::format("--resume '{}': this run was started with --from '{}' and stopped before its first "
+                                      "checkpoint, so it can only start again from that run's state (step {}, run id {})",
+                                      out, from, step, run_id);
+  FromSource src;
+  try {
+    src = read_from_source(from, t, out, true);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}, which cannot be read now: {}; start a new run instead (wetdem run --from SOURCE --out NEW)",
+                                 why, e.what()));
+  }
+  const std::int64_t now = read_checkpoint_step(src.checkpoint);
+  if (src.run_id != run_id || now != step)
+    throw InputError(fmt::format("{}, but '{}' now holds another state (run id {}, step {}): it was continued or replaced "
+                                 "since; start a new run instead (wetdem run --from SOURCE --out NEW)",
+                                 why, from, src.run_id, now));
+  return src;
+}
+
 /// The new run's Simulation: the source's particles, pair history and scenario state,
 /// made a new run at step 0 (Simulation::start_as_new_run) and checked like a fresh one.
 std::unique_ptr<Simulation> build_from(const SimConfig& cfg, const FromSource& src, int threads) {
@@ -326,6 +365,8 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
   std::optional<FromSource> src;
   if (from) src = read_from_source(opt.from_dir, given_tree, out, opt.config_file_given);
   run::StartDecision start = run::decide_start(given_tree, out, opt.resume, setting);
+  // a branch killed before its first checkpoint starts again from its source's state
+  if (start.from_start && !setting) src = branch_source_for_restart(out, start.config_file_text, start.tree);
   std::vector<std::string> changes;
   if (setting) {
     if (start.from_start)
@@ -369,6 +410,7 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
     rs = start.rs;
     run::check_resume_binding(out, rs);
     load_checkpoint(start.checkpoint, *sim, rs);
+    run::check_stream_lengths(out, rs);  // before anything is changed
     run::remove_stale_files(out, snapshots_on);
     if (!changes.empty()) {
       // the provenance of a run started --from and its earlier changes stay in its header:
@@ -391,7 +433,7 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
     run::clear_previous_run(out);
     // started again from its config.toml: that file (whose hash the mark holds) stays the run's config
     rs.config_text = start.from_start ? start.config_file_text : config_toml_header() + cfg_text;
-    if (src) {
+    if (src && !start.from_start) {
       // where it came from: comments, so the file still reads back as the config (summary.json repeats them)
       const double t_src = static_cast<double>(read_checkpoint_step(src->checkpoint)) * resolve(src->tree).dt;
       rs.config_text = fmt::format("{}# provenance: a new run started (wetdem run --from) from the last state of another run\n"

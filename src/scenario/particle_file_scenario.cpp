@@ -1,4 +1,5 @@
 #include "scenario/particle_file_scenario.hpp"
+#include "scenario/periodic_box.hpp"
 
 #include <fmt/format.h>
 
@@ -87,16 +88,11 @@ std::string ParticleFileScenario::check_initial(const Particles& p) const {
   // the bridge reach), or a particle would meet a neighbour and one of its images at once
   // (or itself): minimum-image physics would be silently wrong
   if ((!cfg_.periodic_x && !cfg_.periodic_y) || p.size() == 0) return {};
-  const double dmax = *std::max_element(p.d.begin(), p.d.end());
-  const double dmin = *std::min_element(p.d.begin(), p.d.end());
-  const double reach = ctx_.bridge_reach ? std::max(ctx_.bridge_reach(dmin), ctx_.bridge_reach(dmax)) : 0.0;
-  const double need = 2.0 * (dmax + reach);
+  const InteractionRange range = interaction_range(p, ctx_.capillary, ctx_.bridge);
   for (const auto& [on, axis, lo, hi] : {std::tuple{cfg_.periodic_x, "x", cfg_.xlo, cfg_.xhi}, std::tuple{cfg_.periodic_y, "y", cfg_.ylo, cfg_.yhi}})
-    if (on && !(hi - lo > need))
-      return fmt::format("domain.{0}hi − domain.{0}lo = {1} is too small for this pack: a periodic box must be wider "
-                         "than twice the interaction range, 2 × (largest diameter {2} + bridge reach {3:.4g}) = {4:.4g}, "
-                         "or a particle would meet a neighbour and its image at once; enlarge the box",
-                         axis, hi - lo, dmax, reach, need);
+    if (on)
+      if (const std::string why = periodic_length_too_small(hi - lo, range); !why.empty())
+        return fmt::format("domain.{0}hi − domain.{0}lo = {1} is too small for this pack: {2}; enlarge the box", axis, hi - lo, why);
   return {};
 }
 

@@ -5,9 +5,9 @@
 // keys (io/config_registry.cpp); SimConfig holds it without knowing its type. The scenario
 // layer never sees SimConfig.
 #include <cstdint>
-#include <functional>
 #include <string>
 
+#include "contact/laws/capillary.hpp"
 #include "state/particles.hpp"
 
 namespace wetdem {
@@ -23,8 +23,8 @@ struct ScenarioContext {
   MassScaling mass_scaling = MassScaling::d2;
   double gravity = 0;   ///< g in simulation units along −y (0: off)
   double cohesion_force = 0;  ///< F_c(0) of a pair of average disks (0 when dry): the cohesion number's scale
-  /// The rupture distance of a bridge between two disks of diameter d (empty when dry).
-  std::function<double(double d)> bridge_reach;
+  bool capillary = false;     ///< capillary.enabled: bridges reach beyond contact (a periodic box's size check)
+  capillary::Params bridge{}; ///< the bridge law (its rupture distance)
 };
 
 }  // namespace wetdem

@@ -18,9 +18,8 @@ namespace wetdem {
 
 namespace {
 ScenarioContext context_of(const SimConfig& c) {
-  ScenarioContext ctx{c.dt, c.t_end, c.mass_scaling, c.g_sim, c.capillary ? capillary::force_at_contact(1.0, c.bridge) : 0.0, {}};
-  if (c.capillary) ctx.bridge_reach = [b = c.bridge](double d) { return capillary::s_max(d, b); };
-  return ctx;
+  return {c.dt, c.t_end, c.mass_scaling, c.g_sim, c.capillary ? capillary::force_at_contact(1.0, c.bridge) : 0.0, c.capillary,
+          c.bridge};
 }
 
 std::unique_ptr<Scenario> scenario_with(const SimConfig& c, const std::vector<ParticleSpec>& specs) {
