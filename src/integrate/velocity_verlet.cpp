@@ -65,7 +65,7 @@ void drift(Particles& p, double dt, int threads) {
   drift_free_driven(p, dt);
 }
 
-bool kick_drift_prepare(Particles& p, double dt, int threads, const DriftCheck& check, const ForcePrep& prep) {
+bool kick_drift_prepare(Particles& p, double dt, int threads, const DriftCheck& check, const RowWork& prep) {
   // 256 rows: the chunk's ten streamed arrays and records (≈ 36 KiB) stay in L1/L2
   // between its four loops
   constexpr std::size_t kChunk = 256;
@@ -80,7 +80,7 @@ bool kick_drift_prepare(Particles& p, double dt, int threads, const DriftCheck& 
       r.kick(h, c, ce);
       r.drift(dt, c, ce);
       if (watch) f += count_far(r.x, r.y, check, c, ce);
-      prep.rows(c, ce);
+      prep(c, ce);
     }
     if (f != 0) {
 #pragma omp atomic
@@ -91,7 +91,7 @@ bool kick_drift_prepare(Particles& p, double dt, int threads, const DriftCheck& 
   // drift, then all are checked and prepared
   drift_free_driven(p, dt);
   if (watch) far += count_far(r.x, r.y, check, p.n_system, p.size());
-  prep.rows(p.n_system, p.size());
+  prep(p.n_system, p.size());
   return check.always || far != 0;
 }
 

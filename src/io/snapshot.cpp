@@ -9,11 +9,11 @@
 #include <sstream>
 
 #include <numbers>
+#include <utility>
 
 namespace wetdem {
 
-SnapshotData snapshot_data(const Particles& p, const std::vector<contact::ContactRecord>& contacts,
-                           const std::vector<double>& d2min) {
+SnapshotData snapshot_data(const Particles& p, std::vector<SnapshotData::Edge> edges, const std::vector<double>& d2min) {
   const std::size_t n = p.size();
   SnapshotData d;
   d.fn_total.assign(n, 0.0);
@@ -21,21 +21,20 @@ SnapshotData snapshot_data(const Particles& p, const std::vector<contact::Contac
   d.d2min.assign(n, std::nan(""));
   d.n_contacts.assign(n, 0);
   d.n_bridges.assign(n, 0);
-  for (const contact::ContactRecord& c : contacts) {
-    const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
-    SnapshotData::Edge e{c.i, c.j, c.fn, c.ft, c.fcap, c.contact, c.bridge, c.dx, c.dy, c.overlap};
-    if (c.contact) {
+  for (const SnapshotData::Edge& e : edges) {
+    const auto i = static_cast<std::size_t>(e.i), j = static_cast<std::size_t>(e.j);
+    if (e.contact) {
       d.fn_total[i] += std::fabs(e.fn);
       d.fn_total[j] += std::fabs(e.fn);
       ++d.n_contacts[i];
       ++d.n_contacts[j];
     }
-    if (c.bridge) {
+    if (e.bridge) {
       ++d.n_bridges[i];
       ++d.n_bridges[j];
     }
-    d.edges.push_back(e);
   }
+  d.edges = std::move(edges);
   double mean = 0.0;
   for (std::size_t k = 0; k < p.n_system; ++k) mean += d.fn_total[k];
   mean /= static_cast<double>(std::max<std::size_t>(1, p.n_system));

@@ -25,7 +25,6 @@
 #include <string>
 #include <vector>
 
-#include "contact/contact_table.hpp"
 #include "io/files.hpp"
 #include "io/h5md.hpp"
 #include "neighbor/domain.hpp"
@@ -45,10 +44,9 @@ struct SnapshotData {
   };
   std::vector<Edge> edges;
 };
-/// From the contact table (contact/contact_table.hpp) and the last D²min per particle
-/// index (empty: none yet).
-SnapshotData snapshot_data(const Particles& p, const std::vector<contact::ContactRecord>& contacts,
-                           const std::vector<double>& d2min);
+/// From the touching or bridged pairs (the contact table, contact/contact_table.hpp, as
+/// edges: sim/snapshot_frame.cpp) and the last D²min per particle index (empty: none yet).
+SnapshotData snapshot_data(const Particles& p, std::vector<SnapshotData::Edge> edges, const std::vector<double>& d2min);
 
 /// Everything one snapshot writes (built from a Simulation by sim/snapshot_frame.hpp).
 struct SnapshotFrame {

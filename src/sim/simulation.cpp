@@ -195,7 +195,7 @@ StepEvents Simulation::step() {
     // with the rebuild check and the force pass's preparation of the same rows
     StageScope sc(timers_, Stage::kick_drift);
     const ForcePrep prep(p_, fp_, scratch_);
-    far = kick_drift_prepare(p_, dt, threads_, nb_.drift_check(p_.size(), &dom_), prep);
+    far = kick_drift_prepare(p_, dt, threads_, nb_.drift_check(p_.size(), &dom_), row_work(prep));
   }
   {
     StageScope sc(timers_, Stage::neighbor);

@@ -47,7 +47,7 @@ void compare_fused(const Simulation& sim, const DriftCheck& check, int threads, 
   prep_a.rows(0, a.size());
 
   const ForcePrep prep_b(b, fp, sb);
-  const bool far_b = kick_drift_prepare(b, dt, threads, check, prep_b);
+  const bool far_b = kick_drift_prepare(b, dt, threads, check, row_work(prep_b));
 
   EXPECT_EQ(check.always || far_a != 0, far_b);
   for (auto m : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy, &Particles::omega, &Particles::fx,
@@ -119,10 +119,10 @@ TEST(KickDriftPrepare, SeesParticlesFarFromTheirBuildPositions) {
     Particles q = p;
     ForceScratch sc;
     const ForcePrep prep(q, sim.force_params(), sc);
-    EXPECT_FALSE(kick_drift_prepare(q, sim.config().dt, 1, c, prep));
+    EXPECT_FALSE(kick_drift_prepare(q, sim.config().dt, 1, c, row_work(prep)));
     rx[k] += 0.6;
     q = p;
-    EXPECT_TRUE(kick_drift_prepare(q, sim.config().dt, 1, c, prep));
+    EXPECT_TRUE(kick_drift_prepare(q, sim.config().dt, 1, c, row_work(prep)));
     rx[k] -= 0.6;
   }
 }
