@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "contact/laws/capillary.hpp"
+
 namespace wetdem::contact {
 
 BridgeSetup make_bridge_setup(const Particles& p, bool enabled, bool wall_bridges, const capillary::Params& params) {

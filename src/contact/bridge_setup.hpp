@@ -5,7 +5,7 @@
 // and the pair loop reads them (force at contact, Ŝ/S, S_max, E_c(S_max)).
 #include <vector>
 
-#include "contact/laws/capillary.hpp"
+#include "contact/laws/law_params.hpp"
 #include "neighbor/pair_list.hpp"
 #include "state/particles.hpp"
 

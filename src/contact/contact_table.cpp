@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#include "contact/laws/capillary.hpp"
+#include "contact/laws/normal.hpp"
+#include "contact/laws/tangential.hpp"
+
 namespace wetdem::contact {
 
 std::vector<ContactRecord> contact_table(const Particles& p, const PairList& pl, const Domain& dom, const ForceParams& fp) {
@@ -21,10 +25,10 @@ std::vector<ContactRecord> contact_table(const Particles& p, const PairList& pl,
     c.contact = (f & pairflag::contact) != 0;
     c.bridge = (f & pairflag::bridge) != 0;
     if (c.contact) {
-      c.fn = laws::normal_spring(c.overlap, fp.normal) + pl.fdn[q];
-      c.ft = laws::tangential_spring(pl.xi[q], fp.tangential) + pl.fdt[q];
+      c.fn = laws::normal_spring(c.overlap, fp.law.normal) + pl.fdn[q];
+      c.ft = laws::tangential_spring(pl.xi[q], fp.law.tangential) + pl.fdt[q];
     }
-    if (c.bridge) c.fcap = capillary::force(-c.overlap, pl.cap_d[q], fp.bridge);
+    if (c.bridge) c.fcap = capillary::force(-c.overlap, pl.cap_d[q], fp.law.bridge);
     out.push_back(c);
   }
   return out;

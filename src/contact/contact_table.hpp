@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "contact/force_pass.hpp"
+#include "contact/force_params.hpp"
 #include "neighbor/domain.hpp"
 #include "neighbor/pair_list.hpp"
 #include "state/particles.hpp"

@@ -94,7 +94,7 @@ contact::KernelArgs kernel_args(Particles& p, PairList& pl, const Domain& dom, c
   a.spill_fx = sc.spill_fx.data();
   a.spill_fy = sc.spill_fy.data();
   a.spill_tq = sc.spill_tq.data();
-  a.law = {fp.normal, fp.tangential, fp.dt, fp.friction_net, fp.formation};
+  a.law = fp.law;
   a.lx = dom.lx();
   a.ly = dom.ly();
   a.periodic_x = dom.periodic_x;
@@ -193,7 +193,7 @@ StepTotals force_pass(Particles& p, PairList& pl, const Domain& dom, const Force
     throw RuntimeError("force_pass: called as prepared, but no particle records were packed");
   const contact::KernelArgs a = kernel_args(p, pl, dom, fp, sc);
   const contact::KernelFn kernel =
-      table->fn[dom.periodic() ? 1 : 0][fp.wet ? 1 : 0][sample ? 1 : 0][static_cast<int>(fp.tangential.rule)];
+      table->fn[dom.periodic() ? 1 : 0][fp.law.wet ? 1 : 0][sample ? 1 : 0][contact::law_choice(fp.law)];
   return run_pass(p, pl, a, kernel, sc, threads, prep ? &*prep : nullptr);
 }
 

@@ -9,39 +9,19 @@
 // their forces and torques to the particles of the block, in pair order. Contributions to
 // particles of later blocks are added afterwards (spill phase), in pair order.
 // Energy accounting: docs/model.md §5 and contact/pair_eval.hpp.
+// Plain: it names the laws' parameters (contact/force_params.hpp), not their code.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "contact/force_params.hpp"
 #include "contact/kernel_args.hpp"
-#include "contact/laws/capillary.hpp"
-#include "contact/laws/normal.hpp"
-#include "contact/laws/tangential.hpp"
+#include "contact/step_totals.hpp"
 #include "neighbor/domain.hpp"
 #include "neighbor/pair_list.hpp"
 #include "state/particles.hpp"
 
 namespace wetdem {
-
-struct ForceParams {
-  laws::NormalParams normal;
-  laws::TangentialParams tangential;
-  capillary::Params bridge;  ///< capillary bridge parameters (docs/model.md §3)
-  bool wet = false;  ///< capillary bridges on
-  capillary::Formation formation = capillary::Formation::contact;  ///< capillary.formation (docs/model.md §3.3)
-  bool friction_net = false;  ///< material.friction_normal = "net": Coulomb cap on contact minus capillary force (§2.3)
-  double dt = 0.02;
-  double gravity = 0.0;  ///< g in simulation units acting along −y on system particles (0: off)
-  bool simd = true;      ///< use the SIMD pair loop when one runs on this CPU (bit-identical per pair)
-  /// Force this pair loop (tests and benchmarks: one of simd_kernels_here()); nullptr: the
-  /// best one (`simd`) or the reference.
-  const contact::KernelTable* kernel = nullptr;
-  bool ledger = true;    ///< sum the losses (false only to measure their cost: bench/ab_force)
-  /// From this many particles the SIMD loop prefetches pair data and j records ahead: the
-  /// 64-byte records (N of them) no longer fit in a 1–2 MiB L2 (docs/performance.md, issue
-  /// 18 second round). It computes nothing differently; tests lower it to cover the path.
-  std::size_t prefetch_min_particles = 16384;
-};
 
 /// True when a SIMD pair loop is compiled in and runs on this CPU.
 bool simd_kernel_available();

@@ -4,11 +4,13 @@
 // instruction set) and the pair loops compiled once per instruction set
 // (src/contact/arch/*.cpp). Nothing here owns memory or uses the standard library's
 // containers, so the per-instruction-set translation units share no inline code with the
-// rest of the program.
+// rest of the program. Plain: no SIMD, no law code (the laws are in pair_eval.hpp, which
+// only the loops include).
 #include <cstddef>
 #include <cstdint>
 
-#include "contact/pair_eval.hpp"
+#include "contact/force_params.hpp"
+#include "contact/step_totals.hpp"
 #include "neighbor/pair_flags.hpp"
 
 namespace wetdem {
@@ -18,24 +20,6 @@ namespace wetdem {
 /// (on this hardware much faster than one gather per field).
 struct alignas(64) HotParticle {
   double x, y, vx, vy, omega, r, pad0, pad1;
-};
-
-/// What one force pass dissipated and counted (summed over blocks in block order).
-struct StepTotals {
-  double damp_n = 0, damp_t = 0, slip = 0, e_bb = 0;
-  double e_bf = 0;  ///< energy brought by bridges formed apart (capillary.formation = "distance")
-  std::int64_t formed = 0, ruptured = 0;
-  // Σ ℓ ⊗ F over pairs (only when sampling): ℓ from the contact point side of the system
-  double vxx = 0, vxy = 0, vyx = 0, vyy = 0;
-  // Lees–Edwards: Σ k F over pairs, F on i, k the boxes between j and i's nearest image of
-  // it (neighbor/domain.hpp); the boundary work of a step is this times the images' travel
-  double le_fx = 0, le_fy = 0;
-  void add(const StepTotals& o) {
-    damp_n += o.damp_n; damp_t += o.damp_t; slip += o.slip; e_bb += o.e_bb; e_bf += o.e_bf;
-    formed += o.formed; ruptured += o.ruptured;
-    vxx += o.vxx; vxy += o.vxy; vyx += o.vyx; vyy += o.vyy;
-    le_fx += o.le_fx; le_fy += o.le_fy;
-  }
 };
 
 namespace contact {
@@ -74,12 +58,13 @@ using KernelFn = void (*)(const KernelArgs&, std::int32_t q0, std::int32_t q1, S
 using PackFn = void (*)(HotParticle* h, const double* x, const double* y, const double* vx, const double* vy,
                         const double* w, const double* d, std::size_t lo, std::size_t hi);
 
-/// The variants of one instruction set, indexed [periodic][capillary][sample][slip rule],
-/// and the packing of the records its loops read.
+/// The variants of one instruction set, indexed [periodic][capillary][sample][law choice]
+/// (laws::Choice: slip rule and normal model; contact::law_choice), and the packing of the
+/// records its loops read.
 struct KernelTable {
   const char* name;  ///< "avx512", "avx2", "neon", "scalar"
   int width;         ///< pairs per pack
-  KernelFn fn[2][2][2][laws::kSlipRules];
+  KernelFn fn[2][2][2][laws::kChoices];
   PackFn pack;  ///< fills the records its loops read; nullptr for the reference (it reads the arrays)
 };
 

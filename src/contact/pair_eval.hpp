@@ -17,8 +17,12 @@
 // Switches of the model (docs/model.md §2.3, §2.4, §3.3), each one select or branch here:
 //  - PairLaws::friction_net: the Coulomb cap μ|F_n| on the net normal force, contact minus
 //    capillary attraction, instead of the contact force alone;
-//  - PairLaws::formation: bridges form on contact (hysteresis) or whenever S ≤ S_max;
-//  - the slip rule (template): scaled, luding, untruncated.
+//  - PairLaws::bridge.formation: bridges form on contact (hysteresis) or whenever S ≤ S_max;
+//  - the slip rule: the untruncated rule's split of the non-spring part (below).
+// The models of each law (the normal model, the slip rule) are chosen inside the law's
+// functions, at compile time here (laws::Choice C, one compiled loop per choice): a new
+// model of an existing law needs no edit of this file.
+#include "contact/force_params.hpp"
 #include "contact/laws/capillary.hpp"
 #include "contact/laws/normal.hpp"
 #include "contact/laws/tangential.hpp"
@@ -53,14 +57,6 @@ struct PairOut {
   T vxx, vxy, vyx, vyy;
 };
 
-struct PairLaws {
-  laws::NormalParams normal;
-  laws::TangentialParams tangential;
-  double dt = 0.0;
-  bool friction_net = false;  ///< material.friction_normal = "net"
-  capillary::Formation formation = capillary::Formation::contact;
-};
-
 inline namespace WETDEM_ARCH_NS {
 
 /// The first stage of the evaluator: distance and normal. Its square root and division
@@ -81,9 +77,10 @@ WETDEM_INLINE PairGeometry<T> pair_geometry(const PairIn<T>& in) {
   return g;
 }
 
-template <bool Capillary, bool Sample, laws::SlipRule Rule, class T>
+template <bool Capillary, bool Sample, laws::Choice C, class T>
 WETDEM_INLINE PairOut<T> evaluate_pair(const PairIn<T>& in, const PairGeometry<T>& g, const PairLaws& law) {
   using M = simd::mask_t<T>;
+  constexpr laws::SlipRule Rule = C.rule;
   const T zero(0.0);
   PairOut<T> o;
   const T r = g.r, inv_r = g.inv_r, nx = g.nx, ny = g.ny;
@@ -92,13 +89,13 @@ WETDEM_INLINE PairOut<T> evaluate_pair(const PairIn<T>& in, const PairGeometry<T
   const T vt = -in.dvx * ny + in.dvy * nx - (in.ri * in.wi + in.rj * in.wj);
   const M touching = ov > zero;
 
-  const laws::NormalForce<T> nf = laws::normal_force(ov, vn, in.m_red, law.normal);
+  const laws::NormalForce<T> nf = laws::normal_force<C.normal>(ov, vn, in.m_red, law.normal);
   const T fnc = nf.total();
 
   // the bridge first: the net normal force of the Coulomb cap needs its force
   T f_cap = zero;
   if constexpr (Capillary) {
-    const bool at_distance = law.formation == capillary::Formation::distance;
+    const bool at_distance = law.bridge.formation == capillary::Formation::distance;
     const capillary::BridgeStep<T> b =
         capillary::bridge_step(ov, in.bridged, in.allowed, in.cap_f0, in.cap_k, in.s_max, in.ec_smax, at_distance);
     o.formed = b.formed;
@@ -190,9 +187,9 @@ WETDEM_INLINE PairOut<T> evaluate_pair(const PairIn<T>& in, const PairGeometry<T
   return o;
 }
 
-template <bool Capillary, bool Sample, laws::SlipRule Rule, class T>
+template <bool Capillary, bool Sample, laws::Choice C, class T>
 WETDEM_INLINE PairOut<T> evaluate_pair(const PairIn<T>& in, const PairLaws& law) {
-  return evaluate_pair<Capillary, Sample, Rule>(in, pair_geometry(in), law);
+  return evaluate_pair<Capillary, Sample, C>(in, pair_geometry(in), law);
 }
 
 }  // namespace WETDEM_ARCH_NS

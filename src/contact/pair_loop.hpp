@@ -17,6 +17,8 @@
 // with its own WETDEM_ARCH_NS) and by force_pass.cpp (the reference).
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
+#include <utility>
 
 #include "contact/kernel_args.hpp"
 #include "neighbor/domain.hpp"
@@ -400,14 +402,11 @@ inline void scatter_flush(const KernelArgs& a, const RowScatter& rs) {
   if (rs.cur >= 0) add_row(a, rs.cur, rs.ax, rs.ay, rs.at);
 }
 
-/// Loss and virial sums, per lane.
-/// (Parentheses, not braces: `batch{0.0}` is xsimd's per-lane initializer list.)
+/// Loss and virial sums, per lane: the fields of StepTotals (contact/step_totals.hpp), all
+/// packs, tagged with this instruction set's namespace.
+struct SumsTag {};
 template <class T>
-struct Sums {
-  T damp_n = T(0.0), damp_t = T(0.0), slip = T(0.0), e_bb = T(0.0), e_bf = T(0.0), formed = T(0.0), ruptured = T(0.0);
-  T vxx = T(0.0), vxy = T(0.0), vyx = T(0.0), vyy = T(0.0);
-  T le_fx = T(0.0), le_fy = T(0.0);
-};
+using Sums = TotalsOf<T, T, SumsTag>;
 
 /// What the loop fetched of W pairs, and the first stage of their evaluation.
 template <class T>
@@ -450,12 +449,12 @@ WETDEM_INLINE void fetch_pairs(const KernelArgs& a, std::int32_t q, Fetched<type
   f.g = pair_geometry(in);
 }
 
-template <class L, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
+template <class L, bool Periodic, bool Capillary, bool Sample, laws::Choice C>
 WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetched<typename L::T>& f,
                                 Sums<typename L::T>& s, Chunk& ch) {
   using T = typename L::T;
   const T& k_le = f.k_le;
-  const PairOut<T> o = evaluate_pair<Capillary, Sample, Rule>(f.in, f.g, a.law);
+  const PairOut<T> o = evaluate_pair<Capillary, Sample, C>(f.in, f.g, a.law);
   L::store(a.xi, q, o.xi);
   L::store(a.fdn, q, o.fdn);
   L::store(a.fdt, q, o.fdt);
@@ -491,28 +490,22 @@ WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetch
   }
 }
 
-template <class L, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
+template <class L, bool Periodic, bool Capillary, bool Sample, laws::Choice C>
 WETDEM_INLINE void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename L::T>& s, Chunk& ch) {
   Fetched<typename L::T> f;
   fetch_pairs<L, Periodic, Capillary, Sample>(a, q, f);
-  finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, f, s, ch);
+  finish_pairs<L, Periodic, Capillary, Sample, C>(a, q, f, s, ch);
 }
 
+/// Add the per-lane sums to the totals, field by field in the order of StepTotals (the
+/// counts are whole numbers of pairs, summed as doubles).
 template <class L>
 inline void add_sums(const Sums<typename L::T>& s, StepTotals& t) {
-  t.damp_n += L::sum(s.damp_n);
-  t.damp_t += L::sum(s.damp_t);
-  t.slip += L::sum(s.slip);
-  t.e_bb += L::sum(s.e_bb);
-  t.e_bf += L::sum(s.e_bf);
-  t.formed += static_cast<std::int64_t>(L::sum(s.formed));
-  t.ruptured += static_cast<std::int64_t>(L::sum(s.ruptured));
-  t.vxx += L::sum(s.vxx);
-  t.vxy += L::sum(s.vxy);
-  t.vyx += L::sum(s.vyx);
-  t.vyy += L::sum(s.vyy);
-  t.le_fx += L::sum(s.le_fx);
-  t.le_fy += L::sum(s.le_fy);
+  StepTotals::for_each_field(
+      [](const char*, auto& total, const auto& lanes) {
+        total += static_cast<std::remove_reference_t<decltype(total)>>(L::sum(lanes));
+      },
+      t, s);
 }
 
 /// How far ahead of the pack being fetched the loop prefetches (pairs): about a thousand
@@ -544,7 +537,7 @@ WETDEM_INLINE void prefetch_pairs(const KernelArgs& a, std::int32_t q, std::int3
 /// The pairs [q0, q1) of one block, chunk by chunk: whole packs with L, the rest of the
 /// block one by one with Tail, then the chunk's scatter. (Chunk::size is a multiple of every
 /// pack width, so the packs are the same as without chunks.)
-template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule, bool Prefetch>
+template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::Choice C, bool Prefetch>
 void pair_loop_as(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
   static_assert(Chunk::size % L::W == 0);
   Chunk ch;
@@ -565,14 +558,14 @@ void pair_loop_as(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTot
         for (; q + 2 * L::W <= ce; q += L::W) {
           if constexpr (Prefetch) prefetch_pairs<L::W, Capillary>(a, q + kPrefetchAhead, q1);
           fetch_pairs<L, Periodic, Capillary, Sample>(a, q + L::W, next);
-          finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, cur, s, ch);
+          finish_pairs<L, Periodic, Capillary, Sample, C>(a, q, cur, s, ch);
           cur = next;
         }
-        finish_pairs<L, Periodic, Capillary, Sample, Rule>(a, q, cur, s, ch);
+        finish_pairs<L, Periodic, Capillary, Sample, C>(a, q, cur, s, ch);
         q += L::W;
       }
     }
-    for (; q < ce; ++q) pair_lanes<Tail, Periodic, Capillary, Sample, Rule>(a, q, r, ch);
+    for (; q < ce; ++q) pair_lanes<Tail, Periodic, Capillary, Sample, C>(a, q, r, ch);
     scatter_chunk(a, rs, ch, c, ce);
   }
   scatter_flush(a, rs);
@@ -584,35 +577,34 @@ void pair_loop_as(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTot
 // the pack loop made the wet loop of the 688-disk cell 1.25x slower (docs/performance.md,
 // issue 18 third round). The sampling steps (one in many) do without it, which keeps the
 // loops to compile per instruction set at 36 (24 without any prefetch) rather than 48.
-template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::SlipRule Rule>
+template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::Choice C>
 void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
   out = StepTotals{};
   if (q0 >= q1) return;
   if constexpr (L::W > 1 && !Sample)
-    if (a.prefetch) return pair_loop_as<L, Tail, Periodic, Capillary, Sample, Rule, true>(a, q0, q1, out);
-  pair_loop_as<L, Tail, Periodic, Capillary, Sample, Rule, false>(a, q0, q1, out);
+    if (a.prefetch) return pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, true>(a, q0, q1, out);
+  pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, false>(a, q0, q1, out);
 }
 
-template <class L, class Tail, bool P, bool C, bool S>
-constexpr void fill_rules(KernelTable& t) {
-  t.fn[P][C][S][static_cast<int>(laws::SlipRule::scaled)] = &pair_loop<L, Tail, P, C, S, laws::SlipRule::scaled>;
-  t.fn[P][C][S][static_cast<int>(laws::SlipRule::luding)] = &pair_loop<L, Tail, P, C, S, laws::SlipRule::luding>;
-  t.fn[P][C][S][static_cast<int>(laws::SlipRule::untruncated)] =
-      &pair_loop<L, Tail, P, C, S, laws::SlipRule::untruncated>;
+template <class L, class Tail, bool P, bool C, bool S, int... K>
+constexpr void fill_choices(KernelTable& t, std::integer_sequence<int, K...>) {
+  ((t.fn[P][C][S][K] = &pair_loop<L, Tail, P, C, S, laws::choice_at(K)>), ...);
 }
 
-/// Every variant of the loop for one lanes policy.
+/// Every variant of the loop for one lanes policy: [periodic][capillary][sample] and every
+/// laws::Choice.
 template <class L, class Tail>
 constexpr KernelTable make_kernel_table(const char* name) {
   KernelTable t{name, L::W, {}, L::pack};
-  fill_rules<L, Tail, false, false, false>(t);
-  fill_rules<L, Tail, false, false, true>(t);
-  fill_rules<L, Tail, false, true, false>(t);
-  fill_rules<L, Tail, false, true, true>(t);
-  fill_rules<L, Tail, true, false, false>(t);
-  fill_rules<L, Tail, true, false, true>(t);
-  fill_rules<L, Tail, true, true, false>(t);
-  fill_rules<L, Tail, true, true, true>(t);
+  constexpr auto choices = std::make_integer_sequence<int, laws::kChoices>{};
+  fill_choices<L, Tail, false, false, false>(t, choices);
+  fill_choices<L, Tail, false, false, true>(t, choices);
+  fill_choices<L, Tail, false, true, false>(t, choices);
+  fill_choices<L, Tail, false, true, true>(t, choices);
+  fill_choices<L, Tail, true, false, false>(t, choices);
+  fill_choices<L, Tail, true, false, true>(t, choices);
+  fill_choices<L, Tail, true, true, false>(t, choices);
+  fill_choices<L, Tail, true, true, true>(t, choices);
   return t;
 }
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "contact/force_pass.hpp"
+#include "contact/step_totals.hpp"
 #include "diag/energy.hpp"
 #include "diag/phase.hpp"
 

@@ -36,14 +36,14 @@ Stored stored_energies(const Particles& p, const PairList& pl, const Domain& dom
     const double ov = pl.dsum_half[q] - r;
     if (f & pairflag::contact) {
       ++s.n_contacts;
-      s.e_el_n += laws::normal_energy(ov, fp.normal);
+      s.e_el_n += laws::normal_energy(ov, fp.law.normal);
       s.max_overlap = std::max(s.max_overlap, ov / std::min(p.d[i], p.d[j]));
-      s.e_el_t += laws::tangential_energy(pl.xi[q], fp.tangential);
+      s.e_el_t += laws::tangential_energy(pl.xi[q], fp.law.tangential);
     }
     if (f & pairflag::bridge) {
       ++s.n_bridges;
       if (ov > 0.0) s.e_cap_overlap += capillary::energy_overlapping(-ov, pl.cap_f0[q]);
-      else s.e_cap += capillary::energy(-ov, pl.cap_d[q], fp.bridge);
+      else s.e_cap += capillary::energy(-ov, pl.cap_d[q], fp.law.bridge);
     }
   }
   return s;

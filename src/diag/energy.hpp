@@ -4,7 +4,8 @@
 // step). See docs/outputs.md for each quantity and its paper symbol.
 #include <cstdint>
 
-#include "contact/force_pass.hpp"
+#include "contact/force_params.hpp"
+#include "contact/step_totals.hpp"
 #include "neighbor/domain.hpp"
 #include "neighbor/pair_list.hpp"
 #include "state/particles.hpp"

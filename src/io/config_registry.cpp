@@ -132,6 +132,8 @@ std::vector<KeyDef> make_registry() {
                    "tangential / normal spring constant (6/7: Mindlin, Poisson ratio 0.25)"));
   r.push_back(real("material.eta_t_over_eta_n", 1.0, 0.0, 10.0, false, false, "",
                    "tangential / normal damping rate (paper: ηt = ηn)"));
+  r.push_back(string("material.normal_law", "linear", {"linear"},
+                     "normal force law: linear (spring kn x and dashpot −ηn m̄ v_n); docs/model.md §2.1"));
   r.push_back(string("material.slip_rule", "scaled", {"scaled", "luding", "untruncated"},
                      "spring update while sliding: scaled (spring and dashpot scaled to the cap), luding "
                      "(LAMMPS: kt ξ = −(F_t + ηt m̄ v_t)) or untruncated (the spring is never shortened, the "

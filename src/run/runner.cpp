@@ -40,7 +40,7 @@ void check_periodic_box(const Simulation& sim, const SimConfig& c) {
   if (p.size() == 0) return;
   const double dmax = *std::max_element(p.d.begin(), p.d.end());
   const double dmin = *std::min_element(p.d.begin(), p.d.end());
-  const double reach = c.capillary ? std::max(capillary::s_max(dmin, c.bridge), capillary::s_max(dmax, c.bridge)) : 0.0;
+  const double reach = c.capillary ? std::max(capillary::s_max(dmin, c.law.bridge), capillary::s_max(dmax, c.law.bridge)) : 0.0;
   const double need = 2.0 * (dmax + reach);
   auto check = [&](bool on, const char* axis, double lo, double hi) {
     if (on && !(hi - lo > need))

@@ -81,10 +81,10 @@ Schema<SR> make_head() {
 Schema<SR> make_derived() {
   const auto cell = [](const SR& r) { return has_cycles(r.sim); };
   return Schema<SR>("derived", {
-      f("kn_sim", "m̄/τc²", "normal spring constant in simulation units", [](const SR& r) { return r.cfg.kn; }),
-      f("kt_sim", "m̄/τc²", "tangential spring constant", [](const SR& r) { return r.cfg.kt; }),
-      f("eta_n", "1/τc", "normal damping rate ηn", [](const SR& r) { return r.cfg.eta_n; }),
-      f("eta_t", "1/τc", "tangential damping rate ηt", [](const SR& r) { return r.cfg.eta_t; }),
+      f("kn_sim", "m̄/τc²", "normal spring constant in simulation units", [](const SR& r) { return r.cfg.law.normal.kn; }),
+      f("kt_sim", "m̄/τc²", "tangential spring constant", [](const SR& r) { return r.cfg.law.tangential.kt; }),
+      f("eta_n", "1/τc", "normal damping rate ηn", [](const SR& r) { return r.cfg.law.normal.eta_n; }),
+      f("eta_t", "1/τc", "tangential damping rate ηt", [](const SR& r) { return r.cfg.law.tangential.eta_t; }),
       f("mu", "–", "friction coefficient μ", [](const SR& r) { return r.cfg.mu; }),
       f("sigma_sim", "m̄/τc²", "surface tension in simulation units", [](const SR& r) { return r.cfg.sigma_sim; }),
       f("tau_c_seconds", "s", "the time unit τc", [](const SR& r) { return r.cfg.tau_c_s; }),

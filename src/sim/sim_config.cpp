@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
+#include <string_view>
+#include <utility>
 
 #include "core/error.hpp"
+#include "contact/laws/capillary.hpp"
 #include "core/units.hpp"
 #include "io/h5md.hpp"
 
@@ -20,6 +24,49 @@ double SimConfig::paper_period() {
 }
 
 namespace {
+
+/// The model of a choice key (its string is one of the registry's choices, checked before).
+template <class E>
+E model_of(const config::Tree& t, const char* key, std::initializer_list<std::pair<std::string_view, E>> models) {
+  const std::string v = t.get_string(key);
+  std::string names;
+  for (const auto& [name, e] : models) {
+    if (v == name) return e;
+    names += fmt::format("{}\"{}\"", names.empty() ? "" : ", ", name);
+  }
+  throw InputError(fmt::format("{} ({}) = \"{}\" is not allowed; allowed: {}", key, t.origin(key), v, names));
+}
+
+/// The contact laws (SimConfig::law): their parameters in simulation units and their
+/// models, the only place where the models' config strings are read.
+void resolve_laws(const config::Tree& t, SimConfig& c) {
+  using laws::NormalModel;
+  using laws::SlipRule;
+  contact::PairLaws& law = c.law;
+  law.normal.kn = units::kn_sim();
+  law.normal.eta_n = units::eta_n_from_restitution(c.restitution);
+  law.normal.model = model_of<NormalModel>(t, "material.normal_law", {{"linear", NormalModel::linear}});
+  law.tangential.kt = c.kt_over_kn * law.normal.kn;
+  law.tangential.eta_t = c.eta_t_over_eta_n * law.normal.eta_n;
+  law.tangential.mu = c.mu;
+  law.tangential.rule = model_of<SlipRule>(
+      t, "material.slip_rule",
+      {{"scaled", SlipRule::scaled}, {"luding", SlipRule::luding}, {"untruncated", SlipRule::untruncated}});
+  law.friction_net = model_of<bool>(t, "material.friction_normal", {{"contact", false}, {"net", true}});
+  law.wet = c.capillary;
+  law.dt = c.dt;
+  capillary::Params& b = law.bridge;
+  b.theta = c.contact_angle_deg * std::numbers::pi / 180.0;
+  b.cos_theta = std::cos(b.theta);
+  b.volume = c.volume;
+  b.rupture = model_of<capillary::Rupture>(t, "capillary.rupture",
+                                           {{"willett", capillary::Rupture::willett},
+                                            {"paper_printed", capillary::Rupture::paper_printed},
+                                            {"paper_corrected", capillary::Rupture::paper_corrected},
+                                            {"lian", capillary::Rupture::lian}});
+  b.formation = model_of<capillary::Formation>(
+      t, "capillary.formation", {{"contact", capillary::Formation::contact}, {"distance", capillary::Formation::distance}});
+}
 
 /// A run must count its steps in 64-bit integers with room to spare.
 constexpr double kMaxSteps = 1e15;
@@ -181,18 +228,13 @@ SimConfig resolve(const config::Tree& t) {
   c.kt_over_kn = t.get_real("material.kt_over_kn");
   c.eta_t_over_eta_n = t.get_real("material.eta_t_over_eta_n");
   c.mass_scaling = t.get_string("material.mass_scaling") == "d3" ? MassScaling::d3 : MassScaling::d2;
-  c.slip_rule = t.get_string("material.slip_rule");
-  c.friction_normal = t.get_string("material.friction_normal");
   c.dt = t.get_real("time.dt");
   c.t_end = t.get_real("time.t_end");
   c.gravity = t.get_bool("physics.gravity");
   c.volume = t.get_real("capillary.volume");
   c.contact_angle_deg = t.get_real("capillary.contact_angle_deg");
   c.surface_tension = t.get_real("capillary.surface_tension");
-  c.rupture_name = t.get_string("capillary.rupture");
-  capillary::parse_rupture(c.rupture_name, c.rupture);
   c.wall_bridges = t.get_bool("capillary.wall_bridges");
-  c.formation = t.get_string("capillary.formation");
   c.diameter_m = t.get_real("physical.diameter");
   c.density = t.get_real("physical.density");
   c.g_phys = t.get_real("physical.g");
@@ -280,19 +322,12 @@ SimConfig resolve(const config::Tree& t) {
   }
 
   // ---- derived ----
-  c.kn = units::kn_sim();
-  c.kt = c.kt_over_kn * c.kn;
-  c.eta_n = units::eta_n_from_restitution(c.restitution);
-  c.eta_t = c.eta_t_over_eta_n * c.eta_n;
+  resolve_laws(t, c);
   c.g_sim = c.gravity ? units::g_sim(c.kn_paper) : 0.0;
   c.tau_c_s = units::tau_c_seconds(c.diameter_m, c.g_phys, c.kn_paper);
   c.mass_kg = units::mass_kg(c.diameter_m, c.density);
   c.sigma_sim = units::sigma_sim(c.surface_tension, c.diameter_m, c.density, c.g_phys, c.kn_paper);
-  c.bridge.sigma = c.sigma_sim;
-  c.bridge.theta = c.contact_angle_deg * std::numbers::pi / 180.0;
-  c.bridge.cos_theta = std::cos(c.bridge.theta);
-  c.bridge.volume = c.volume;
-  c.bridge.rupture = c.rupture;
+  c.law.bridge.sigma = c.sigma_sim;
   c.cell.alpha_max = c.cell.alpha_max_deg * std::numbers::pi / 180.0;
   return c;
 }
@@ -302,17 +337,17 @@ config::Resolved resolved_extras(const SimConfig& c) {
   if (c.mu_derived)
     r.derived["material.mu"] = {c.mu, c.capillary ? "capillary.enabled = true -> μ_wet = 0.25" : "capillary.enabled = false -> μ_dry = 0.29"};
   auto f = [](double v) { return fmt::format("{:.10g}", v); };
-  r.info.push_back({"kn_sim (simulation units)", f(c.kn)});
-  r.info.push_back({"kt_sim", f(c.kt)});
-  r.info.push_back({"eta_n (1/τc, × reduced mass)", f(c.eta_n)});
-  r.info.push_back({"eta_t", f(c.eta_t)});
+  r.info.push_back({"kn_sim (simulation units)", f(c.law.normal.kn)});
+  r.info.push_back({"kt_sim", f(c.law.tangential.kt)});
+  r.info.push_back({"eta_n (1/τc, × reduced mass)", f(c.law.normal.eta_n)});
+  r.info.push_back({"eta_t", f(c.law.tangential.eta_t)});
   r.info.push_back({"collision time of two average particles (τc)", f(units::collision_time(c.restitution))});
   r.info.push_back({"tau_c (s)", f(c.tau_c_s)});
   r.info.push_back({"m_bar (kg)", f(c.mass_kg)});
   r.info.push_back({"sigma_sim (surface tension, simulation units)", f(c.sigma_sim)});
-  r.info.push_back({"F_c(0) for d = 1 (simulation units)", f(capillary::force_at_contact(1.0, c.bridge))});
-  r.info.push_back({"S_max for d = 1", f(capillary::s_max(1.0, c.bridge))});
-  r.info.push_back({"E_c(S_max) for d = 1", f(capillary::energy(capillary::s_max(1.0, c.bridge), 1.0, c.bridge))});
+  r.info.push_back({"F_c(0) for d = 1 (simulation units)", f(capillary::force_at_contact(1.0, c.law.bridge))});
+  r.info.push_back({"S_max for d = 1", f(capillary::s_max(1.0, c.law.bridge))});
+  r.info.push_back({"E_c(S_max) for d = 1", f(capillary::energy(capillary::s_max(1.0, c.law.bridge), 1.0, c.law.bridge))});
   r.info.push_back({"g_sim (simulation units, if gravity on)", f(units::g_sim(c.kn_paper))});
   r.info.push_back({"paper period T (τc)", f(SimConfig::paper_period())});
   return r;

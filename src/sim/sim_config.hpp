@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "contact/laws/capillary.hpp"
+#include "contact/force_params.hpp"
 #include "io/config.hpp"
 #include "scenario/scenario_config.hpp"
 #include "state/particles.hpp"
@@ -22,8 +22,6 @@ struct SimConfig {
   // [material]
   double kn_paper = 4000, restitution = 0.5, mu = 0.25, kt_over_kn = 6.0 / 7.0, eta_t_over_eta_n = 1.0;
   MassScaling mass_scaling = MassScaling::d2;
-  std::string slip_rule = "scaled";  ///< scaled | luding | untruncated (docs/model.md §2.4)
-  std::string friction_normal = "contact";  ///< contact | net (docs/model.md §2.3)
   // [time]
   double dt = 0.02, t_end = 0;
   // [physics]
@@ -31,10 +29,7 @@ struct SimConfig {
   // [capillary]
   bool capillary = true;
   double volume = 7.4e-3, contact_angle_deg = 12, surface_tension = 0.072;
-  capillary::Rupture rupture = capillary::Rupture::willett;
-  std::string rupture_name = "willett";
   bool wall_bridges = true;
-  std::string formation = "contact";  ///< contact | distance (docs/model.md §3.3)
   // [physical]
   double diameter_m = 5e-4, density = 2500, g_phys = 9.81;
   // [shear_cell], [walls], [protocol]: the shear-cell scenario
@@ -61,14 +56,14 @@ struct SimConfig {
   double max_overlap = 0.4;
 
   // ---- derived ----
-  double kn = 0;           ///< simulation units, π²/2
-  double kt = 0;
-  double eta_n = 0, eta_t = 0;
+  /// The contact laws in simulation units with their models (material.normal_law,
+  /// material.slip_rule, material.friction_normal, capillary.rupture, capillary.formation):
+  /// what the force pass reads, as it is (ForceParams::law).
+  contact::PairLaws law;
   double g_sim = 0;        ///< gravity in simulation units (0 when off)
   double sigma_sim = 0;    ///< surface tension in simulation units
   double tau_c_s = 0;      ///< τc in seconds
   double mass_kg = 0;      ///< m̄ in kg
-  capillary::Params bridge;  ///< capillary bridge parameters in simulation units
   bool mu_derived = false;
 
   /// Paper protocol values used to say whether a run is shortened.

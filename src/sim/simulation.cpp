@@ -8,6 +8,7 @@
 #include <numeric>
 #include <numbers>
 
+#include "contact/laws/capillary.hpp"
 #include "core/error.hpp"
 #include "core/hash.hpp"
 #include "core/units.hpp"
@@ -18,7 +19,7 @@ namespace wetdem {
 
 namespace {
 ScenarioContext context_of(const SimConfig& c) {
-  return {c.dt, c.t_end, c.mass_scaling, c.g_sim, c.capillary ? capillary::force_at_contact(1.0, c.bridge) : 0.0};
+  return {c.dt, c.t_end, c.mass_scaling, c.g_sim, c.capillary ? capillary::force_at_contact(1.0, c.law.bridge) : 0.0};
 }
 }  // namespace
 
@@ -43,27 +44,18 @@ void Simulation::setup() {
   dom_ = scen_->domain();
 
   // forces
-  fp_.normal = {cfg_.kn, cfg_.eta_n};
-  fp_.tangential = {cfg_.kt, cfg_.eta_t, cfg_.mu,
-                    cfg_.slip_rule == "luding"        ? laws::SlipRule::luding
-                    : cfg_.slip_rule == "untruncated" ? laws::SlipRule::untruncated
-                                                      : laws::SlipRule::scaled};
-  fp_.friction_net = cfg_.friction_normal == "net";
-  capillary::parse_formation(cfg_.formation, fp_.formation);
-  fp_.bridge = cfg_.bridge;
-  fp_.wet = cfg_.capillary;
-  fp_.dt = cfg_.dt;
+  fp_.law = cfg_.law;
   fp_.gravity = cfg_.g_sim;
 
   // bridges: the list must reach the largest rupture distance of any pair
-  bs_ = contact::make_bridge_setup(p_, cfg_.capillary, cfg_.wall_bridges, cfg_.bridge);
+  bs_ = contact::make_bridge_setup(p_, cfg_.capillary, cfg_.wall_bridges, cfg_.law.bridge);
 
   // the time step must resolve the stiffest pair
   double msys = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < p_.n_system; ++k) msys = std::min(msys, p_.m[k]);
   if (std::isfinite(msys)) {
     const double mred = std::min(0.5 * msys, msys / (msys + 1.0));
-    const double tmin = std::numbers::pi / std::sqrt(cfg_.kn / mred);
+    const double tmin = std::numbers::pi / std::sqrt(cfg_.law.normal.kn / mred);
     if (cfg_.dt > 0.1 * tmin)
       throw InputError(fmt::format("time.dt = {} is too large for the stiffest pair (undamped collision time {:.4g}): "
                                    "allowed time.dt ≤ {:.4g} (a tenth of it; the paper uses 1/50)",

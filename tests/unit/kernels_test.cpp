@@ -112,8 +112,8 @@ TEST(ForcePass, RotationEntersTangentialVelocity) {
   const double R = 0.5, w = 0.3, dt = c.dt;
   const double vt = -(R * w);  // (v_i − v_j)·t = 0
   const double m = 0.5;        // reduced mass of two unit disks
-  const double ft = -c.kt * (vt * dt) - c.eta_t * m * vt;  // along t = (−n_y, n_x), n = (−1, 0) -> t = (0, −1)
-  const double fn = c.kn * 0.01;
+  const double ft = -c.law.tangential.kt * (vt * dt) - c.law.tangential.eta_t * m * vt;  // along t = (−n_y, n_x), n = (−1, 0) -> t = (0, −1)
+  const double fn = c.law.normal.kn * 0.01;
   EXPECT_NEAR(p.fx[i], -fn, 1e-15);  // repulsion pushes i towards −x
   EXPECT_NEAR(p.fy[i], -ft, 1e-15);  // F = ft t, t = (0, −1)
   EXPECT_NEAR(p.tq[i], -R * ft, 1e-15);

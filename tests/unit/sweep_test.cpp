@@ -419,7 +419,7 @@ TEST(SweepExamples, WetStudySweepsExpandToTheirVariants) {
       config::parse_toml(r.config_text, c.file, t);
       const SimConfig s = resolve(t);
       EXPECT_TRUE(s.capillary) << r.name;
-      special += (s.mu == 0.0) + (s.restitution == 1.0) + (s.rupture_name == "paper_printed") + (s.diameter_m == 1e-3);
+      special += (s.mu == 0.0) + (s.restitution == 1.0) + (s.law.bridge.rupture == capillary::Rupture::paper_printed) + (s.diameter_m == 1e-3);
     }
     EXPECT_EQ(special, 14) << c.file;  // every run has exactly one of the studied changes
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "contact/laws/capillary.hpp"
 #include "support/test_support.hpp"
 
 using namespace wetdem;
@@ -23,7 +24,7 @@ struct PullOff {
 PullOff pull_off(double dt, double v_over_escape, double t_end, const char* rupture = "willett") {
   SimConfig c = test::particles_config({"capillary.enabled=true", fmt::format("time.dt={}", dt),
                                         fmt::format("time.t_end={}", t_end), fmt::format("capillary.rupture={}", rupture)});
-  const double ec = capillary::energy(capillary::s_max(1.0, c.bridge), 1.0, c.bridge);
+  const double ec = capillary::energy(capillary::s_max(1.0, c.law.bridge), 1.0, c.law.bridge);
   const double v_esc = std::sqrt(2.0 * ec / 1.0);
   std::vector<ParticleSpec> s(2);
   s[0].x = 1.0;  // r = (d_i + d_j)/2 exactly: touching, no spring force
@@ -32,8 +33,8 @@ PullOff pull_off(double dt, double v_over_escape, double t_end, const char* rupt
   Simulation sim(c, s);
   PullOff r;
   r.ec_smax = ec;
-  r.s_max = capillary::s_max(1.0, c.bridge);
-  r.f_smax = capillary::force(r.s_max, 1.0, c.bridge);
+  r.s_max = capillary::s_max(1.0, c.law.bridge);
+  r.f_smax = capillary::force(r.s_max, 1.0, c.law.bridge);
   r.formed = sim.ledger().formed;
   auto& p = sim.particles();
   const std::size_t i = p.group[0] == Group::system ? 0 : 1, j = 1 - i;

@@ -39,8 +39,8 @@ Flyby flyby(const char* formation, double v0, double dt) {
   s[1].vx = -v0;
   Simulation sim(c, s);
   Flyby r;
-  r.ec_smax = capillary::energy(capillary::s_max(1.0, c.bridge), 1.0, c.bridge);
-  r.f_smax = capillary::force(capillary::s_max(1.0, c.bridge), 1.0, c.bridge);
+  r.ec_smax = capillary::energy(capillary::s_max(1.0, c.law.bridge), 1.0, c.law.bridge);
+  r.f_smax = capillary::force(capillary::s_max(1.0, c.law.bridge), 1.0, c.law.bridge);
   r.v = 2 * v0;
   auto& p = sim.particles();
   r.ke0 = 0.5 * (p.vx[0] * p.vx[0] + p.vx[1] * p.vx[1]);
@@ -104,7 +104,7 @@ TEST(Formation, OnContactTheRuptureDissipatesEcSmax) {
   // the hysteresis takes E_c(S_max) out of the kinetic energy, to one step's travel at the
   // force where the bridge forms (F_c(0), on contact) and where it ruptures (F_c(S_max))
   const SimConfig c = test::particles_config({"capillary.enabled=true"});
-  const double f0 = capillary::force_at_contact(1.0, c.bridge);
+  const double f0 = capillary::force_at_contact(1.0, c.law.bridge);
   EXPECT_NEAR(r.ke0 - r.ke1, r.ec_smax, 1.01 * (f0 + r.f_smax) * r.v * 0.005);
   EXPECT_EQ(r.e_l_balance, r.e_l_paper);
 }
@@ -119,7 +119,7 @@ TEST(Formation, PairsWithinSmaxThatNeverTouchedFeelTheBridgeByDistance) {
   // the bridge is part of the initial state (its energy is stored at t = 0, not brought in)
   EXPECT_EQ(sim.ledger().formed, 1);
   EXPECT_EQ(sim.ledger().e_bf, 0.0);
-  EXPECT_NEAR(sim.stored().e_cap, capillary::energy(0.1, 1.0, c.bridge), 1e-15);
+  EXPECT_NEAR(sim.stored().e_cap, capillary::energy(0.1, 1.0, c.law.bridge), 1e-15);
   while (!sim.finished()) sim.step();
   EXPECT_GT(sim.particles().vx[0], 0.0);  // pulled towards the other disk
   EXPECT_LT(sim.particles().vx[1], 0.0);
@@ -130,7 +130,10 @@ namespace {
 // One pair, evaluated directly: unit disks (reduced mass 1/2) at overlap x sliding at v_t.
 contact::PairOut<double> one_pair(double x, double vt, double xi, bool net, laws::SlipRule rule, double fdt = 0.0) {
   const SimConfig c = test::particles_config({"capillary.enabled=true", "material.mu=0.25"});
-  contact::PairLaws law{{c.kn, c.eta_n}, {c.kt, c.eta_t, c.mu, rule}, c.dt, net, capillary::Formation::contact};
+  contact::PairLaws law = c.law;
+  law.tangential.rule = rule;
+  law.friction_net = net;
+  law.bridge.formation = capillary::Formation::contact;
   contact::PairIn<double> in{};
   in.dx = 1.0 - x;
   in.dy = 0.0;
@@ -143,15 +146,16 @@ contact::PairOut<double> one_pair(double x, double vt, double xi, bool net, laws
   in.xi = xi;
   in.fdn = 0.0;
   in.fdt = fdt;
-  in.cap_f0 = capillary::force_at_contact(1.0, c.bridge);
-  in.cap_k = capillary::separation_scale(1.0, c.bridge);
-  in.s_max = capillary::s_max(1.0, c.bridge);
-  in.ec_smax = capillary::energy(in.s_max, 1.0, c.bridge);
+  in.cap_f0 = capillary::force_at_contact(1.0, c.law.bridge);
+  in.cap_k = capillary::separation_scale(1.0, c.law.bridge);
+  in.s_max = capillary::s_max(1.0, c.law.bridge);
+  in.ec_smax = capillary::energy(in.s_max, 1.0, c.law.bridge);
   in.bridged = true;
   in.allowed = true;
   in.wall = false;
-  const auto o = rule == laws::SlipRule::untruncated ? contact::evaluate_pair<true, false, laws::SlipRule::untruncated>(in, law)
-                                                     : contact::evaluate_pair<true, false, laws::SlipRule::scaled>(in, law);
+  constexpr laws::Choice untruncated{laws::SlipRule::untruncated}, scaled{laws::SlipRule::scaled};
+  const auto o = rule == laws::SlipRule::untruncated ? contact::evaluate_pair<true, false, untruncated>(in, law)
+                                                     : contact::evaluate_pair<true, false, scaled>(in, law);
   return o;
 }
 
@@ -159,9 +163,9 @@ contact::PairOut<double> one_pair(double x, double vt, double xi, bool net, laws
 
 TEST(FrictionNormal, NetCapsOnContactMinusCapillaryForce) {
   const SimConfig c = test::particles_config({"capillary.enabled=true"});
-  const double f0 = capillary::force_at_contact(1.0, c.bridge);
+  const double f0 = capillary::force_at_contact(1.0, c.law.bridge);
   for (double x : {0.005, 0.01, 0.05}) {  // contact force below, near and above F_c(0)
-    const double fn = c.kn * x;           // no normal motion: no dashpot
+    const double fn = c.law.normal.kn * x;           // no normal motion: no dashpot
     const auto a = one_pair(x, 0.5, 0.0, false, laws::SlipRule::scaled);
     const auto b = one_pair(x, 0.5, 0.0, true, laws::SlipRule::scaled);
     // sliding fast: the tangential force is the cap; fy is −F_t·n_x... here the force on i
@@ -187,10 +191,10 @@ TEST(SlipRule, UntruncatedSpringGrowsWhileTheForceStaysAtTheCap) {
       EXPECT_NEAR(o.xi, xi + vt * dt, 1e-15);
     }
     if (k > 5) {
-      EXPECT_NEAR(std::fabs(f_new), 0.25 * (c.kn * x), 1e-14);
+      EXPECT_NEAR(std::fabs(f_new), 0.25 * (c.law.normal.kn * x), 1e-14);
     }
     const double work_lost = -0.5 * (f_old + f_new) * vt * dt;  // by the pair, trapezoid
-    const double dstore = 0.5 * c.kt * (o.xi * o.xi - xi * xi);
+    const double dstore = 0.5 * c.law.tangential.kt * (o.xi * o.xi - xi * xi);
     worst = std::max(worst, std::fabs(o.damp_t + o.slip + dstore - work_lost));
     EXPECT_GE(o.damp_t, 0.0);
     slip_sum += o.slip;

@@ -21,28 +21,18 @@
 //
 // The per-pair laws used by the loops (willett_force, bridge_step) are written once over
 // the number type T (core/simd.hpp); the closed forms that set up a pair's constants
-// (S_max, E_c) are evaluated once per pair at neighbour rebuilds, in double.
+// (S_max, E_c) are evaluated once per pair at neighbour rebuilds, in double. The
+// parameters, the rupture rules and the formation modes are in laws/law_params.hpp.
 #include <cmath>
 #include <numbers>
-#include <string_view>
 
+#include "contact/laws/law_params.hpp"
 #include "core/simd.hpp"
 
 namespace wetdem::capillary {
 
 inline constexpr double delta = 1.05;
 inline constexpr double epsilon = 10.0 - delta * delta;  // 8.8975
-
-/// Rupture-distance rule (config `capillary.rupture`).
-enum class Rupture { willett, paper_printed, paper_corrected, lian };
-
-struct Params {
-  double sigma = 0.0;      ///< surface tension, simulation units
-  double cos_theta = 1.0;  ///< cos of the contact angle
-  double volume = 7.4e-3;  ///< bridge liquid volume, d̄³
-  double theta = 0.0;      ///< contact angle in radians (enters S_max)
-  Rupture rupture = Rupture::willett;
-};
 
 inline namespace WETDEM_ARCH_NS {
 
@@ -52,13 +42,6 @@ template <class T>
 WETDEM_INLINE T willett_force(const T& f0, const T& shat) {
   return f0 / (T(1.0) + T(delta) * shat + T(2.5) * shat * shat);
 }
-
-/// How a bridge forms (config `capillary.formation`, docs/model.md §3.3).
-///  contact   (default, the paper): only when the disks touch (S ≤ 0), then it lives on
-///            until S > S_max (hysteresis);
-///  distance  whenever S ≤ S_max, so a bridge exists exactly while S ≤ S_max (no hysteresis;
-///            the bridge force is then conservative).
-enum class Formation : int { contact = 0, distance = 1 };
 
 /// What one step does to a pair's bridge (docs/model.md §3.3). A rupture (first step with
 /// S = −x > S_max) dissipates E_c(S_max), counted once.
@@ -165,19 +148,4 @@ inline double s_max(double d, const Params& p) {
 }
 
 }  // namespace WETDEM_ARCH_NS
-
-inline bool parse_rupture(std::string_view s, Rupture& out) {
-  if (s == "willett") { out = Rupture::willett; return true; }
-  if (s == "paper_printed") { out = Rupture::paper_printed; return true; }
-  if (s == "paper_corrected") { out = Rupture::paper_corrected; return true; }
-  if (s == "lian") { out = Rupture::lian; return true; }
-  return false;
-}
-
-inline bool parse_formation(std::string_view s, Formation& out) {
-  if (s == "contact") { out = Formation::contact; return true; }
-  if (s == "distance") { out = Formation::distance; return true; }
-  return false;
-}
-
 }  // namespace wetdem::capillary

@@ -37,20 +37,12 @@
 // (the trapezoid spring force times the slip distance). With the stored energy
 // kt ξ²/2 these account exactly for the trapezoid work of F_t on the contact.
 //
-// Written once over the number type T (core/simd.hpp): every branch is a select.
+// Written once over the number type T (core/simd.hpp): every branch is a select. The
+// parameters and the rule are in laws/law_params.hpp.
+#include "contact/laws/law_params.hpp"
 #include "core/simd.hpp"
 
 namespace wetdem::laws {
-
-enum class SlipRule : int { scaled = 0, luding = 1, untruncated = 2 };
-inline constexpr int kSlipRules = 3;
-
-struct TangentialParams {
-  double kt = 0.0;     ///< tangential spring constant
-  double eta_t = 0.0;  ///< tangential damping rate (× reduced mass)
-  double mu = 0.0;     ///< Coulomb friction coefficient
-  SlipRule rule = SlipRule::scaled;
-};
 
 template <class T>
 struct TangentialStep {
