@@ -46,21 +46,10 @@ void ledger_fields(A& a, S& s) {
   a.field("ruptured", s.ruptured);
 }
 
+// StepTotals has its own field list (contact/step_totals.hpp).
 template <class A, class S>
 void totals_fields(A& a, S& s) {
-  a.field("damp_n", s.damp_n);
-  a.field("damp_t", s.damp_t);
-  a.field("slip", s.slip);
-  a.field("e_bb", s.e_bb);
-  a.field("e_bf", s.e_bf);
-  a.field("formed", s.formed);
-  a.field("ruptured", s.ruptured);
-  a.field("vxx", s.vxx);
-  a.field("vxy", s.vxy);
-  a.field("vyx", s.vyx);
-  a.field("vyy", s.vyy);
-  a.field("le_fx", s.le_fx);
-  a.field("le_fy", s.le_fy);
+  StepTotals::for_each_field([&](const char* name, auto& v) { a.field(name, v); }, s);
 }
 
 template <class A, class S>
