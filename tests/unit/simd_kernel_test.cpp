@@ -1,16 +1,24 @@
 // Every SIMD pair loop that runs on this CPU (AVX-512 and AVX2 on x86-64, NEON on ARM)
 // must give, pair by pair, bit-identical forces, torques and history to the scalar
 // reference loop (the same evaluator, contact/pair_eval.hpp), for every
-// variant (periodic or not, wet or dry, sampling the virial, the three slip rules, bridges
-// formed on contact or by distance with the Coulomb cap on the contact or the net force), in a
-// state with touching, sliding, bridged, rupturing and forming pairs. The loss totals are
+// variant (periodic or not, wet or dry, sampling the virial) and every law there is (each
+// slip rule and normal law, and when wet each formation mode with the Coulomb cap on the
+// contact or the net force: the choices of their config keys), in a state with touching,
+// sliding, bridged, rupturing and forming pairs. The loss totals are
 // summed in another order (per lane), so they agree to rounding.
 #include <gtest/gtest.h>
 
+#include <fmt/ranges.h>
+
 #include <cmath>
 #include <cstring>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "contact/force_pass.hpp"
+#include "io/config.hpp"
 #include "support/test_support.hpp"
 
 using namespace wetdem;
@@ -47,72 +55,110 @@ void expect_same_bits(const TwoPasses& r) {
   EXPECT_EQ(r.la.flags, r.lb.flags);
 }
 
-void compare(const contact::KernelTable* kernel, bool periodic, bool wet, bool sample, const char* rule, bool switched) {
+/// The allowed strings of a choice key (the registry's list: a new model of a law is
+/// enumerated here without an edit of this test).
+const std::vector<std::string>& choices(const char* key) {
+  const config::KeyDef* k = config::find_key(key);
+  if (!k) throw std::runtime_error(fmt::format("no key {}", key));
+  return k->choices;
+}
+
+/// Every combination of the law keys: slip rule × normal law, and when wet also the
+/// formation mode × the normal force of the Coulomb cap.
+std::vector<std::vector<std::string>> law_settings(bool wet) {
+  std::vector<std::vector<std::string>> out;
+  for (const std::string& rule : choices("material.slip_rule"))
+    for (const std::string& normal : choices("material.normal_law")) {
+      const std::vector<std::string> base = {"material.slip_rule=" + rule, "material.normal_law=" + normal};
+      if (!wet) {
+        out.push_back(base);
+        continue;
+      }
+      for (const std::string& formation : choices("capillary.formation"))
+        for (const std::string& friction : choices("material.friction_normal")) {
+          auto s = base;
+          s.push_back("capillary.formation=" + formation);
+          s.push_back("material.friction_normal=" + friction);
+          out.push_back(s);
+        }
+    }
+  return out;
+}
+
+/// A state with touching, sliding, bridged, rupturing and forming pairs under the laws
+/// `laws`; then every SIMD loop against the reference, with and without the virial.
+/// Returns the compiled loop (laws::Choice index) the laws selected.
+int compare_all(bool periodic, bool wet, const std::vector<std::string>& laws) {
   const double L = 40.0;
   // a dense, fast gas: plenty of overlaps, slides, bridges forming and breaking
   const auto specs = test::random_gas(periodic ? 11 : 12, 1000, L, L, 0.8, 1.2, 0.6);
-  std::vector<std::string> sets = {wet ? "capillary.enabled=true" : "capillary.enabled=false",
-                                   fmt::format("material.slip_rule={}", rule), "time.t_end=10"};
-  if (switched) {  // the other readings of the model (docs/model.md §2.3, §3.3)
-    sets.push_back("capillary.formation=distance");
-    sets.push_back("material.friction_normal=net");
-  }
+  std::vector<std::string> sets = {wet ? "capillary.enabled=true" : "capillary.enabled=false", "time.t_end=10"};
+  sets.insert(sets.end(), laws.begin(), laws.end());
   if (periodic)
     for (const char* s : {"domain.periodic_x=true", "domain.periodic_y=true", "domain.xlo=0", "domain.xhi=40", "domain.ylo=0", "domain.yhi=40"})
       sets.push_back(s);
   SimConfig c = test::particles_config(sets);
   Simulation sim(c, specs);
   for (int k = 0; k < 300; ++k) sim.step();  // develop contacts, springs and bridges
-  ForceParams fa = sim.force_params(), fb = sim.force_params();
-  fa.simd = false;
-  fb.kernel = kernel;
-  const TwoPasses r = two_passes(sim, fa, fb, sample);
-  const PairList& la = r.la;
-  const StepTotals &ta = r.ta, &tb = r.tb;
-  ASSERT_GT(la.size(), 1000u);
-  std::size_t touching = 0, bridged = 0;
-  for (std::size_t q = 0; q < la.size(); ++q) {
-    touching += la.flags[q] & pairflag::contact;
-    bridged += (la.flags[q] & pairflag::bridge) ? 1 : 0;
-  }
-  EXPECT_GT(touching, 100u);
-  if (wet) {
-    EXPECT_GT(bridged, 100u);
-  }
-  expect_same_bits(r);
-  EXPECT_EQ(ta.formed, tb.formed);
-  EXPECT_EQ(ta.ruptured, tb.ruptured);
-  auto near = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * (std::fabs(a) + std::fabs(b)) + 1e-300; };
-  EXPECT_TRUE(near(ta.damp_n, tb.damp_n)) << ta.damp_n << " " << tb.damp_n;
-  EXPECT_TRUE(near(ta.damp_t, tb.damp_t));
-  EXPECT_TRUE(near(ta.slip, tb.slip));
-  EXPECT_TRUE(near(ta.e_bb, tb.e_bb));
-  EXPECT_TRUE(near(ta.e_bf, tb.e_bf));
-  if (wet && switched) {
+  const bool distance = c.law.bridge.formation == capillary::Formation::distance;
+  if (wet && distance) {
     EXPECT_GT(sim.ledger().e_bf, 0.0);  // bridges did form apart in the 300 steps
   }
-  if (sample) {
-    EXPECT_TRUE(near(ta.vxx, tb.vxx));
-    EXPECT_TRUE(near(ta.vyy, tb.vyy));
-    EXPECT_TRUE(near(ta.vxy, tb.vxy));
-  }
+  for (const contact::KernelTable* kernel : simd_kernels_here())
+    for (bool sample : {false, true}) {
+      SCOPED_TRACE(fmt::format("{} sample {}", kernel->name, sample));
+      ForceParams fa = sim.force_params(), fb = sim.force_params();
+      fa.simd = false;
+      fb.kernel = kernel;
+      const TwoPasses r = two_passes(sim, fa, fb, sample);
+      const PairList& la = r.la;
+      const StepTotals &ta = r.ta, &tb = r.tb;
+      EXPECT_GT(la.size(), 1000u);
+      std::size_t touching = 0, bridged = 0;
+      for (std::size_t q = 0; q < la.size(); ++q) {
+        touching += la.flags[q] & pairflag::contact;
+        bridged += (la.flags[q] & pairflag::bridge) ? 1 : 0;
+      }
+      EXPECT_GT(touching, 100u);
+      if (wet) {
+        EXPECT_GT(bridged, 100u);
+      }
+      expect_same_bits(r);
+      EXPECT_EQ(ta.formed, tb.formed);
+      EXPECT_EQ(ta.ruptured, tb.ruptured);
+      auto near = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * (std::fabs(a) + std::fabs(b)) + 1e-300; };
+      EXPECT_TRUE(near(ta.damp_n, tb.damp_n)) << ta.damp_n << " " << tb.damp_n;
+      EXPECT_TRUE(near(ta.damp_t, tb.damp_t));
+      EXPECT_TRUE(near(ta.slip, tb.slip));
+      EXPECT_TRUE(near(ta.e_bb, tb.e_bb));
+      EXPECT_TRUE(near(ta.e_bf, tb.e_bf));
+      if (sample) {
+        EXPECT_TRUE(near(ta.vxx, tb.vxx));
+        EXPECT_TRUE(near(ta.vyy, tb.vyy));
+        EXPECT_TRUE(near(ta.vxy, tb.vxy));
+      }
+    }
+  return contact::law_choice(c.law);
 }
 
 }  // namespace
 
+TEST(SimdKernel, LawKeysNameEveryCompiledModel) {
+  // every model of the laws has its config string, so the enumeration below reaches it
+  EXPECT_EQ(choices("material.slip_rule").size(), static_cast<std::size_t>(laws::kSlipRules));
+  EXPECT_EQ(choices("material.normal_law").size(), static_cast<std::size_t>(laws::kNormalModels));
+}
+
 TEST(SimdKernel, BitIdenticalToTheScalarReference) {
   if (simd_kernels_here().empty()) GTEST_SKIP() << "no SIMD pair loop compiled in (WETDEM_SIMD=scalar) or none runs here";
-  for (const contact::KernelTable* kernel : simd_kernels_here())
+  std::set<int> compiled;  // the laws::Choice of each case: every compiled loop must be reached
   for (bool periodic : {false, true})
     for (bool wet : {false, true})
-      for (bool sample : {false, true})
-        for (const char* rule : {"scaled", "luding", "untruncated"})
-          for (bool switched : {false, true}) {
-            if (switched && !wet) continue;
-            SCOPED_TRACE(fmt::format("{} periodic {} wet {} sample {} rule {} distance+net {}", kernel->name, periodic,
-                                     wet, sample, rule, switched));
-            compare(kernel, periodic, wet, sample, rule, switched);
-          }
+      for (const auto& laws : law_settings(wet)) {
+        SCOPED_TRACE(fmt::format("periodic {} wet {} {}", periodic, wet, fmt::join(laws, " ")));
+        compiled.insert(compare_all(periodic, wet, laws));
+      }
+  EXPECT_EQ(compiled.size(), static_cast<std::size_t>(laws::kChoices));
 }
 
 TEST(SimdKernel, PrefetchingAheadChangesNoBit) {
