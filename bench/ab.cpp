@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "contact/kernel_table.hpp"
 #include "scenarios.hpp"
 
 using namespace wetdem;

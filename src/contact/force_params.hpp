@@ -22,9 +22,6 @@ struct PairLaws {
   double dt = 0.0;
 };
 
-/// The compiled pair loop's choice for these laws (laws::Choice, the index of KernelTable::fn).
-constexpr int law_choice(const PairLaws& law) { return laws::choice_index(law.tangential.rule, law.normal.model); }
-
 }  // namespace wetdem::contact
 
 namespace wetdem {

@@ -1,6 +1,8 @@
 // The force pass (see force_pass.hpp for the phases and the energy accounting).
 #include "contact/force_pass.hpp"
 
+#include "contact/kernel_table.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <optional>

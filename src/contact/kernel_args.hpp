@@ -58,22 +58,5 @@ using KernelFn = void (*)(const KernelArgs&, std::int32_t q0, std::int32_t q1, S
 using PackFn = void (*)(HotParticle* h, const double* x, const double* y, const double* vx, const double* vy,
                         const double* w, const double* d, std::size_t lo, std::size_t hi);
 
-/// The variants of one instruction set, indexed [periodic][capillary][sample][law choice]
-/// (laws::Choice: slip rule and normal model; contact::law_choice), and the packing of the
-/// records its loops read.
-struct KernelTable {
-  const char* name;  ///< "avx512", "avx2", "neon", "scalar"
-  int width;         ///< pairs per pack
-  KernelFn fn[2][2][2][laws::kChoices];
-  PackFn pack;  ///< fills the records its loops read; nullptr for the reference (it reads the arrays)
-};
-
-// Defined by the translation units of src/contact/arch/ that the build compiles (CMake
-// option WETDEM_SIMD); each returns nullptr when the running CPU lacks its instructions.
-const KernelTable* kernels_scalar();
-const KernelTable* kernels_avx512();
-const KernelTable* kernels_avx2();
-const KernelTable* kernels_neon();
-
 }  // namespace contact
 }  // namespace wetdem

@@ -20,7 +20,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "contact/kernel_args.hpp"
+#include "contact/kernel_table.hpp"
 #include "neighbor/domain.hpp"
 #include "contact/pair_eval.hpp"
 #include "core/simd.hpp"

@@ -15,9 +15,11 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "contact/force_pass.hpp"
+#include "contact/kernel_table.hpp"
 #include "io/config.hpp"
 #include "support/test_support.hpp"
 
@@ -53,6 +55,20 @@ void expect_same_bits(const TwoPasses& r) {
   EXPECT_TRUE(same(r.la.fdn, r.lb.fdn));
   EXPECT_TRUE(same(r.la.fdt, r.lb.fdt));
   EXPECT_EQ(r.la.flags, r.lb.flags);
+}
+
+/// Every field of the totals: the counts equal, the sums equal to rounding (the SIMD loops
+/// add them per lane, then the lanes).
+void expect_same_totals(const StepTotals& ta, const StepTotals& tb) {
+  StepTotals::for_each_field(
+      [](const char* name, const auto& a, const auto& b) {
+        if constexpr (std::is_integral_v<std::remove_cvref_t<decltype(a)>>) {
+          EXPECT_EQ(a, b) << name;
+        } else {
+          EXPECT_LE(std::fabs(a - b), 1e-12 * (std::fabs(a) + std::fabs(b)) + 1e-300) << name << ": " << a << " " << b;
+        }
+      },
+      ta, tb);
 }
 
 /// The allowed strings of a choice key (the registry's list: a new model of a law is
@@ -124,18 +140,9 @@ int compare_all(bool periodic, bool wet, const std::vector<std::string>& laws) {
         EXPECT_GT(bridged, 100u);
       }
       expect_same_bits(r);
-      EXPECT_EQ(ta.formed, tb.formed);
-      EXPECT_EQ(ta.ruptured, tb.ruptured);
-      auto near = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * (std::fabs(a) + std::fabs(b)) + 1e-300; };
-      EXPECT_TRUE(near(ta.damp_n, tb.damp_n)) << ta.damp_n << " " << tb.damp_n;
-      EXPECT_TRUE(near(ta.damp_t, tb.damp_t));
-      EXPECT_TRUE(near(ta.slip, tb.slip));
-      EXPECT_TRUE(near(ta.e_bb, tb.e_bb));
-      EXPECT_TRUE(near(ta.e_bf, tb.e_bf));
+      expect_same_totals(ta, tb);
       if (sample) {
-        EXPECT_TRUE(near(ta.vxx, tb.vxx));
-        EXPECT_TRUE(near(ta.vyy, tb.vyy));
-        EXPECT_TRUE(near(ta.vxy, tb.vxy));
+        EXPECT_NE(ta.vxx, 0.0);  // the virial was summed
       }
     }
   return contact::law_choice(c.law);
@@ -206,7 +213,6 @@ TEST(SimdKernel, LeesEdwardsImagesAreBitIdenticalToTheScalarReference) {
       const StepTotals &ta = r.ta, &tb = r.tb;
       expect_same_bits(r);
       EXPECT_NE(ta.le_fx, 0.0);  // pairs across the boundary exist
-      EXPECT_NEAR(ta.le_fx, tb.le_fx, 1e-12 * std::fabs(ta.le_fx));
-      EXPECT_NEAR(ta.le_fy, tb.le_fy, 1e-12 * std::fabs(ta.le_fy) + 1e-300);
+      expect_same_totals(ta, tb);
     }
 }

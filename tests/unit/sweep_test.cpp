@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "contact/laws/law_models.hpp"
 #include "core/error.hpp"
 #include "support/test_support.hpp"
 #include "sweep/executor.hpp"

@@ -22,11 +22,12 @@
 // The per-pair laws used by the loops (willett_force, bridge_step) are written once over
 // the number type T (core/simd.hpp); the closed forms that set up a pair's constants
 // (S_max, E_c) are evaluated once per pair at neighbour rebuilds, in double. The
-// parameters, the rupture rules and the formation modes are in laws/law_params.hpp.
+// parameters are in laws/law_params.hpp, the rupture rules and the formation modes in
+// laws/law_models.hpp.
 #include <cmath>
 #include <numbers>
 
-#include "contact/laws/law_params.hpp"
+#include "contact/laws/law_models.hpp"
 #include "core/simd.hpp"
 
 namespace wetdem::capillary {

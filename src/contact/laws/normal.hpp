@@ -13,10 +13,10 @@
 // The model (NormalParams::model, config material.normal_law) is chosen inside these
 // functions: at compile time by the pair loops (normal_force<M>), at run time by everyone
 // else (the overloads without M). A new model is a value of NormalModel
-// (laws/law_params.hpp) and its case in each function here.
+// (laws/law_models.hpp) and its case in each function here.
 #include <type_traits>
 
-#include "contact/laws/law_params.hpp"
+#include "contact/laws/law_models.hpp"
 #include "core/simd.hpp"
 
 namespace wetdem::laws {

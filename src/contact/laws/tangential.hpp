@@ -38,8 +38,8 @@
 // kt ξ²/2 these account exactly for the trapezoid work of F_t on the contact.
 //
 // Written once over the number type T (core/simd.hpp): every branch is a select. The
-// parameters and the rule are in laws/law_params.hpp.
-#include "contact/laws/law_params.hpp"
+// parameters are in laws/law_params.hpp, the rules in laws/law_models.hpp.
+#include "contact/laws/law_models.hpp"
 #include "core/simd.hpp"
 
 namespace wetdem::laws {
