@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "contact/laws/law_models.hpp"
 #include "core/error.hpp"
 #include "support/test_support.hpp"
 #include "sweep/executor.hpp"
@@ -419,7 +420,7 @@ TEST(SweepExamples, WetStudySweepsExpandToTheirVariants) {
       config::parse_toml(r.config_text, c.file, t);
       const SimConfig s = resolve(t);
       EXPECT_TRUE(s.capillary) << r.name;
-      special += (s.mu == 0.0) + (s.restitution == 1.0) + (s.rupture_name == "paper_printed") + (s.diameter_m == 1e-3);
+      special += (s.mu == 0.0) + (s.restitution == 1.0) + (s.law.bridge.rupture == capillary::Rupture::paper_printed) + (s.diameter_m == 1e-3);
     }
     EXPECT_EQ(special, 14) << c.file;  // every run has exactly one of the studied changes
   }
