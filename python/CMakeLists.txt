@@ -25,3 +25,13 @@ set(WETDEM_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSIO
     CACHE STRING "Where `cmake --install` puts the wetdem Python package (relative to the prefix)")
 install(TARGETS _wetdem LIBRARY DESTINATION ${WETDEM_PYTHON_INSTALL_DIR}/wetdem)
 install(FILES ${_py_files} DESTINATION ${WETDEM_PYTHON_INSTALL_DIR}/wetdem)
+
+# wetdem_plot (the plot style and the paper's figures, pure Python) next to the module, so
+# that `from wetdem_plot import style` works wherever `import wetdem` does (the notebook,
+# a user's script with PYTHONPATH=build/<preset>/python or the installed prefix)
+file(GLOB _plot_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wetdem_plot/*.py)
+foreach(f ${_plot_files})
+  get_filename_component(n ${f} NAME)
+  configure_file(${f} ${CMAKE_CURRENT_BINARY_DIR}/wetdem_plot/${n} COPYONLY)
+endforeach()
+install(FILES ${_plot_files} DESTINATION ${WETDEM_PYTHON_INSTALL_DIR}/wetdem_plot)

@@ -29,6 +29,8 @@ import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+from wetdem_plot import style as ST  # noqa: E402
 
 
 def rest_state(exe, out, wet, p, seed):
@@ -47,6 +49,25 @@ def rest_state(exe, out, wet, p, seed):
     s = json.load(open(summ))
     reason = s["phases"][0]["reason"]
     return (float(last["e_el_n"]) + float(last["e_el_t"]), s["n_system"], float(last["p1"]), float(last["p2"]), reason)
+
+
+def figure(res):
+    """The figure from cohesion.json's content: E_el of the dry packs at rest against P,
+    the unconfined wet pack's level and the crossing P*."""
+    import matplotlib.pyplot as plt
+    ST.apply()
+    fig, ax = plt.subplots(figsize=ST.size(2.8))
+    ax.loglog(res["p_dry"], res["e_el_dry_per_particle"], "s-", color=ST.DRY_COLOR, label="dry pack at rest")
+    ax.axhline(res["e_el_wet_unconfined_mean"], color=ST.WET_COLOR,
+               label=f"unconfined wet pack ($P_{{\\rm init}}$ = {res['p_init_unconfined_wet']:g})")
+    pstar = res["p_star"]
+    if pstar is not None and np.isfinite(pstar):
+        ax.axvline(pstar, color=ST.CROSS_COLOR, ls=":", label=f"$P^*$ = {pstar:.3g}")
+    ax.set_xlabel(ST.label(r"P_{\rm init}", ST.P_UNIT, "confining pressure"))
+    ax.set_ylabel(ST.label(r"E_{\rm el}/N", ST.E_UNIT, "elastic energy per particle"))
+    ax.set_title("internal cohesion as a confining pressure")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.25), borderaxespad=0.0)
+    return fig
 
 
 def main():
@@ -116,21 +137,9 @@ def main():
     }
     json.dump(res, open(os.path.join(out, "cohesion.json"), "w"), indent=1)
 
-    import matplotlib.pyplot as plt
-    plt.rcParams.update({"font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "legend.fontsize": 7,
-                         "xtick.labelsize": 7, "ytick.labelsize": 7})
-    fig, ax = plt.subplots(figsize=(3.4, 2.8))
-    ax.loglog(pdry, e_dry, "ks-", label="dry pack at rest")
-    ax.axhline(ew, color="tab:blue", label=f"unconfined wet pack ($P_{{\\rm init}}$ = {a.p_free:g})")
-    if np.isfinite(pstar):
-        ax.axvline(pstar, color="tab:red", ls="--", label=f"$P^*$ = {pstar:.3g}")
-    ax.set_xlabel(r"confining pressure $P_{\rm init}$ ($\bar m/\tau_c^{2}$)")
-    ax.set_ylabel(r"elastic energy per particle $E_{\rm el}/N$ ($\bar m\,\bar d^{2}/\tau_c^{2}$)")
-    ax.set_title("internal cohesion as a confining pressure")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "cohesion.png"), dpi=130)
-    fig.savefig(os.path.join(out, "cohesion.pdf"))
+    fig = figure(res)
+    ST.save(fig, os.path.join(out, "cohesion.png"))
+    ST.save(fig, os.path.join(out, "cohesion.pdf"))
     print(json.dumps(res, indent=1))
 
 

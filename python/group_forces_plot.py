@@ -1,17 +1,52 @@
 #!/usr/bin/env python3
 """group_forces_plot.py RUN --out PNG: what the walls of a user-built cell feel.
 
-From a run's timeseries.csv (the `particles` scenario, or any run): the x and y forces of
-the system on the `driven` and `fixed` groups (columns driven_fx, driven_fy, fixed_fx,
-fixed_fy) against time, their sum (minus the rate of change of the pack's momentum), and
-the cumulative work of the driven group (driven_work). docs/experiments/particles.md.
+From a run's timeseries.csv (the `particles` scenario, or any run): the x forces of the
+system on the `driven` and `fixed` groups (columns driven_fx, fixed_fx) against time,
+their sum (minus the rate of change of the pack's momentum), and the cumulative work of
+the driven group (driven_work) against the losses (e_l_direct + e_bb).
+docs/experiments/particles.md. The style is wetdem_plot.style's (one column wide).
 """
 import argparse
 import os
 import sys
 
-import numpy as np
-import pandas as pd
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+import numpy as np  # noqa: E402
+
+from wetdem_plot import style as ST  # noqa: E402
+
+COLUMNS = ["t", "driven_fx", "fixed_fx", "driven_work", "e_l_direct", "e_bb"]
+
+
+def figure(t):
+    """The figure from a table with COLUMNS (a DataFrame or a dict of arrays)."""
+    import matplotlib.pyplot as plt
+    ST.apply()
+    c = {k: np.asarray(t[k], dtype=float) for k in COLUMNS}
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=ST.size(4.6))
+    ax.plot(c["t"], c["driven_fx"], lw=0.8, color=ST.DRIVEN_COLOR, label="driven (top row)")
+    ax.plot(c["t"], c["fixed_fx"], lw=0.8, color=ST.FIXED_COLOR, label="fixed (bottom row)")
+    ax.plot(c["t"], c["driven_fx"] + c["fixed_fx"], lw=0.6, color=ST.SUM_COLOR, label="sum")
+    ax.axhline(0, color="k", lw=0.4)
+    ax.set_xlabel(ST.label("t", ST.T_UNIT, "time"))
+    ax.set_ylabel(ST.label("F_x", ST.F_UNIT, "force of the pack\non the row,"))
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=3, borderaxespad=0.0)
+    late = c["t"] > 0.5 * np.nanmax(c["t"])
+    ax.set_title(f"(a) shear force; mean over the second half: driven {np.mean(c['driven_fx'][late]):.3f}, "
+                 f"fixed {np.mean(c['fixed_fx'][late]):.3f}", fontsize=7)
+    bx.plot(c["t"], c["driven_work"], lw=1.0, color=ST.DRIVEN_COLOR, label=r"work of the driven row $W$")
+    bx.plot(c["t"], c["e_l_direct"] + c["e_bb"], lw=1.0, ls="--", color=ST.E_L_COLOR,
+            label=r"losses $E_{\rm l} + E_{\rm bb}$")
+    bx.set_xlabel(ST.label("t", ST.T_UNIT, "time"))
+    bx.set_ylabel(ST.label("", ST.E_UNIT, "cumulative energy"))
+    bx.legend(loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=2, borderaxespad=0.0)
+    bx.set_title("(b) the driven row's work and where it went", fontsize=7)
+    fig.subplots_adjust(hspace=0.95)
+    ST.fold_offsets(fig)
+    return fig
 
 
 def main(argv=None):
@@ -19,30 +54,10 @@ def main(argv=None):
     ap.add_argument("run")
     ap.add_argument("--out", required=True)
     a = ap.parse_args(argv)
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import pandas as pd
 
     t = pd.read_csv(os.path.join(a.run, "timeseries.csv"))
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(6.8, 3.2))
-    ax.plot(t["t"], t["driven_fx"], lw=0.8, label="driven (top), x")
-    ax.plot(t["t"], t["fixed_fx"], lw=0.8, label="fixed (bottom), x")
-    ax.plot(t["t"], t["driven_fx"] + t["fixed_fx"], lw=0.6, color="0.5", label="sum")
-    ax.axhline(0, color="k", lw=0.4)
-    ax.set_xlabel("t (τc)")
-    ax.set_ylabel("force of the pack on the group")
-    ax.legend(fontsize=7, frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=3)
-    late = t[t["t"] > 0.5 * t["t"].max()]
-    ax.set_title(f"(a) mean over the second half: driven {late['driven_fx'].mean():.3f}, "
-                 f"fixed {late['fixed_fx'].mean():.3f}", fontsize=7)
-    bx.plot(t["t"], t["driven_work"], lw=1.0, label="driven_work")
-    bx.plot(t["t"], t["e_l_direct"] + t["e_bb"], lw=1.0, ls="--", label="losses e_l_direct + e_bb")
-    bx.set_xlabel("t (τc)")
-    bx.set_ylabel("cumulative energy")
-    bx.legend(fontsize=7, frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=1)
-    bx.set_title("(b) the driven wall's work and where it went", fontsize=7)
-    fig.tight_layout()
-    fig.savefig(a.out, dpi=200)
+    ST.save(figure(t), a.out)
     print(f"wrote {a.out}")
     return 0
 

@@ -32,27 +32,9 @@ from . import fits as F  # noqa: E402
 from . import stats as S  # noqa: E402
 from .data import DataError, truthy  # noqa: E402
 
-COLUMN_IN = 3.4  # one journal column (inches)
-STYLE = {"font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "legend.fontsize": 7, "xtick.labelsize": 7,
-         "ytick.labelsize": 7, "lines.markersize": 4, "errorbar.capsize": 2, "legend.frameon": False,
-         "savefig.dpi": 300}
-MIN_FONT_PT = 7
-E_UNIT = r"$\bar m\,\bar d^{2}/\tau_c^{2}$"
-P_UNIT = r"$\bar m/\tau_c^{2}$"
-D2_UNIT = r"$\bar d^{2}$"
-WET = dict(color="tab:red", marker="o", label="wet")
-DRY = dict(color="black", marker="s", label="dry")
-PHASE_STYLE = {
-    "shear_servo": ("tab:orange", "phase A: top wall under $P_{\\rm init}$"),
-    "shear_fixed": ("tab:blue", "phase B: both walls fixed"),
-    "measure": ("tab:green", "measured cycles"),
-}
-CHANNELS = [
-    ("e_bb", r"$E_{\rm bb}$ bridge rupture", "tab:blue"),
-    ("e_damp_n", r"normal damping", "tab:orange"),
-    ("e_damp_t", r"tangential damping", "tab:green"),
-    ("e_slip", r"Coulomb slip", "tab:purple"),
-]
+from . import style as ST  # noqa: E402
+from .style import (CHANNELS, COLUMN_IN, D2_UNIT, DRY, E_RATE_UNIT, E_UNIT, MIN_FONT_PT, P_UNIT,  # noqa: E402,F401
+                    PHASE_STYLE, STYLE, WET)
 
 
 def shown(p):
@@ -68,7 +50,6 @@ ERRBAR = ("Error bars: the standard error of each point (vertical: of the energy
 FITS = ("dashed lines: weighted least-squares fits (weights 1/σ², σ the error bar; unweighted where errors "
         "are missing), slope and intercept ± their standard errors (scaled by sqrt(χ²/dof) when it exceeds 1), "
         "r² and χ²/dof in the legend")
-E_RATE_UNIT = r"$\bar m\,\bar d^{2}/\tau_c^{3}$"
 
 
 class Context:
@@ -80,7 +61,7 @@ class Context:
         self.keep = keep  # keep the figures open in self.figures (tests inspect them)
         self.figures = {}
         self.captions = {}
-        plt.rcParams.update(STYLE)
+        ST.apply()
         self.fits = {"units": "per cycle (totals over the pack)" if totals else "per cycle per system particle",
                      "x": "p_cf_mean (measure-cycle mean of P_cf)"}
 
@@ -106,11 +87,11 @@ class Context:
 
     def save(self, fig, name):
         os.makedirs(self.outdir, exist_ok=True)
+        ST.fold_offsets(fig)
         out = []
         for ext in self.formats:
             p = os.path.join(self.outdir, f"{name}.{ext}")
-            kw = {"metadata": {"CreationDate": None}} if ext == "pdf" else {"dpi": 300}
-            fig.savefig(p, bbox_inches="tight", **kw)
+            ST.save(fig, p)
             out.append(p)
         if self.keep:
             self.figures[name] = fig
@@ -346,7 +327,7 @@ def _alpha_panel(ax, prof, ctx, title):
     if prof.get("per_time", False):
         ax.set_ylabel(r"$E_{\rm bb}$ rate" + who + f" ({E_RATE_UNIT})", color="tab:blue")
     else:
-        ax.set_ylabel(r"$E_{\rm bb}$ per α bin per cycle" + who + f" ({E_UNIT})", color="tab:blue")
+        ax.set_ylabel(r"$E_{\rm bb}$ per cycle" + who + f"\nin the α bin ({E_UNIT})", color="tab:blue")
     ax.tick_params(axis="y", colors="tab:blue")
     ax2 = ax.twinx()
     ax2.errorbar(prof["alpha"], prof["d2"], yerr=prof["d2_se"], color="tab:red", marker="s", ms=4, capsize=2, label=r"$D^2_{\rm min}$")

@@ -22,13 +22,11 @@ from matplotlib.collections import EllipseCollection, LineCollection
 from matplotlib.colors import Normalize
 from matplotlib.lines import Line2D
 
-# colours, also used by the tests to find the walls in a picture
-WALL_DRIVEN = "#8a8a8a"   # top/bottom walls (moving) and driven particles
-WALL_FIXED = "#bdbdbd"    # side walls and fixed particles
-CHAIN = "#000000"
-BRIDGE = "#1565c0"
-ARROW = "#c62828"
-CMAP = "YlOrRd"
+# colours of the house palette (wetdem_plot.style), also used by the tests to find the
+# walls in a picture: WALL_DRIVEN top/bottom walls (moving) and driven particles,
+# WALL_FIXED side walls and fixed particles
+from wetdem_plot.style import ARROW, BRIDGE, CHAIN, WALL_DRIVEN, WALL_FIXED  # noqa: E402,F401
+from wetdem_plot.style import FORCE_CMAP as CMAP  # noqa: E402
 
 GROUP_SYSTEM, GROUP_FIXED, GROUP_DRIVEN = 0, 1, 2
 
