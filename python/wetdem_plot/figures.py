@@ -66,7 +66,8 @@ class Context:
                      "x": "p_cf_mean (measure-cycle mean of P_cf)"}
 
     def elabel(self, sym):
-        return f"{sym} per cycle" + ("" if self.totals else " per particle") + f" ({E_UNIT})"
+        # two lines: one fits beside a panel 1.3 in high, one column wide
+        return f"{sym} per cycle" + ("" if self.totals else " per particle") + f"\n({E_UNIT})"
 
     def energy(self, t, col):
         """(mean, stderr) of an energy column of sweep.csv, or of a seed-pooled table
@@ -464,7 +465,7 @@ def fig_budget_channels(t, ctx):
         axf.set_ylim(0, 1)
         axf.set_xlabel(rf"$P_{{\rm cf}}$ ({P_UNIT})")
         axf.tick_params(axis="x", labelrotation=45)
-    axes[0][0].set_ylabel(ctx.elabel("energy").replace(" per cycle", "\nper cycle"))
+    axes[0][0].set_ylabel(ctx.elabel("energy"))
     axes[1][0].set_ylabel("fraction of the losses")
     fig.legend(list(handles.values()), list(handles.keys()), loc="upper center", bbox_to_anchor=(0.5, 0.02), ncol=2,
                fontsize=7, frameon=False)

@@ -1,0 +1,283 @@
+#!/usr/bin/python3
+"""make_doc_figures.py: every figure under docs/images, from the tables in docs/data.
+
+Why: a figure in the docs must show what the current plot code draws from data anyone
+can check. Each figure here is drawn by the project's own plotting code (wetdem_plot,
+lees_edwards_plot.py, group_forces_plot.py) from a small result table kept in docs/data/
+(docs/data/README.md says which run or sweep made each table and the command that
+remakes it). tests/python/test_doc_figures.py redraws every figure into a temporary
+folder and fails when a committed PNG differs (a stale image), and when a PNG under
+docs/images is neither made here nor listed in NOT_MADE with the reason.
+
+  /usr/bin/python3 scripts/make_doc_figures.py              # redraw into docs/images
+  /usr/bin/python3 scripts/make_doc_figures.py --out DIR    # redraw into DIR (same layout)
+  /usr/bin/python3 scripts/make_doc_figures.py --check      # exit 1 when a committed PNG is stale
+  /usr/bin/python3 scripts/make_doc_figures.py --collect quick_sweep=SWEEP_DIR
+        couette=RUN_DIR le_mu_i=SWEEP_DIR                   # refresh docs/data from fresh outputs
+
+Deterministic: Agg backend, fixed fonts (wetdem_plot.style), PNGs without metadata.
+"""
+import argparse
+import csv
+import json
+import os
+import shutil
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PY = os.path.join(ROOT, "python")
+DATA = os.path.join(ROOT, "docs", "data")
+IMAGES = os.path.join(ROOT, "docs", "images")
+os.environ["MPLBACKEND"] = "Agg"
+sys.path.insert(0, PY)
+
+# PNGs under docs/images that this script does not draw, and why (the test requires every
+# other PNG to be drawn here)
+NOT_MADE = {
+    "reproduction/fig3_paper_protocol_wet.png":
+        "the paper's full protocol at P_init = 0.2 (examples/paper_wet.toml, 78.9M steps, ≈ 24 min on one core); "
+        "its outputs are not in the repository",
+    "reproduction/model_study_fig5_distance_net.png":
+        "the model study (examples/model_study_sweep.toml, 180 runs, ≈ 40 min on 2 free cores); not in the repository",
+    "reproduction/model_study_fig6_distance_net.png":
+        "the model study (examples/model_study_sweep.toml, 180 runs); not in the repository",
+    "reproduction/model_study_fig6_paper.png":
+        "the model study (examples/model_study_sweep.toml, 180 runs); not in the repository",
+    "reproduction/fig_shear_rate.png":
+        "the shear-rate study (examples/shear_rate_sweep.toml, 18 runs up to T = 10000); not in the repository",
+    "reproduction/cohesion.png":
+        "python/cohesion.py's 24 compression runs (cohesion.json); not in the repository",
+    "experiments/packing_cell.png":
+        "a picture of the model study's final_state.csv in a fresh cell (wetdem render); not in the repository",
+    "default_run.png":
+        "a wetdem render picture of the default run's last snapshot (docs/visualization.md, 'The README picture')",
+    "experiments/couette_picture.png":
+        "a wetdem render picture of the Couette run's last snapshot (docs/experiments/particles.md)",
+}
+
+QUICK = os.path.join(DATA, "quick_sweep")
+SWEEP_FIGS = ["fig3_pressure_cycles", "fig4_ediss_vs_pcf", "fig5_ebb_el_vs_pcf", "fig6_alpha", "fig7_d2min_vs_pcf",
+              "fig_budget_channels"]
+# drawn here once their data is collected (--collect quick_sweep=DIR after `wetdem sweep
+# examples/quick_sweep.toml --jobs 2 --out DIR`, ≈ 6 min on 2 free cores); until then the
+# check reports them as pending, not as current
+PENDING = {f"reproduction/{n}.png": "docs/data/quick_sweep" for n in SWEEP_FIGS}
+COUETTE = os.path.join(DATA, "couette_timeseries.csv")
+LE = os.path.join(DATA, "lees_edwards.json")
+
+
+def _sweep_figures(outdir):
+    """The quick sweep's figures (wetdem plot's code) from docs/data/quick_sweep."""
+    import plot_paper as PP
+    from wetdem_plot import figures as FIG
+    from wetdem_plot.data import Sweep
+    if not os.path.isfile(os.path.join(QUICK, "sweep.csv")):
+        return {}
+    tmp = tempfile.mkdtemp(prefix="wetdem_docfig_")
+    try:
+        ctx = FIG.Context(tmp, formats=("png",), log=lambda s: None)
+        sweep = Sweep(QUICK)
+        t = sweep.complete()
+        PP.plot_sweep_subset(sweep, t, ctx, set(SWEEP_FIGS), None)
+        out = {}
+        for name in SWEEP_FIGS:
+            src = os.path.join(tmp, name + ".png")
+            if os.path.exists(src):
+                dst = os.path.join(outdir, "reproduction", name + ".png")
+                os.makedirs(os.path.dirname(dst), exist_ok=True)
+                shutil.move(src, dst)
+                out["reproduction/" + name + ".png"] = dst
+        return out
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _couette(outdir):
+    import group_forces_plot as GF
+    from wetdem_plot import style as ST
+    if not os.path.isfile(COUETTE):
+        return {}
+    with open(COUETTE) as f:
+        rows = list(csv.DictReader(f))
+    t = {k: [float(r[k]) for r in rows] for k in GF.COLUMNS}
+    dst = os.path.join(outdir, "experiments", "couette_forces.png")
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    ST.save(GF.figure(t), dst)
+    return {"experiments/couette_forces.png": dst}
+
+
+def _lees_edwards(outdir):
+    import lees_edwards_plot as LEP
+    from wetdem_plot import style as ST
+    if not os.path.isfile(LE):
+        return {}
+    with open(LE) as f:
+        res = json.load(f)
+    dst = os.path.join(outdir, "experiments", "lees_edwards.png")
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    ST.save(LEP.figure(res), dst)
+    return {"experiments/lees_edwards.png": dst}
+
+
+MAKERS = [_sweep_figures, _couette, _lees_edwards]
+
+
+def make_all(outdir):
+    """{relative png path: written file} for every figure whose data is in docs/data."""
+    import matplotlib.pyplot as plt
+    out = {}
+    for mk in MAKERS:
+        out.update(mk(outdir))
+        plt.close("all")
+    return out
+
+
+def pixels(path):
+    """The PNG's pixels (compression and metadata do not count)."""
+    import matplotlib.image as mpimg
+    return mpimg.imread(path)
+
+
+def same_image(a, b):
+    import numpy as np
+    pa, pb = pixels(a), pixels(b)
+    return pa.shape == pb.shape and np.array_equal(pa, pb)
+
+
+def committed_pngs():
+    out = []
+    for d, _, files in os.walk(IMAGES):
+        for f in files:
+            if f.endswith(".png"):
+                out.append(os.path.relpath(os.path.join(d, f), IMAGES).replace(os.sep, "/"))
+    return sorted(out)
+
+
+def check():
+    """Problems: stale, missing or unaccounted-for PNGs ([] when all is well)."""
+    problems = []
+    with tempfile.TemporaryDirectory(prefix="wetdem_docfig_check_") as tmp:
+        made = make_all(tmp)
+        for rel, p in sorted(made.items()):
+            ref = os.path.join(IMAGES, rel)
+            if not os.path.exists(ref):
+                problems.append(f"{rel}: drawn from docs/data but not committed under docs/images")
+            elif not same_image(ref, p):
+                problems.append(f"{rel}: stale (the committed PNG differs from what the code draws from docs/data; "
+                                f"run /usr/bin/python3 scripts/make_doc_figures.py)")
+        for rel in committed_pngs():
+            if rel in PENDING and rel not in made and not os.path.exists(os.path.join(ROOT, PENDING[rel])):
+                continue  # pending(): its data is not collected yet
+            if rel not in made and rel not in NOT_MADE:
+                problems.append(f"{rel}: not drawn by scripts/make_doc_figures.py and not listed in its NOT_MADE")
+        for rel in NOT_MADE:
+            if rel in made:
+                problems.append(f"{rel}: listed in NOT_MADE but drawn")
+    return problems
+
+
+def pending():
+    """The PNGs whose data is not collected yet: {png: the docs/data path it needs}."""
+    return {rel: d for rel, d in PENDING.items() if not os.path.exists(os.path.join(ROOT, d))}
+
+
+# ------------------------------------------------------------------ collecting docs/data
+
+def _short(v, digits):
+    try:
+        x = float(v)
+    except ValueError:
+        return v
+    return v if digits is None or not x == x or x in (float("inf"), float("-inf")) else f"{x:.{digits}g}"
+
+
+def _copy_csv(src, dst, columns=None, every=1, digits=None):
+    """src CSV into dst, keeping `columns` (all when None), every `every`-th row (and the
+    last) and numbers to `digits` significant digits (all when None)."""
+    with open(src) as f:
+        rows = list(csv.reader(f))
+    head, body = rows[0], rows[1:]
+    idx = list(range(len(head))) if columns is None else [head.index(c) for c in columns]
+    keep = [r for k, r in enumerate(body) if k % every == 0 or k == len(body) - 1]
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    with open(dst, "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow([head[i] for i in idx])
+        for r in keep:
+            w.writerow([_short(r[i], digits) for i in idx])
+
+
+def collect_quick_sweep(src):
+    """sweep.csv and what each figure reads from the runs: summary.json and cycles.csv of
+    every run (the seed pooling), config.toml, alpha_bins.csv of the wet runs at the
+    lowest and highest P_init (Fig. 6), and step + p_cf of the timeseries of the run Fig. 3
+    shows."""
+    import plot_paper as PP
+    from wetdem_plot.data import Sweep
+    if os.path.isdir(QUICK):
+        shutil.rmtree(QUICK)
+    os.makedirs(QUICK)
+    shutil.copy(os.path.join(src, "sweep.csv"), QUICK)
+    sweep = Sweep(src)
+    t = sweep.complete()
+    fig3 = PP.choose_fig3_run(sweep, None)
+    fig3_dir = fig3[0].name if isinstance(fig3, tuple) else None
+    fig6 = {r.name for _, _, runs in PP.fig6_groups(sweep, t) for r in runs}
+    for d in t["dir"]:
+        s, o = os.path.join(src, d), os.path.join(QUICK, d)
+        os.makedirs(o)
+        for f in ("summary.json", "config.toml", "cycles.csv"):
+            shutil.copy(os.path.join(s, f), o)
+        if d in fig6:
+            shutil.copy(os.path.join(s, "alpha_bins.csv"), o)
+        if d == fig3_dir:
+            _copy_csv(os.path.join(s, "timeseries.csv"), os.path.join(o, "timeseries.csv"), ["step", "p_cf"],
+                      digits=6)
+
+
+def collect_couette(src):
+    import group_forces_plot as GF
+    _copy_csv(os.path.join(src, "timeseries.csv"), COUETTE, GF.COLUMNS, every=2, digits=6)
+
+
+def collect_le(src):
+    import lees_edwards_plot as LEP
+    res = LEP.compute(src)
+    os.makedirs(DATA, exist_ok=True)
+    with open(LE, "w") as f:
+        json.dump(res, f, indent=1)
+        f.write("\n")
+
+
+COLLECT = {"quick_sweep": collect_quick_sweep, "couette": collect_couette, "le_mu_i": collect_le}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="make_doc_figures.py", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", help="write the figures here (default docs/images)")
+    ap.add_argument("--check", action="store_true", help="compare with the committed PNGs; exit 1 when stale")
+    ap.add_argument("--collect", nargs="+", metavar="KIND=DIR", help=f"refresh docs/data ({', '.join(COLLECT)})")
+    a = ap.parse_args(argv)
+    if a.collect:
+        for item in a.collect:
+            kind, _, d = item.partition("=")
+            if kind not in COLLECT or not os.path.isdir(d):
+                ap.error(f"--collect {item}: KIND one of {', '.join(COLLECT)}, DIR an output directory")
+            COLLECT[kind](d)
+            print(f"collected {kind} from {d}")
+    if a.check:
+        problems = check()
+        for p in problems:
+            print(p, file=sys.stderr)
+        for rel, d in sorted(pending().items()):
+            print(f"pending: {rel} (its data, {d}, is not collected yet)")
+        print("make_doc_figures: " + ("stale or unaccounted figures" if problems else "every drawn figure is current"))
+        return 1 if problems else 0
+    for rel, p in sorted(make_all(a.out or IMAGES).items()):
+        print(f"wrote {os.path.relpath(p)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
