@@ -50,10 +50,6 @@ NOT_MADE = {
         "python/cohesion.py's 24 compression runs (cohesion.json); not in the repository",
     "experiments/packing_cell.png":
         "a picture of the model study's final_state.csv in a fresh cell (wetdem render); not in the repository",
-    "default_run.png":
-        "a wetdem render picture of the default run's last snapshot (docs/visualization.md, 'The README picture')",
-    "experiments/couette_picture.png":
-        "a wetdem render picture of the Couette run's last snapshot (docs/experiments/particles.md)",
 }
 
 QUICK = os.path.join(DATA, "quick_sweep")
@@ -120,7 +116,48 @@ def _lees_edwards(outdir):
     return {"experiments/lees_edwards.png": dst}
 
 
-MAKERS = [_sweep_figures, _couette, _lees_edwards]
+# pictures of one snapshot (wetdem render): docs/data/snapshots/NAME/ holds the run's
+# config.toml, summary.json, snapshots/index.csv (that snapshot's row) and its two .vtp
+# files gzipped; unpacked into a temporary NAME/ (the picture names the run by its folder)
+PICTURES = {
+    "couette": ("experiments/couette_picture.png", []),  # wetdem render couette --out ...
+    "default_run": ("default_run.png", ["--dpi", "130", "--palette"]),  # docs/visualization.md
+}
+SNAPSHOTS = os.path.join(DATA, "snapshots")
+PENDING.update({rel: f"docs/data/snapshots/{name}" for name, (rel, _) in PICTURES.items()})
+
+
+def _pictures(outdir):
+    import gzip
+    import render
+    out = {}
+    for name, (rel, args) in PICTURES.items():
+        src = os.path.join(SNAPSHOTS, name)
+        if not os.path.isdir(src):
+            continue
+        with tempfile.TemporaryDirectory(prefix="wetdem_docfig_") as tmp:
+            run = os.path.join(tmp, name)
+            for d, _, files in os.walk(src):
+                for f in files:
+                    rin = os.path.relpath(os.path.join(d, f), src)
+                    dst = os.path.join(run, rin[:-3] if rin.endswith(".gz") else rin)
+                    os.makedirs(os.path.dirname(dst), exist_ok=True)
+                    opener = gzip.open if rin.endswith(".gz") else open
+                    with opener(os.path.join(d, f), "rb") as fi, open(dst, "wb") as fo:
+                        fo.write(fi.read())
+            dst = os.path.join(outdir, rel)
+            os.makedirs(os.path.dirname(dst), exist_ok=True)
+            import contextlib
+            import io
+            with contextlib.redirect_stdout(io.StringIO()):
+                rc = render.main([run, "--out", dst] + args)
+            if rc != 0:
+                raise RuntimeError(f"render of {name} failed ({rc})")
+        out[rel] = dst
+    return out
+
+
+MAKERS = [_sweep_figures, _couette, _lees_edwards, _pictures]
 
 
 def make_all(outdir):
@@ -250,7 +287,30 @@ def collect_le(src):
         f.write("\n")
 
 
-COLLECT = {"quick_sweep": collect_quick_sweep, "couette": collect_couette, "le_mu_i": collect_le}
+def collect_snapshot(src):
+    """The last snapshot of a run (and what render reads besides) into
+    docs/data/snapshots/NAME, NAME the run folder's name (one of PICTURES)."""
+    import gzip
+    name = os.path.basename(os.path.normpath(src))
+    if name not in PICTURES:
+        raise SystemExit(f"--collect snapshot={src}: the folder's name must be one of {', '.join(PICTURES)}")
+    o = os.path.join(SNAPSHOTS, name)
+    if os.path.isdir(o):
+        shutil.rmtree(o)
+    os.makedirs(os.path.join(o, "snapshots"))
+    for f in ("config.toml", "summary.json"):
+        shutil.copy(os.path.join(src, f), o)
+    with open(os.path.join(src, "snapshots", "index.csv")) as f:
+        rows = f.read().splitlines()
+    with open(os.path.join(o, "snapshots", "index.csv"), "w") as f:
+        f.write(rows[0] + "\n" + rows[-1] + "\n")
+    for rel in rows[-1].split(",")[2:4]:
+        with open(os.path.join(src, rel), "rb") as fi, gzip.GzipFile(os.path.join(o, rel + ".gz"), "wb", mtime=0) as fo:
+            fo.write(fi.read())
+
+
+COLLECT = {"quick_sweep": collect_quick_sweep, "couette": collect_couette, "le_mu_i": collect_le,
+           "snapshot": collect_snapshot}
 
 
 def main(argv=None):
