@@ -117,8 +117,8 @@ def _lees_edwards(outdir):
 
 
 # pictures of one snapshot (wetdem render): docs/data/snapshots/NAME/ holds the run's
-# config.toml, summary.json, snapshots/index.csv (that snapshot's row) and its two .vtp
-# files gzipped; unpacked into a temporary NAME/ (the picture names the run by its folder)
+# config.toml, summary.json, cycles.csv, step and phase of timeseries.csv,
+# snapshots/index.csv (that snapshot's row) and its two .vtp files gzipped; unpacked into a temporary NAME/ (the picture names the run by its folder)
 PICTURES = {
     "couette": ("experiments/couette_picture.png", []),  # wetdem render couette --out ...
     "default_run": ("default_run.png", ["--dpi", "130", "--palette"]),  # docs/visualization.md
@@ -149,7 +149,11 @@ def _pictures(outdir):
             os.makedirs(os.path.dirname(dst), exist_ok=True)
             import contextlib
             import io
-            with contextlib.redirect_stdout(io.StringIO()):
+            import matplotlib
+            # what `wetdem render` draws: matplotlib's defaults, not the rcParams the plots set
+            with contextlib.redirect_stdout(io.StringIO()), matplotlib.rc_context():
+                matplotlib.rcdefaults()
+                matplotlib.use("Agg")
                 rc = render.main([run, "--out", dst] + args)
             if rc != 0:
                 raise RuntimeError(f"render of {name} failed ({rc})")
@@ -298,8 +302,11 @@ def collect_snapshot(src):
     if os.path.isdir(o):
         shutil.rmtree(o)
     os.makedirs(os.path.join(o, "snapshots"))
-    for f in ("config.toml", "summary.json"):
-        shutil.copy(os.path.join(src, f), o)
+    for f in ("config.toml", "summary.json", "cycles.csv"):
+        if os.path.exists(os.path.join(src, f)):
+            shutil.copy(os.path.join(src, f), o)
+    if os.path.exists(os.path.join(src, "timeseries.csv")):  # the phase of a step (the picture's heading)
+        _copy_csv(os.path.join(src, "timeseries.csv"), os.path.join(o, "timeseries.csv"), ["step", "phase"])
     with open(os.path.join(src, "snapshots", "index.csv")) as f:
         rows = f.read().splitlines()
     with open(os.path.join(o, "snapshots", "index.csv"), "w") as f:
