@@ -15,7 +15,14 @@ figures of Kovalcinova, Kondic et al. with Debian's numpy + matplotlib, headless
     fig_budget_channels    dissipation per channel (stacked) vs P_cf, wet and dry
     fig_shear_rate         E_diss vs P_cf per shear period (only when T varies; the other
                            figures then go to figures/T=<T>/ per period)
-  DIR is a run (has cycles.csv): fig3_pressure_cycles and fig6_alpha of that run.
+  DIR is a shear cell run (has cycles.csv): fig3_pressure_cycles and fig6_alpha of that run.
+
+Other scenarios (summary.json "scenario", or config.toml scenario.type) get their own
+figures, never the shear cell's:
+  lees_edwards run    le_strain: μ_eff, p and I against the strain (samples, cycle means,
+                      their mean ± standard error)
+  lees_edwards sweep  lees_edwards: μ_eff against I with a fit (python/lees_edwards_plot.py)
+  particles run       particles_energies: the stored energies and the ledger against time
 
 Points: the runs that differ only in scenario.seed are pooled into one point (mean over
 the seeds; error across the seeds when there are ≥ 2, else the run's error over its
@@ -39,6 +46,7 @@ import numpy as np  # noqa: E402
 
 from wetdem_plot import figures as FIG  # noqa: E402
 from wetdem_plot import pooled as POOL  # noqa: E402
+from wetdem_plot import scenario_figures as SCEN  # noqa: E402
 from wetdem_plot import stats as STATS  # noqa: E402
 from wetdem_plot.data import DataError, Run, Sweep, is_run_dir, is_sweep_dir, truthy  # noqa: E402
 
@@ -259,6 +267,16 @@ def log_fits(ctx, prefix=""):
                     + (f" ± {se:.3g}" if se is not None and np.isfinite(se) else ""))
 
 
+def _lees_edwards_sweep(d):
+    """The sweep's runs are Lees–Edwards boxes (sweep.csv has their keys or type)."""
+    p = os.path.join(d, "sweep.csv")
+    if not os.path.isfile(p):
+        return False
+    with open(p, encoding="utf-8") as f:
+        head = f.readline()
+    return "lees_edwards." in head
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="wetdem plot", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -284,7 +302,16 @@ def main(argv=None):
     ctx = FIG.Context(outdir, totals=a.totals, formats=formats, log=log)
     written = []
     try:
-        if is_sweep_dir(a.dir):
+        if is_sweep_dir(a.dir) and _lees_edwards_sweep(a.dir):
+            written += SCEN.fig_le_mu_i(a.dir, ctx)
+        elif not is_sweep_dir(a.dir) and SCEN.is_any_run_dir(a.dir) and SCEN.scenario_type(Run(a.dir)) != "shear_cell":
+            run = Run(a.dir)
+            kind = SCEN.scenario_type(run)
+            if kind == "lees_edwards":
+                written += SCEN.fig_le_strain(run, ctx)
+            else:
+                written += SCEN.fig_particles_energies(run, ctx)
+        elif is_sweep_dir(a.dir):
             sweep = Sweep(a.dir)
             t = sweep.complete()
             periods = np.unique(_num(t, "protocol.period")[np.isfinite(_num(t, "protocol.period"))]) if len(t) else []

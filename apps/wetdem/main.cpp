@@ -154,6 +154,7 @@ int main(int argc, char** argv) {
         opt.config_file_given = !cfg_file.empty();
       }
       opt.out_dir = out_dir;
+      opt.builtin_default = cfg_file.empty() && sets.empty() && from_opt->count() == 0;
       return wetdem::run_simulation(make_tree(cfg_file, sets), opt);
     }
     if (cfg->parsed() && markdown) {

@@ -89,7 +89,8 @@ def is_sweep_dir(d):
 class Run:
     """One run directory (`wetdem run --out DIR`).
 
-    .timeseries, .cycles, .alpha_bins, .final_state: DataFrames (None when absent);
+    .timeseries, .cycles, .alpha_bins, .final_state: DataFrames (None when absent), each
+    with its columns' units in .attrs["units"] (column -> unit, from summary.json);
     .summary: dict of summary.json; .config: dict of config.toml ({section: {key: value}});
     .path, .name; .cfg(section, key, default)."""
 
@@ -107,7 +108,12 @@ class Run:
     def _csv(self, name):
         def load():
             p = stream_path(os.path.join(self.path, name))
-            return read_csv(p) if p else None
+            df = read_csv(p) if p else None
+            if df is not None:
+                # summary.json "units": column -> unit of each file (docs/outputs.md)
+                units = ((self.summary or {}).get("units") or {}).get(name) or {}
+                df.attrs["units"] = {c: units[c] for c in df.columns if c in units}
+            return df
         return self._load(name, load)
 
     @property

@@ -4,6 +4,7 @@
 // totals), stored energies at the cycle boundaries, and means of sampled pressures,
 // counts and D²min. Rows are what cycles.csv and alpha_bins.csv contain.
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ struct CycleRow {
   double de_el_n = 0, de_el_t = 0, de_kin_rot = 0;
   std::int64_t n_formed = 0, n_ruptured = 0;
   double mean_bridges = 0, mean_contacts = 0, d2min_mean = 0;
+  /// A sheared periodic box's observables (the run layer fills them; NaN otherwise).
+  double strain = std::numeric_limits<double>::quiet_NaN(), shear_rate = std::numeric_limits<double>::quiet_NaN();
+  double mu_eff = std::numeric_limits<double>::quiet_NaN(), inertial_number = std::numeric_limits<double>::quiet_NaN();
+  double cohesion_number = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct BinRow {

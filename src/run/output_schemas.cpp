@@ -3,6 +3,7 @@
 #include "run/output_schemas.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -16,6 +17,21 @@ namespace wetdem::run {
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+// which runs have the columns of a capability (docs/outputs.md, "written by")
+const char* const kWallsScope = "runs with walls: shear cell";
+const char* const kBoxScope = "runs in a sheared periodic box: Lees–Edwards";
+const char* const kStressScope =
+    "runs with an area for the stress: shear cell, Lees–Edwards; particles with a periodic box or `domain.area`";
+
+template <class Row>
+Column<Row> with_walls(Column<Row> c) {
+  return needing(std::move(c), kWalls, kWallsScope);
+}
+template <class Row>
+Column<Row> with_stress(Column<Row> c) {
+  return needing(std::move(c), kStressArea, kStressScope);
+}
 
 Phase phase_from_name(const std::string& s) {
   for (int k = 0; k <= kLastPhase; ++k)
@@ -40,19 +56,19 @@ Column<TR> ts(std::string name, std::string unit, std::string meaning, std::stri
 /// A wall column: nan without walls.
 template <class F>
 Column<TR> wall(std::string name, std::string unit, std::string meaning, bool top, F get, std::string paper = "") {
-  return ts(std::move(name), std::move(unit), std::move(meaning), "", [top, get](const TR& r) -> double {
+  return needing(ts(std::move(name), std::move(unit), std::move(meaning), "", [top, get](const TR& r) -> double {
     const WallState* w = top ? r.top : r.bottom;
     return w ? get(*w) : kNan;
-  }, std::move(paper));
+  }, std::move(paper)), kWalls, kWallsScope);
 }
 
 /// A column of the sheared periodic box (nan for other scenarios).
 template <class F>
 Column<TR> box(std::string name, std::string unit, std::string meaning, std::string how, F get) {
-  return ts(std::move(name), std::move(unit), std::move(meaning), std::move(how), [get](const TR& r) -> double {
+  return needing(ts(std::move(name), std::move(unit), std::move(meaning), std::move(how), [get](const TR& r) -> double {
     const ShearBoxState* b = shear_box(r.sim);
     return b ? get(*b, r.sample) : kNan;
-  });
+  }), kShearBox, kBoxScope);
 }
 
 Schema<TR> make_timeseries() {
@@ -97,18 +113,18 @@ Schema<TR> make_timeseries() {
          [](const TR& r) { return r.sim.ledger().formed; }),
       ts("n_ruptured", "–", "cumulative ruptures", "", [](const TR& r) { return r.sim.ledger().ruptured; }),
       ts("max_overlap", "–", "largest overlap over the smaller diameter of its pair", "", [](const TR& r) { return r.stored.max_overlap; }),
-      ts("p1", P, "force of the system on the top wall particles along the outward normal of the wall shape, over Lx", "",
-         [](const TR& r) { return r.sample.p1; }, "P_1"),
-      ts("p2", P, "the same for the bottom wall", "", [](const TR& r) { return r.sample.p2; }, "P_2"),
-      ts("p_cf", P, "wall pressure", "(p1 + p2)/2", [](const TR& r) { return r.sample.p_cf; }, "P_cf"),
-      ts("p_stress", P, "pressure of the stress tensor (`sxx`, `syy`)", "(Π_xx + Π_yy)/2",
-         [](const TR& r) { return r.sample.p_stress; }, "pressure from the Cauchy stress tensor"),
-      ts("sxx", P, "stress tensor Π, xx (compression positive)",
+      with_walls(ts("p1", P, "force of the system on the top wall particles along the outward normal of the wall shape, over Lx", "",
+         [](const TR& r) { return r.sample.p1; }, "P_1")),
+      with_walls(ts("p2", P, "the same for the bottom wall", "", [](const TR& r) { return r.sample.p2; }, "P_2")),
+      with_walls(ts("p_cf", P, "wall pressure", "(p1 + p2)/2", [](const TR& r) { return r.sample.p_cf; }, "P_cf")),
+      with_stress(ts("p_stress", P, "pressure of the stress tensor (`sxx`, `syy`)", "(Π_xx + Π_yy)/2",
+         [](const TR& r) { return r.sample.p_stress; }, "pressure from the Cauchy stress tensor")),
+      with_stress(ts("sxx", P, "stress tensor Π, xx (compression positive)",
          "Π = (1/A)[Σ ℓ⊗F + Σ m v⊗v], ℓ = r_i − r_j for system pairs and centre → contact point for wall contacts, A = Lx × gap",
-         [](const TR& r) { return r.sample.sxx; }),
-      ts("sxy", P, "stress tensor Π, xy (symmetrised)", "as `sxx`", [](const TR& r) { return r.sample.sxy; }),
-      ts("syy", P, "stress tensor Π, yy", "as `sxx`", [](const TR& r) { return r.sample.syy; }),
-      ts("gap", "d̄", "interior height", "C_top − C_bot − d_wall", [](const TR& r) { return r.sample.gap; }),
+         [](const TR& r) { return r.sample.sxx; })),
+      with_stress(ts("sxy", P, "stress tensor Π, xy (symmetrised)", "as `sxx`", [](const TR& r) { return r.sample.sxy; })),
+      with_stress(ts("syy", P, "stress tensor Π, yy", "as `sxx`", [](const TR& r) { return r.sample.syy; })),
+      with_walls(ts("gap", "d̄", "interior height", "C_top − C_bot − d_wall", [](const TR& r) { return r.sample.gap; })),
       wall("top_y", "d̄", "top wall baseline C (y of the endpoints)", true, [](const WallState& w) { return w.base; }, "C"),
       wall("top_vy", "d̄/τc", "top baseline velocity (servo phases; 0 when fixed)", true, [](const WallState& w) { return w.vel; }),
       wall("top_fy", "force", "total vertical force of the system on the top wall", true, [](const WallState& w) { return w.force_y; }),
@@ -126,9 +142,10 @@ Schema<TR> make_timeseries() {
       ts("driven_fx", "force", "total force of the system on the particles of group `driven` (shear cell: the top and bottom walls), x",
          "Σ F_x over the driven particles", [](const TR& r) { return group_force(r.sim.particles(), Group::driven, true); }),
       ts("driven_fy", "force", "the same, y", "", [](const TR& r) { return group_force(r.sim.particles(), Group::driven, false); }),
-      ts("driven_work", E, "cumulative work of the driven particles on the system (in the shear cell and the particles scenario every boundary work, equal to `e_w`; 0 in a Lees–Edwards box, whose boundaries are its images)",
+      needing(ts("driven_work", E, "cumulative work of the driven particles on the system (in the shear cell and the particles scenario every boundary work, equal to `e_w`; not measured in a Lees–Edwards box, whose boundaries are its images)",
          "particles: Σ −½(F_old + F_new)·v dt over driven particles; shear cell: the walls' −½(F_y,old + F_y,new)(y_new − y_old), "
          "the same trapezoid", [](const TR& r) { return r.sim.scenario().driven_work(); }),
+              kDrivenWork, "runs that measure it: shear cell, particles"),
       box("strain", "–", "Lees–Edwards: the imposed shear strain γ", "Σ Δshift / ly",
           [](const ShearBoxState& b, const Sample&) { return b.strain; }),
       box("shear_rate", "1/τc", "Lees–Edwards: γ̇ of the last step", "Δγ / dt", [](const ShearBoxState& b, const Sample&) { return b.shear_rate; }),
@@ -160,14 +177,14 @@ Schema<CR> make_cycles() {
       identifying(phase),
       identifying(cm("start_step", "–", "first step of the cycle", "", &CR::start_step)),
       identifying(cm("end_step", "–", "last step of the cycle", "", &CR::end_step)),
-      cm("p1", P, "cycle mean of `p1`", "", &CR::p1),
-      cm("p2", P, "cycle mean of `p2`", "", &CR::p2),
-      cm("p_cf", P, "cycle mean of `p_cf`", "", &CR::p_cf, "P_cf"),
-      cm("p_stress", P, "cycle mean of `p_stress`", "", &CR::p_stress),
-      cm("sxx", P, "cycle mean of `sxx`", "", &CR::sxx),
-      cm("sxy", P, "cycle mean of `sxy`", "", &CR::sxy),
-      cm("syy", P, "cycle mean of `syy`", "", &CR::syy),
-      cm("gap", "d̄", "cycle mean of `gap`", "", &CR::gap),
+      with_walls(cm("p1", P, "cycle mean of `p1`", "", &CR::p1)),
+      with_walls(cm("p2", P, "cycle mean of `p2`", "", &CR::p2)),
+      with_walls(cm("p_cf", P, "cycle mean of `p_cf`", "", &CR::p_cf, "P_cf")),
+      with_stress(cm("p_stress", P, "cycle mean of `p_stress`", "", &CR::p_stress)),
+      with_stress(cm("sxx", P, "cycle mean of `sxx`", "", &CR::sxx)),
+      with_stress(cm("sxy", P, "cycle mean of `sxy`", "", &CR::sxy)),
+      with_stress(cm("syy", P, "cycle mean of `syy`", "", &CR::syy)),
+      with_walls(cm("gap", "d̄", "cycle mean of `gap`", "", &CR::gap)),
       cm("e_w", E, "work of the walls during the cycle", "", &CR::e_w, "E_w"),
       cm("de_kin", E, "change of e_kin over the cycle", "", &CR::de_kin, "ΔE_k"),
       cm("de_el", E, "change of e_el_n + e_el_t", "", &CR::de_el, "ΔE_el"),
@@ -188,9 +205,21 @@ Schema<CR> make_cycles() {
       cm("n_ruptured", "–", "bridges ruptured during the cycle", "", &CR::n_ruptured),
       cm("mean_bridges", "–", "cycle mean of `n_bridges`", "", &CR::mean_bridges),
       cm("mean_contacts", "–", "cycle mean of `n_contacts`", "", &CR::mean_contacts),
-      cm("d2min_mean", "d̄²", "mean over the cycle's D²min intervals of the per-particle average of D²min", "", &CR::d2min_mean, "D²_min"),
+      needing(cm("d2min_mean", "d̄²", "mean over the cycle's D²min intervals of the per-particle average of D²min", "", &CR::d2min_mean, "D²_min"),
+              kD2min, "runs in an open (not periodic) domain: shear cell"),
       cm("e_bf", E, "energy brought by bridges formed apart during the cycle (0 unless capillary.formation = \"distance\")", "", &CR::e_bf),
       cm("e_l_paper", E, "losses from the paper's balance (no e_bf)", "exactly `e_w − de_kin − de_el − de_cap − de_grav − e_bb`", &CR::e_l_paper, "E_l of eq. 13 as printed"),
+      needing(cm("strain", "–", "Lees–Edwards: the imposed shear strain γ at the end of the cycle", "", &CR::strain), kShearBox, kBoxScope),
+      needing(cm("shear_rate", "1/τc", "Lees–Edwards: γ̇ of the cycle's last step (steady shear: the imposed rate)", "", &CR::shear_rate),
+              kShearBox, kBoxScope),
+      needing(cm("mu_eff", "–", "Lees–Edwards: effective friction of the cycle", "−`sxy` / `syy` of the cycle means", &CR::mu_eff),
+              kShearBox, kBoxScope),
+      needing(cm("inertial_number", "–", "Lees–Edwards: inertial number of the cycle",
+                 "|`shear_rate`| d̄ sqrt(ρ/p), ρ = 4/π m̄/d̄², p = `syy` (cycle mean)", &CR::inertial_number),
+              kShearBox, kBoxScope),
+      needing(cm("cohesion_number", "–", "Lees–Edwards: cohesion number of the cycle", "F_c(0) / (p d̄), p = `syy` (cycle mean); 0 dry",
+                 &CR::cohesion_number),
+              kShearBox, kBoxScope),
   });
 }
 
@@ -255,6 +284,25 @@ TimeseriesRow::TimeseriesRow(const Simulation& s, const Sample& smp) : sim(s), s
   e_l_balance = L.e_w + L.e_bf - (stored.total() - s.stored_at_start().total()) - L.e_bb;
   top = wall(s, WallId::top);
   bottom = wall(s, WallId::bottom);
+}
+
+unsigned capabilities(const Simulation& sim) {
+  unsigned c = 0;
+  if (wall(sim, WallId::top) || wall(sim, WallId::bottom)) c |= kWalls;
+  if (shear_box(sim)) c |= kShearBox;
+  Sample probe;
+  if (std::isfinite(sim.scenario().fill_sample(probe, sim.domain()))) c |= kStressArea;
+  if (std::isfinite(sim.scenario().driven_work())) c |= kDrivenWork;
+  if (!sim.domain().periodic()) c |= kD2min;
+  return c;
+}
+
+void add_box_observables(CycleRow& r, const ShearBoxState& b) {
+  r.strain = b.strain;
+  r.shear_rate = b.shear_rate;
+  r.mu_eff = -r.sxy / r.syy;
+  r.inertial_number = std::fabs(b.shear_rate) * std::sqrt(4.0 / std::numbers::pi / r.syy);
+  r.cohesion_number = b.cohesion_force / r.syy;
 }
 
 const Schema<TimeseriesRow>& timeseries_schema() {

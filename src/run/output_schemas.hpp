@@ -14,6 +14,7 @@
 
 namespace wetdem {
 class Simulation;
+struct ShearBoxState;
 }
 
 namespace wetdem::run {
@@ -35,6 +36,23 @@ struct ParticleRow {
   std::size_t k = 0;
 };
 
+/// What a run has that some columns need (Column::needs): its files have only the
+/// columns of its capabilities, none that is NaN by construction.
+enum Capability : unsigned {
+  kWalls = 1u << 0,       ///< walls (p1, p2, p_cf, gap, the wall columns)
+  kShearBox = 1u << 1,    ///< a sheared periodic box (strain, shear_rate, mu_eff, ...)
+  kStressArea = 1u << 2,  ///< an area for the stress tensor (p_stress, sxx, sxy, syy)
+  kDrivenWork = 1u << 3,  ///< the work of the driven particles is measured (driven_work)
+  kD2min = 1u << 4,       ///< D²min, measured in open coordinates only (cycles.csv d2min_mean)
+  kAllCapabilities = kWalls | kShearBox | kStressArea | kDrivenWork | kD2min,
+};
+/// The capabilities of the run's scenario (fixed for the run: its state does not change them).
+unsigned capabilities(const Simulation& sim);
+/// A cycle's Lees–Edwards observables (cycles.csv strain ... cohesion_number) from its
+/// means and the box at the cycle's end.
+void add_box_observables(CycleRow& r, const ShearBoxState& b);
+
+/// Every column a file can have; a run writes timeseries_schema().subset(capabilities(sim)).
 const Schema<TimeseriesRow>& timeseries_schema();
 const Schema<CycleRow>& cycles_schema();
 const Schema<BinRow>& alpha_bins_schema();

@@ -75,7 +75,7 @@ std::string pm(double mean, double err) {
 
 }  // namespace
 
-std::string result_text(const io::JsonDoc& summary) {
+std::string result_text(const io::JsonDoc& summary, bool builtin_default) {
   std::string s;
   const auto m = summary.find("measure");
   if (m != summary.end() && m->contains("per_cycle") && m->value("cycles", 0) > 0) {
@@ -88,15 +88,22 @@ std::string result_text(const io::JsonDoc& summary) {
       const char* col;
       bool per_particle;
       const char* unit;
+      bool box_only = false;  ///< only a sheared box's (its p is σyy; the shear cell's is P_cf)
     };
     for (const Row& r : {Row{"P_cf", "p_cf", false, "pressure (cycle mean of the confining pressure)"},
+                         Row{"mu_eff", "mu_eff", false, "– (−σxy/σyy of the cycle means)"},
+                         Row{"p", "syy", false, "pressure (cycle mean of σyy)", true},
+                         Row{"shear rate", "shear_rate", false, "1/τc"},
+                         Row{"I", "inertial_number", false, "– (inertial number)"},
+                         Row{"Co", "cohesion_number", false, "– (cohesion number, 0 dry)"},
+                         Row{"strain", "strain", false, "– (γ at the cycle ends)"},
                          Row{"E_diss", "e_diss", true, "energy per particle per cycle"},
                          Row{"E_bb", "e_bb", true, "energy per particle per cycle (bridge rupture)"},
                          Row{"E_l", "e_l_balance", true, "energy per particle per cycle (contact losses)"},
                          Row{"residual", "residual", true, "energy per particle per cycle (E_l balance − measured)"}}) {
-      if (!pc.contains(r.col)) continue;
+      if (!pc.contains(r.col) || (r.box_only && !pc.contains("mu_eff"))) continue;
       const io::JsonDoc& c = pc[r.col];
-      s += fmt::format("  {:<9}{}  {}\n", r.label,
+      s += fmt::format("  {:<11}{}  {}\n", r.label,
                        pm(number(c, r.per_particle ? "mean_per_particle" : "mean"), number(c, r.per_particle ? "stderr_per_particle" : "stderr")),
                        r.unit);
     }
@@ -106,6 +113,12 @@ std::string result_text(const io::JsonDoc& summary) {
     for (const auto& p : *ph) {
       const std::string reason = p.value("reason", std::string());
       if (reason.find("reached") == std::string::npos) continue;
+      if (builtin_default) {
+        s += fmt::format("NOTE: phase {} ended at its limit ({}), as the built-in default's shortened protocol does by design; "
+                         "a converged pack needs a longer protocol (examples/paper_wet.toml)\n",
+                         p.value("phase", std::string("?")), reason);
+        continue;
+      }
       s += fmt::format("WARNING: phase {} ended at its limit ({}) instead of converging: the pack may not be stationary "
                        "when measured; raise the limit or check the tolerance (docs/config.md, [protocol])\n",
                        p.value("phase", std::string("?")), reason);
@@ -115,7 +128,7 @@ std::string result_text(const io::JsonDoc& summary) {
 
 void Progress::finished(const Simulation& sim, const io::JsonDoc& summary, double wall_seconds, const std::string& out) const {
   if (quiet_) return;
-  std::fputs(result_text(summary).c_str(), stderr);
+  std::fputs(result_text(summary, builtin_default_).c_str(), stderr);
   const long long steps = static_cast<long long>(sim.step_count());
   if (has_cycles(sim) && sim.phase() != Phase::done)
     std::fprintf(stderr,

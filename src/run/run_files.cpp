@@ -2,20 +2,43 @@
 
 #include "run/output_schemas.hpp"
 
+#include "io/files.hpp"
+
 namespace wetdem::run {
 
 RunFiles::RunFiles(const std::string& out, const SimConfig& cfg, bool cycles)
     : cycles_(cycles), snapshots_on_(cfg.snapshot_every > 0 || cfg.final_snapshot), trajectory_(cfg.h5md || cfg.gsd), out_(out),
       snaps_(out, cfg.snapshot_format, cfg.vtk_encoding, cfg.h5md, cfg.gsd) {}
 
-void RunFiles::open(bool resume, const RunnerState& rs) {
-  ts_.open(out_ + "/" + timeseries_schema().file(), resume ? rs.off_timeseries : 0);
-  if (!resume) ts_.write(timeseries_schema().header());
+namespace {
+/// The header line of the stream a resumed run continues (NAME.partial), split.
+std::vector<std::string> stream_header(const std::string& path) {
+  const std::string part = path + ".partial";
+  if (!io::file_exists(part)) return {};
+  const std::string text = io::read_file(part);
+  return split_csv_line(text.substr(0, text.find('\n')));
+}
+
+template <class Row>
+Schema<Row> run_columns(const Schema<Row>& all, unsigned caps, bool resume, const std::string& path) {
+  if (resume)
+    if (const auto head = stream_header(path); !head.empty()) return all.select(head);
+  return all.subset(caps);
+}
+}  // namespace
+
+void RunFiles::open(bool resume, const RunnerState& rs, const Simulation& sim) {
+  const unsigned caps = capabilities(sim);
+  const std::string ts_path = out_ + "/" + timeseries_schema().file(), cyc_path = out_ + "/" + cycles_schema().file();
+  ts_schema_ = run_columns(timeseries_schema(), caps, resume, ts_path);
+  cyc_schema_ = run_columns(cycles_schema(), caps, resume && cycles_, cyc_path);
+  ts_.open(ts_path, resume ? rs.off_timeseries : 0);
+  if (!resume) ts_.write(ts_schema_.header());
   if (cycles_) {
-    cyc_.open(out_ + "/" + cycles_schema().file(), resume ? rs.off_cycles : 0);
+    cyc_.open(cyc_path, resume ? rs.off_cycles : 0);
     bins_.open(out_ + "/" + alpha_bins_schema().file(), resume ? rs.off_bins : 0);
     if (!resume) {
-      cyc_.write(cycles_schema().header());
+      cyc_.write(cyc_schema_.header());
       bins_.write(alpha_bins_schema().header());
     }
   }
@@ -27,16 +50,16 @@ void RunFiles::snapshot(const Simulation& sim) {
   if (trajectory_) {
     // the energy columns read only the stored energies and the ledger, not the sample
     const TimeseriesRow row(sim, sim.make_sample(sim.last_totals()));
-    for (const auto& c : timeseries_schema().columns())
+    for (const auto& c : ts_schema_.columns())
       if (c.unit == "energy") f.observables.push_back({c.name, c.unit, cell_number(c.get(row))});
   }
   snaps_.write(f);
 }
 
-void RunFiles::timeseries(const Simulation& sim, const Sample& s) { ts_.write(timeseries_schema().row(TimeseriesRow(sim, s))); }
+void RunFiles::timeseries(const Simulation& sim, const Sample& s) { ts_.write(ts_schema_.row(TimeseriesRow(sim, s))); }
 
 void RunFiles::cycle(const StepEvents& ev) {
-  cyc_.write(cycles_schema().row(ev.cycle_row));
+  cyc_.write(cyc_schema_.row(ev.cycle_row));
   for (const auto& b : ev.bin_rows) bins_.write(alpha_bins_schema().row(b));
 }
 

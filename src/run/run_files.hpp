@@ -9,15 +9,21 @@
 #include "sim/snapshot_frame.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/simulation.hpp"
+#include "run/output_schemas.hpp"
 
 namespace wetdem::run {
 
 class RunFiles {
  public:
   RunFiles(const std::string& out, const SimConfig& cfg, bool cycles);
-  /// Open the streams: new ones with their headers, or continued at the checkpoint's lengths.
-  void open(bool resume, const RunnerState& rs);
+  /// Open the streams: new ones with their headers (the columns of the run's capabilities,
+  /// output_schemas.hpp), or continued at the checkpoint's lengths with the columns of the
+  /// header already there.
+  void open(bool resume, const RunnerState& rs, const Simulation& sim);
   void timeseries(const Simulation& sim, const Sample& s);
+  /// The columns this run writes.
+  const Schema<TimeseriesRow>& timeseries_columns() const { return ts_schema_; }
+  const Schema<CycleRow>& cycles_columns() const { return cyc_schema_; }
   /// A cycle ended: its cycles.csv row and alpha_bins.csv rows.
   void cycle(const StepEvents& ev);
   /// A snapshot; with a trajectory file (output.h5md, output.gsd) its frame carries the
@@ -33,6 +39,8 @@ class RunFiles {
   bool cycles_, snapshots_on_, trajectory_;
   std::string out_;
   io::StreamFile ts_, cyc_, bins_;
+  Schema<TimeseriesRow> ts_schema_ = timeseries_schema();
+  Schema<CycleRow> cyc_schema_ = cycles_schema();
   SnapshotWriter snaps_;
 };
 

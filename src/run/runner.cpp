@@ -405,7 +405,8 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
   }
 
   run::RunContext run(*sim, cfg, out, opt.threads, opt.quiet || !cfg.progress, rs);
-  run.files.open(resume, run.rs);
+  run.files.open(resume, run.rs, *sim);
+  run.progress.set_builtin_default(opt.builtin_default && !resume);
   if (resume && run.rs.end_rows_pending) {
     // an extension cut the streams before the rows of the old last step: its rows on the
     // output grid again, as the longer run writes them (the state is that of the step: its

@@ -31,6 +31,9 @@ struct RunOptions {
   /// a CONFIG file was given: with --from, the new run's config is that file (and --set);
   /// without one it is the source's config with the --set overrides on top
   bool config_file_given = false;
+  /// the run is the built-in default (no CONFIG, no --set, no --from): its shortened
+  /// phases stop at their limits by design, which the end of the run reports as a NOTE
+  bool builtin_default = false;
 };
 
 /// Run to the end. Returns the process exit code (0 success; 1 runtime failure after

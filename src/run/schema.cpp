@@ -42,9 +42,15 @@ std::string markdown_table(const std::vector<ColumnDoc>& cols, const std::string
     for (char c : t) o += c == '|' ? std::string("\\|") : std::string(1, c);
     return o;
   };
-  std::string out = "| " + first + " | unit | meaning | computed as | paper |\n|---|---|---|---|---|\n";
-  for (const auto& c : cols)
-    out += fmt::format("| `{}` | {} | {} | {} | {} |\n", c.name, esc(c.unit), esc(c.meaning), esc(c.how), esc(c.paper));
+  bool scoped = false;
+  for (const auto& c : cols) scoped = scoped || !c.scope.empty();
+  std::string out = "| " + first + " | unit | meaning | computed as | paper |" + (scoped ? " written by |" : "") + "\n|---|---|---|---|---|" +
+                    (scoped ? "---|" : "") + "\n";
+  for (const auto& c : cols) {
+    out += fmt::format("| `{}` | {} | {} | {} | {} |", c.name, esc(c.unit), esc(c.meaning), esc(c.how), esc(c.paper));
+    if (scoped) out += fmt::format(" {} |", c.scope.empty() ? std::string("every run") : esc(c.scope));
+    out += "\n";
+  }
   return out;
 }
 

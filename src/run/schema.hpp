@@ -32,6 +32,11 @@ struct Column {
   bool identifies = false;
   /// summary.json: whether the field is written for this row (empty: always).
   std::function<bool(const Row&)> present;
+  /// What a run must have for the column to be written (a set of capability bits, see
+  /// output_schemas.hpp; 0: every run), so that no file has a column that is NaN by
+  /// construction; `scope` says in words which runs have it (docs/outputs.md).
+  unsigned needs = 0;
+  std::string scope;
 };
 
 /// Field parsers of the readers (strict enough for files wetdem wrote).
@@ -41,7 +46,7 @@ std::int64_t parse_int(const std::string& s);
 /// A column computed by `get`.
 template <class Row, class F>
 Column<Row> computed(std::string name, std::string unit, std::string meaning, std::string how, F get, std::string paper = "") {
-  Column<Row> c{std::move(name), std::move(unit), std::move(meaning), std::move(how), std::move(paper), {}, {}, false, {}};
+  Column<Row> c{std::move(name), std::move(unit), std::move(meaning), std::move(how), std::move(paper), {}, {}, false, {}, 0, {}};
   c.get = [get](const Row& r) -> Cell { return get(r); };
   return c;
 }
@@ -49,7 +54,7 @@ Column<Row> computed(std::string name, std::string unit, std::string meaning, st
 /// A column that is a member of the row: written and read back.
 template <class Row, class T>
 Column<Row> member(std::string name, std::string unit, std::string meaning, std::string how, T Row::*m, std::string paper = "") {
-  Column<Row> c{std::move(name), std::move(unit), std::move(meaning), std::move(how), std::move(paper), {}, {}, false, {}};
+  Column<Row> c{std::move(name), std::move(unit), std::move(meaning), std::move(how), std::move(paper), {}, {}, false, {}, 0, {}};
   c.get = [m](const Row& r) -> Cell { return r.*m; };
   if constexpr (std::is_same_v<T, double>) c.set = [m](Row& r, const std::string& s) { r.*m = parse_real(s); };
   else if constexpr (std::is_same_v<T, std::int64_t>) c.set = [m](Row& r, const std::string& s) { r.*m = parse_int(s); };
@@ -64,6 +69,14 @@ Column<Row> only_if(Column<Row> c, F when) {
   return c;
 }
 
+/// A column written only by runs with all the capabilities `needs`, `scope` in words.
+template <class Row>
+Column<Row> needing(Column<Row> c, unsigned needs, std::string scope) {
+  c.needs = needs;
+  c.scope = std::move(scope);
+  return c;
+}
+
 template <class Row>
 Column<Row> identifying(Column<Row> c) {
   c.identifies = true;
@@ -73,8 +86,10 @@ Column<Row> identifying(Column<Row> c) {
 /// The Markdown table of columns (docs/outputs.md) from plain column descriptions.
 struct ColumnDoc {
   std::string name, unit, meaning, how, paper;
+  std::string scope;  ///< which runs have it (empty: every run)
 };
-/// `first`: the heading of the name column ("column", "field").
+/// `first`: the heading of the name column ("column", "field"). When a column has a
+/// scope, the table has a column "written by" (empty scope: "every run").
 std::string markdown_table(const std::vector<ColumnDoc>& cols, const std::string& first = "column");
 /// Split a CSV line at commas (wetdem's files never quote).
 std::vector<std::string> split_csv_line(const std::string& line);
@@ -84,6 +99,21 @@ class Schema {
  public:
   Schema(std::string file, std::vector<Column<Row>> cols) : file_(std::move(file)), cols_(std::move(cols)) {}
   const std::string& file() const { return file_; }
+  /// The columns of a run with the capabilities `have` (Column::needs), in order.
+  Schema subset(unsigned have) const {
+    std::vector<Column<Row>> c;
+    for (const auto& col : cols_)
+      if ((col.needs & ~have) == 0) c.push_back(col);
+    return Schema(file_, std::move(c));
+  }
+  /// The columns named in `names` (a file's header), in that order; names it does not
+  /// know are left out.
+  Schema select(const std::vector<std::string>& names) const {
+    std::vector<Column<Row>> c;
+    for (const auto& n : names)
+      if (const Column<Row>* col = find(n)) c.push_back(*col);
+    return Schema(file_, std::move(c));
+  }
   const std::vector<Column<Row>>& columns() const { return cols_; }
   std::vector<std::string> names() const {
     std::vector<std::string> n;
@@ -110,7 +140,7 @@ class Schema {
   }
   std::vector<ColumnDoc> docs(const std::string& prefix = "") const {
     std::vector<ColumnDoc> d;
-    for (const auto& c : cols_) d.push_back({prefix + c.name, c.unit, c.meaning, c.how, c.paper});
+    for (const auto& c : cols_) d.push_back({prefix + c.name, c.unit, c.meaning, c.how, c.paper, c.scope});
     return d;
   }
   std::string markdown() const { return markdown_table(docs()); }

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "io/files.hpp"
+#include "run/output_schemas.hpp"
 #include "run/resume.hpp"
 #include "run/scenario.hpp"
 #include "run/signals.hpp"
@@ -93,11 +94,12 @@ int step_loop(RunContext& run) {
   const SimConfig& cfg = run.cfg;
   bool done = sim.finished();
   while (!done) {
-    const StepEvents ev = guarded_step(sim, cfg);
+    StepEvents ev = guarded_step(sim, cfg);
     const std::int64_t s = sim.step_count();
     {
       StageScope sc(sim.timers(), Stage::output);
       if (ev.cycle_ended) {
+        if (const ShearBoxState* b = shear_box(sim)) add_box_observables(ev.cycle_row, *b);
         run.files.cycle(ev);
         if (ev.cycle_row.phase == Phase::measure) run.measure.push_back(ev.cycle_row);
       }

@@ -192,9 +192,10 @@ JsonDoc phases(const Simulation& sim) {
 
 }  // namespace
 
-JsonDoc per_cycle_averages(const std::vector<CycleRow>& measure, double ns) {
+JsonDoc per_cycle_averages(const std::vector<CycleRow>& measure, double ns, unsigned caps) {
   JsonDoc out = JsonDoc::object();
-  for (const auto& col : cycles_schema().columns()) {
+  const Schema<CycleRow> cols = cycles_schema().subset(caps);
+  for (const auto& col : cols.columns()) {
     if (col.identifies) continue;
     double sum = 0, sq = 0;
     std::size_t n = 0;
@@ -240,6 +241,23 @@ std::vector<std::pair<std::string, std::string>> provenance_of(const std::string
   return out;
 }
 
+JsonDoc units_of_files(const Simulation& sim) {
+  const unsigned caps = capabilities(sim);
+  JsonDoc u = JsonDoc::object();
+  auto add = [&u](const auto& schema) {
+    JsonDoc f = JsonDoc::object();
+    for (const auto& c : schema.columns()) f[c.name] = c.unit;
+    u[schema.file()] = std::move(f);
+  };
+  add(timeseries_schema().subset(caps));
+  if (has_cycles(sim)) {
+    add(cycles_schema().subset(caps));
+    add(alpha_bins_schema());
+  }
+  add(final_state_schema());
+  return u;
+}
+
 JsonDoc summary_doc(const Simulation& sim, const SimConfig& c, const std::vector<CycleRow>& measure, const SummaryInput& in) {
   const SummaryRow r(sim, c, in);
   JsonDoc j = JsonDoc::object();
@@ -259,9 +277,10 @@ JsonDoc summary_doc(const Simulation& sim, const SimConfig& c, const std::vector
     // averages over the measure cycles: mean and standard error, totals and per particle
     JsonDoc m = JsonDoc::object();
     m["cycles"] = static_cast<std::int64_t>(measure.size());
-    m["per_cycle"] = per_cycle_averages(measure, static_cast<double>(sim.particles().n_system));
+    m["per_cycle"] = per_cycle_averages(measure, static_cast<double>(sim.particles().n_system), capabilities(sim));
     j["measure"] = std::move(m);
   }
+  j["units"] = units_of_files(sim);
   if (const auto prov = provenance_of(in.config_text); !prov.empty()) {
     JsonDoc p = JsonDoc::object();
     for (const auto& [k, v] : prov) {

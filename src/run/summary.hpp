@@ -41,8 +41,11 @@ inline std::string summary_json(const Simulation& sim, const SimConfig& c, const
 }
 
 /// measure.per_cycle: mean and standard error over the measure cycles of every numeric
-/// cycles.csv column that is not one that identifies the row.
-io::JsonDoc per_cycle_averages(const std::vector<CycleRow>& measure, double n_system);
+/// cycles.csv column of a run with the capabilities `caps` (output_schemas.hpp) that is
+/// not one that identifies the row.
+io::JsonDoc per_cycle_averages(const std::vector<CycleRow>& measure, double n_system, unsigned caps = ~0u);
+/// summary.json "units": for each file the run wrote, its columns' units (column → unit).
+io::JsonDoc units_of_files(const Simulation& sim);
 
 /// The table of summary.json's scalar fields (docs/outputs.md; the field column is the
 /// member's path, e.g. `derived.kn_sim`).

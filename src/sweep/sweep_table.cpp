@@ -19,10 +19,12 @@ namespace wetdem::sweep {
 namespace fs = std::filesystem;
 
 std::vector<std::string> averaged_columns() {
-  // the same selection as summary.json's measure.per_cycle (run/summary.cpp)
+  // the same selection as summary.json's measure.per_cycle (run/summary.cpp), less the
+  // sheared box's observables: sweep.csv keeps its columns and their order (a Lees–Edwards
+  // sweep reads them from its runs' cycles.csv and summary.json)
   std::vector<std::string> out;
   for (const auto& c : run::cycles_schema().columns())
-    if (!c.identifies) out.push_back(c.name);
+    if (!c.identifies && (c.needs & run::kShearBox) == 0) out.push_back(c.name);
   return out;
 }
 

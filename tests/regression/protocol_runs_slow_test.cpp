@@ -77,3 +77,14 @@ TEST(PaperExamples, ShortRunsOfTheFullProtocolWork) {
     EXPECT_NE(sum.find("\"shortened\": false"), std::string::npos) << ex;
   }
 }
+
+TEST(PaperExamples, TheBuiltInDefaultEndsWithNotesNotWarnings) {
+  // `wetdem run` with no CONFIG and no --set (about a minute): its phases stop at their
+  // limits, which it reports as NOTE lines
+  const std::string out = test::temp_dir("builtin");
+  std::string log;
+  ASSERT_EQ(test::run_cli("run --out " + out, &log), 0) << log;
+  EXPECT_NE(log.find("NOTE: shortened protocol"), std::string::npos) << log;  // the banner
+  EXPECT_NE(log.find("NOTE: phase "), std::string::npos) << log;
+  EXPECT_EQ(log.find("WARNING"), std::string::npos) << log;
+}

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "io/json.hpp"
+#include "run/progress.hpp"
 #include "support/test_support.hpp"
 
 using namespace wetdem;
@@ -64,6 +65,15 @@ TEST(ReleaseInfo, EndOfRunTableAndPhaseLimitWarning) {
   EXPECT_EQ(s.at("ended_by").get<std::string>(), "protocol");
   const double pcf = s["measure"]["per_cycle"]["p_cf"]["mean"].get<double>();
   EXPECT_NE(log.find(fmt::format("{:.4g}", pcf)), std::string::npos) << pcf << "\n" << log;
+  // the shear cell's table has no Lees–Edwards rows
+  EXPECT_EQ(log.find("mu_eff"), std::string::npos) << log;
+  // the built-in default's shortened phases stop at their limits by design: the same lines
+  // are a NOTE there, never a WARNING; a user's run (this one: --set) keeps the WARNING
+  const std::string as_default = run::result_text(s, true);
+  EXPECT_NE(as_default.find("NOTE: phase shear_servo ended at its limit (servo_max_cycles = 1 reached)"), std::string::npos)
+      << as_default;
+  EXPECT_EQ(as_default.find("WARNING"), std::string::npos) << as_default;
+  EXPECT_EQ(run::result_text(s, false).find("NOTE"), std::string::npos);
 }
 
 TEST(ReleaseInfo, ShearCellCutByTEndSaysSo) {

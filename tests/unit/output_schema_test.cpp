@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <random>
 
 #include "core/error.hpp"
@@ -14,6 +15,7 @@
 #include "io/json.hpp"
 #include "io/particle_csv.hpp"
 #include "run/output_schemas.hpp"
+#include "scenario/scenario.hpp"
 #include "run/summary.hpp"
 
 using namespace wetdem;
@@ -51,7 +53,8 @@ TEST(OutputSchema, RowsAndHeadersAreTheFilesFormat) {
       "cycle", "phase", "start_step", "end_step", "p1", "p2", "p_cf", "p_stress", "sxx", "sxy", "syy", "gap",
       "e_w", "de_kin", "de_el", "de_cap", "de_grav", "e_bb", "e_l_balance", "e_l_direct", "e_diss", "residual",
       "e_damp_n", "e_damp_t", "e_slip", "de_el_n", "de_el_t", "de_kin_rot", "n_formed", "n_ruptured",
-      "mean_bridges", "mean_contacts", "d2min_mean", "e_bf", "e_l_paper"};
+      "mean_bridges", "mean_contacts", "d2min_mean", "e_bf", "e_l_paper", "strain", "shear_rate", "mu_eff",
+      "inertial_number", "cohesion_number"};
   EXPECT_EQ(run::cycles_schema().names(), cycles);
   const CycleRow r = sample_cycle_row(1);
   const std::string row = run::cycles_schema().row(r);
@@ -90,6 +93,61 @@ TEST(OutputSchema, RowsAndHeadersAreTheFilesFormat) {
   }
   EXPECT_EQ(head, kept);
   EXPECT_EQ(run::final_state_schema().header(), "id,x,y,vx,vy,omega,d,group\n");
+}
+
+TEST(OutputSchema, EachRunWritesOnlyTheColumnsOfItsCapabilities) {
+  // a run's files keep the schema's order and drop exactly the columns whose capability it
+  // lacks (those would be NaN by construction)
+  const auto names_of = [](const auto& schema, unsigned caps) { return schema.subset(caps).names(); };
+  const std::vector<std::string> walls = {"p1", "p2", "p_cf", "gap", "top_y", "top_vy", "top_fy", "bottom_y", "bottom_vy", "bottom_fy"};
+  const std::vector<std::string> box = {"strain", "shear_rate", "box_ly", "mu_eff", "inertial_number", "cohesion_number"};
+  const std::vector<std::string> stress = {"p_stress", "sxx", "sxy", "syy"};
+  const auto& ts = run::timeseries_schema();
+  auto without = [&](std::vector<std::vector<std::string>> drop) {
+    std::vector<std::string> out;
+    for (const auto& n : ts.names()) {
+      bool d = false;
+      for (const auto& g : drop) d = d || std::find(g.begin(), g.end(), n) != g.end();
+      if (!d) out.push_back(n);
+    }
+    return out;
+  };
+  const std::vector<std::string> work = {"driven_work"};
+  const unsigned cell = run::kWalls | run::kStressArea | run::kDrivenWork | run::kD2min;
+  EXPECT_EQ(names_of(ts, cell), without({box}));                                             // shear cell
+  EXPECT_EQ(names_of(ts, run::kShearBox | run::kStressArea), without({walls, work}));        // Lees–Edwards
+  EXPECT_EQ(names_of(ts, run::kStressArea | run::kDrivenWork), without({walls, box}));      // periodic particles
+  EXPECT_EQ(names_of(ts, run::kDrivenWork | run::kD2min), without({walls, box, stress}));   // open particles
+  EXPECT_EQ(names_of(ts, run::kAllCapabilities), ts.names());
+  const auto cyc = names_of(run::cycles_schema(), cell);
+  EXPECT_EQ(std::count(cyc.begin(), cyc.end(), "mu_eff"), 0);
+  EXPECT_EQ(std::count(cyc.begin(), cyc.end(), "p_cf"), 1);
+  const auto le = names_of(run::cycles_schema(), run::kShearBox | run::kStressArea);
+  EXPECT_EQ(std::count(le.begin(), le.end(), "mu_eff"), 1);
+  EXPECT_EQ(std::count(le.begin(), le.end(), "p_cf"), 0);
+  EXPECT_EQ(std::count(le.begin(), le.end(), "d2min_mean"), 0);
+  // a resumed run continues with the columns of the header already written
+  const auto sel = ts.select(run::split_csv_line("t,step,phase,strain,no_such_column,p_cf"));
+  EXPECT_EQ(sel.names(), (std::vector<std::string>{"t", "step", "phase", "strain", "p_cf"}));
+  // docs/outputs.md says which runs have which column
+  EXPECT_NE(ts.markdown().find("| written by |"), std::string::npos);
+  EXPECT_NE(ts.markdown().find("Lees–Edwards"), std::string::npos);
+}
+
+TEST(OutputSchema, LeesEdwardsCycleObservablesComeFromTheCycleMeans) {
+  CycleRow r;
+  r.sxy = -0.03;
+  r.syy = 0.1;
+  ShearBoxState b;
+  b.strain = 2.5;
+  b.shear_rate = -0.01;
+  b.cohesion_force = 0.2;
+  run::add_box_observables(r, b);
+  EXPECT_DOUBLE_EQ(r.mu_eff, 0.3);
+  EXPECT_DOUBLE_EQ(r.strain, 2.5);
+  EXPECT_DOUBLE_EQ(r.inertial_number, 0.01 * std::sqrt(4.0 / std::numbers::pi / 0.1));
+  EXPECT_DOUBLE_EQ(r.cohesion_number, 2.0);
+  EXPECT_TRUE(std::isnan(CycleRow{}.mu_eff));  // other scenarios: not measured
 }
 
 TEST(OutputSchema, FinalStateIsTheParticleCsvFormat) {
