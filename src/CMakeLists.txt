@@ -37,7 +37,7 @@ endif()
 wetdem_layer(diag io diag/energy.cpp diag/d2min.cpp diag/cycle_stats.cpp)
 wetdem_layer(scenario diag scenario/scenario.cpp scenario/shear_cell.cpp scenario/shear_protocol.cpp
              scenario/shear_cell_scenario.cpp scenario/particle_file_scenario.cpp scenario/lees_edwards_scenario.cpp
-             scenario/periodic_box.cpp)
+             scenario/periodic_box.cpp scenario/packing_check.cpp)
 wetdem_layer(sim scenario sim/sim_config.cpp sim/simulation.cpp sim/checkpoint.cpp sim/snapshot_frame.cpp)
 wetdem_layer(run sim run/schema.cpp run/output_schemas.cpp run/summary.cpp run/signals.cpp run/progress.cpp
              run/resume.cpp run/run_files.cpp run/step_loop.cpp run/runner.cpp)

@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "io/files.hpp"
+#include "state/diameter_limits.hpp"
 
 namespace wetdem::io {
 
@@ -103,6 +104,10 @@ std::vector<ParticleSpec> parse_particles_csv(const std::string& text, const std
     p.omega = v[4];
     p.d = v[5];
     if (!(p.d > 0.0)) throw InputError(fmt::format("{}:{}: column 'd' = {} must be > 0", name, lineno, p.d));
+    if (!(p.d >= kMinDiameter && p.d <= kMaxDiameter))
+      throw InputError(fmt::format("{}:{}: column 'd' = {}: diameters are in units of the mean diameter d̄ (about 1), "
+                                   "allowed {:g} ≤ d ≤ {:g} (a disk's mass ∝ d² and inertia ∝ d⁴ must be representable); "
+                                   "check the file's units", name, lineno, p.d, kMinDiameter, kMaxDiameter));
     const std::string& g = f[static_cast<std::size_t>(at[6])];
     if (g == "system") p.group = Group::system;
     else if (g == "fixed") p.group = Group::fixed;

@@ -1,4 +1,5 @@
 #include "scenario/particle_file_scenario.hpp"
+#include "scenario/packing_check.hpp"
 #include "scenario/periodic_box.hpp"
 
 #include <fmt/format.h>
@@ -15,7 +16,14 @@ namespace wetdem {
 
 std::vector<ParticleSpec> ParticleFileScenario::build(Rng& rng) {
   (void)rng;
-  if (!given_) return io::read_particles_csv(cfg_.file);
+  if (!given_) {
+    std::vector<ParticleSpec> specs = io::read_particles_csv(cfg_.file);
+    const bool torus = cfg_.periodic_x && cfg_.periodic_y;
+    check_pack_crowding(specs, cfg_.max_overlap, fmt::format("particles.file '{}'", cfg_.file),
+                        torus ? (cfg_.xhi - cfg_.xlo) * (cfg_.yhi - cfg_.ylo) : 0.0,
+                        fmt::format("the periodic box, (domain.xhi − domain.xlo) × (domain.yhi − domain.ylo)"));
+    return specs;
+  }
   return std::move(specs_);  // built once; a copy would only weigh on clone()
 }
 
@@ -111,6 +119,7 @@ ParticleFileConfig resolve_particle_file(const config::Tree& t) {
   c.ylo = t.get_real("domain.ylo");
   c.yhi = t.get_real("domain.yhi");
   c.area = t.get_real("domain.area");
+  c.max_overlap = t.get_real("health.max_overlap");
   const double t_end = t.get_real("time.t_end");
   if (c.file.empty())
     throw InputError("scenario.type = \"particles\" needs particles.file (a CSV with columns x,y,vx,vy,omega,d,group)");

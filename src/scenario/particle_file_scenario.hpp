@@ -17,6 +17,7 @@ struct ParticleFileConfig {
   /// domain.area: the area of the stress tensor for a box that is not periodic in both
   /// directions (0: none, the stress columns are nan); a fully periodic box uses lx × ly
   double area = 0;
+  double max_overlap = 0.4;  ///< health.max_overlap: the file's cheap overlap check (scenario/packing_check.hpp)
 };
 
 class ParticleFileScenario final : public Scenario, public ScenarioExtension {

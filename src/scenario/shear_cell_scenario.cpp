@@ -1,4 +1,5 @@
 #include "scenario/shear_cell_scenario.hpp"
+#include "scenario/packing_check.hpp"
 
 #include <fmt/format.h>
 
@@ -31,6 +32,7 @@ std::vector<ParticleSpec> ShearCellScenario::build(Rng& rng) {
     throw InputError(fmt::format("shear_cell.packing '{}' does not exist", cfg_.packing));
   const std::vector<ParticleSpec> pack = io::read_particles_csv(cfg_.packing);
   check_packing(pack, cfg_, cfg_.packing_max_overlap, cfg_.packing);
+  check_pack_crowding(pack, cfg_.packing_max_overlap, fmt::format("shear_cell.packing '{}'", cfg_.packing));
   return build_shear_cell(cfg_, ctx_.mass_scaling, rng, geo_, &pack);
 }
 

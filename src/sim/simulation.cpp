@@ -13,6 +13,7 @@
 #include "core/units.hpp"
 #include "diag/d2min.hpp"
 #include "integrate/velocity_verlet.hpp"
+#include "state/diameter_limits.hpp"
 
 namespace wetdem {
 
@@ -20,6 +21,14 @@ namespace {
 ScenarioContext context_of(const SimConfig& c) {
   return {c.dt, c.t_end, c.mass_scaling, c.g_sim, c.capillary ? capillary::force_at_contact(1.0, c.bridge) : 0.0, c.capillary,
           c.bridge};
+}
+
+/// The keys that give the system disks their diameters, for the messages about them.
+std::string diameter_source(const SimConfig& c) {
+  if (c.scenario == "particles") return "particles.file (column d)";
+  if (c.scenario == "shear_cell") return "shear_cell.d_min / shear_cell.d_max (or shear_cell.packing's column d)";
+  if (c.scenario == "lees_edwards") return "lees_edwards.d_min / lees_edwards.d_max";
+  return fmt::format("the diameters of scenario.type = \"{}\"", c.scenario);
 }
 
 std::unique_ptr<Scenario> scenario_with(const SimConfig& c, const std::vector<ParticleSpec>& specs) {
@@ -65,6 +74,19 @@ void Simulation::setup() {
 
   // bridges: the list must reach the largest rupture distance of any pair
   bs_ = contact::make_bridge_setup(p_, cfg_.capillary, cfg_.wall_bridges, cfg_.bridge);
+
+  // every system disk's mass and moment of inertia (∝ d⁴ or d⁵) must be a normal double:
+  // an underflowed mass is zero, its inverse infinite, and the time-step check below would
+  // compare time.dt against a collision time of 0
+  for (std::size_t k = 0; k < p_.n_system; ++k) {
+    const double inertia = p_.m[k] * p_.d[k] * p_.d[k] / 8.0;
+    if (!(std::isnormal(p_.m[k]) && std::isnormal(inertia) && std::isnormal(p_.inv_m[k]) && std::isnormal(p_.inv_I[k])))
+      throw InputError(fmt::format(
+          "{}: particle id {} has d = {}, whose mass ({}, ∝ d{}) or moment of inertia ({}) is not representable as a double: "
+          "diameters are in units of the mean diameter d̄ (about 1); allowed {:g} ≤ d ≤ {:g} — check the units",
+          diameter_source(cfg_), p_.id[k], p_.d[k], p_.m[k], cfg_.mass_scaling == MassScaling::d2 ? "²" : "³", inertia,
+          kMinDiameter, kMaxDiameter));
+  }
 
   // the time step must resolve the stiffest pair
   double msys = std::numeric_limits<double>::infinity();

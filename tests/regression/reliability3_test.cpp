@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -433,3 +434,89 @@ TEST(Extend, ExtensionKilledInsideACheckpointWriteIsCompletedByResumingAgain) {
   }
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
+
+// ---------------------------------------------------------------- item 14
+
+TEST(BadInput, DiametersWhoseMassUnderflowsAreRefusedNamingTheirSource) {
+  // d = 1e-200: d² underflows to 0, the collision time to 0, and the time-step message
+  // would read "collision time 0 ... allowed time.dt ≤ 0"
+  const std::string base = temp_dir("rel3_tiny_d");
+  write_text(base + "/p.csv", "x,y,vx,vy,omega,d,group\n0,0,0,0,0,1e-200,system\n5,0,0,0,0,1,system\n");
+  std::string out;
+  EXPECT_EQ(run_cli(fmt::format("run -q --out {}/a --set scenario.type='\"particles\"' --set particles.file={}/p.csv "
+                                "--set time.t_end=1", base, base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "p.csv:2: column 'd' = 1e-200")) << out;
+  EXPECT_TRUE(has(out, "allowed 1e-50 ≤ d ≤ 1e+50")) << out;
+  EXPECT_FALSE(has(out, "collision time 0")) << out;
+  EXPECT_FALSE(fs::exists(base + "/a"));
+  // the shear cell's own diameters (no file): the keys that set them are named
+  EXPECT_EQ(run_cli(fmt::format("run -q --out {}/b --set shear_cell.d_min=1e-200 --set shear_cell.d_max=1e-200 "
+                                "--set shear_cell.grid_spacing=1", base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "shear_cell.d_min / shear_cell.d_max")) << out;
+  EXPECT_TRUE(has(out, "has d = 1e-200")) << out;
+  EXPECT_FALSE(has(out, "collision time 0")) << out;
+  EXPECT_FALSE(has(out, "time.dt ≤ 0")) << out;
+  EXPECT_FALSE(fs::exists(base + "/b"));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 6
+
+namespace {
+
+/// `wetdem ARGS` (output in `log`): its exit code, wall seconds and peak RSS in MiB.
+struct Measured {
+  int rc = -1;
+  double seconds = 0, rss_mib = 0;
+};
+Measured run_measured(const std::string& args, const std::string& log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = spawn_sh(fmt::format("{} {} > {} 2>&1", WETDEM_BINARY, args, log));
+  int st = 0;
+  struct rusage ru {};
+  while (::wait4(pid, &st, 0, &ru) < 0 && errno == EINTR) {
+  }
+  Measured m;
+  m.rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.rss_mib = static_cast<double>(ru.ru_maxrss) / 1024.0;  // kilobytes on Linux
+  return m;
+}
+
+}  // namespace
+
+TEST(BadInput, AHugeOverlappingPackIsRefusedQuicklyInBoundedMemory) {
+  // 50 176 disks on a unit grid with d = 10 (a file whose diameters are in the wrong
+  // units): each disk overlaps ~300 others, so the neighbour list alone would hold millions
+  // of pairs before the initial health check refused it
+  const std::string base = temp_dir("rel3_crowded");
+  std::string csv = "x,y,vx,vy,omega,d,group\n";
+  const int n = 224;
+  for (int k = 0; k < n * n; ++k) csv += fmt::format("{},{},0,0,0,10,system\n", k % n, k / n);
+  write_text(base + "/big.csv", csv);
+  const Measured m = run_measured(fmt::format("run -q --out {}/a --set scenario.type='\"particles\"' --set "
+                                              "particles.file={}/big.csv --set time.t_end=1", base, base),
+                                  base + "/log");
+  std::string out = read_text(base + "/log");
+  EXPECT_EQ(m.rc, 2) << out;
+  EXPECT_LT(m.seconds, 10.0) << out;
+  EXPECT_LT(m.rss_mib, 200.0) << out;  // the file's text and its rows; no neighbour list
+  EXPECT_TRUE(has(out, "particles.file '" + base + "/big.csv': its 50176 disks cover an area of")) << out;
+  EXPECT_TRUE(has(out, "the bounding box of the disks, 233 × 233")) << out;
+  EXPECT_TRUE(has(out, "is the file in units of the mean diameter")) << out;
+  EXPECT_FALSE(fs::exists(base + "/a"));
+  // a few duplicated rows in a pack of the right density: the overlaps are counted and the
+  // first pair named, before any neighbour list is built
+  std::string pack = "x,y,vx,vy,omega,d,group\n";
+  for (int k = 0; k < 100; ++k) pack += fmt::format("{},{},0,0,0,1,system\n", -9.5 + 2 * (k % 10), -4.5 + (k / 10));
+  pack += "-9.5,-4.5,0,0,0,1,system\n-7.5,-4.5,0,0,0,1,system\n-5.3,-4.5,0,0,0,1,system\n";
+  write_text(base + "/pack.csv", pack);
+  EXPECT_EQ(run_cli(fmt::format("run -q --out {}/b {} --set shear_cell.packing={}/pack.csv", base, kSmall, base), &out), 2)
+      << out;
+  EXPECT_TRUE(has(out, "shear_cell.packing '" + base + "/pack.csv': 3 pairs of disks overlap by more than health.max_overlap = 0.4"))
+      << out;
+  EXPECT_TRUE(has(out, "the first: particle 0 (data row 1) at (-9.5, -4.5) with d = 1 and particle 100 (data row 101)")) << out;
+  EXPECT_FALSE(fs::exists(base + "/b"));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
