@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <tuple>
 
 #include "core/error.hpp"
@@ -208,6 +209,28 @@ bool LeesEdwardsScenario::reopen() {
   return true;
 }
 
+std::optional<std::string> LeesEdwardsScenario::restart_as_new_run(const Particles& p) {
+  (void)p;
+  // the protocol from its beginning (compression at the box as it is), the new config's
+  // clock not started, no strain imposed yet; the box keeps its size and the images their
+  // shift (the pairs across the boundary stay as they are), at rest until the protocol
+  // moves them. The ledger terms come again from the first force pass (initial ledger()).
+  const std::int64_t spc = cfg_.oscillatory ? std::llround(cfg_.period / ctx_.dt)
+                                            : std::llround(cfg_.window / (std::fabs(cfg_.shear_rate) * ctx_.dt));
+  clock_ = CycleClock(cfg_.oscillatory ? cfg_.amplitude : cfg_.window, std::max<std::int64_t>(1, spc), ctx_.dt);
+  phase_ = Phase::compress;
+  history_.assign(1, {Phase::compress, 0, -1, 0, ""});
+  cycles_in_phase_ = 0;
+  hold_time_ = gamma_ = d_shift_ = d_ly_ = s_old_x_ = s_old_y_ = wrap_work_ = p_yy_ = ke_per_particle_ = 0.0;
+  dom_.le_vx = dom_.le_vy = 0.0;
+  box_.strain = box_.shear_rate = 0.0;
+  box_.p_target = cfg_.p_target;
+  box_.cohesion_force = ctx_.cohesion_force;
+  box_.lx = dom_.lx();
+  box_.ly = dom_.ly();
+  return std::string();
+}
+
 std::int64_t LeesEdwardsScenario::measure_cycles_done() const {
   return wetdem::measure_cycles_done(phase_, cycles_in_phase_, history_);
 }
@@ -365,6 +388,10 @@ ScenarioType lees_edwards_scenario_type() {
     return std::make_unique<LeesEdwardsScenario>(ctx, scenario_config_as<LeesEdwardsConfig>(c, "lees_edwards"));
   };
   st.resume_keys = {"lees_edwards.measure_cycles"};
+  // a run --from another takes the source's particles and box (restart_as_new_run); the
+  // config must build a pack of the same disks for the checkpoint to fit it
+  st.from_fixed_keys = {"lees_edwards.n_particles", "lees_edwards.d_min", "lees_edwards.d_max", "lees_edwards.phi_init",
+                        "lees_edwards.aspect"};
   return st;
 }
 

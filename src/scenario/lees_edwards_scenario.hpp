@@ -78,6 +78,7 @@ class LeesEdwardsScenario final : public Scenario, public ScenarioCycles, public
   std::int64_t extend_wanted() const override { return cfg_.measure_cycles; }
   std::int64_t measure_cycles_done() const override;
   bool reopen() override;
+  std::optional<std::string> restart_as_new_run(const Particles& p) override;
 
   // ScenarioReport
   const ShearBoxState* shear_box() const override { return &box_; }

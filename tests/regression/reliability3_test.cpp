@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -517,6 +518,44 @@ TEST(BadInput, AHugeOverlappingPackIsRefusedQuicklyInBoundedMemory) {
       << out;
   EXPECT_TRUE(has(out, "the first: particle 0 (data row 1) at (-9.5, -4.5) with d = 1 and particle 100 (data row 101)")) << out;
   EXPECT_FALSE(fs::exists(base + "/b"));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 7
+
+TEST(Extend, ARunFromALeesEdwardsRunStartsFromItsFinalStateAndCompletes) {
+  const std::string base = temp_dir("rel3_le_from");
+  const std::string src = base + "/src", b = base + "/b", one = base + "/one";
+  const std::string le =
+      "--set scenario.type=lees_edwards --set lees_edwards.n_particles=120 --set lees_edwards.window=0.05 "
+      "--set lees_edwards.shear_rate=2e-3 --set lees_edwards.compress_max_time=100 --set lees_edwards.measure_cycles=1 "
+      "--set output.every=300";
+  std::string out;
+  ASSERT_EQ(run_cli(fmt::format("run -q --out {} {}", src, le), &out), 0) << out;
+  // a branch at another shear rate: its own protocol from the beginning, to its end
+  ASSERT_EQ(run_cli(fmt::format("run -q --from {} --out {} --set lees_edwards.shear_rate=4e-3", src, b), &out), 0) << out;
+  const std::string sb = read_text(b + "/summary.json");
+  EXPECT_EQ(json_field(sb, "status"), "complete") << sb;
+  EXPECT_TRUE(has(sb, "\"from\": \"" + src + "\"")) << sb;
+  EXPECT_TRUE(has(read_text(b + "/config.toml"), "shear_rate = 0.004"));
+  const auto ts = wetdem::test::read_csv(b + "/timeseries.csv");
+  ASSERT_GT(ts.rows.size(), 1u);
+  EXPECT_EQ(ts.num(0, "t"), 0.0);  // a new run: its clock and phases from the start
+  EXPECT_EQ(ts.str(0, "phase"), "compress");
+  // one step of the branch: the source's final particles, moved by at most a step
+  ASSERT_EQ(run_cli(fmt::format("run -q --from {} --out {} --set time.t_end=0.02", src, one), &out), 0) << out;
+  const auto f0 = wetdem::test::read_csv(src + "/final_state.csv"), f1 = wetdem::test::read_csv(one + "/final_state.csv");
+  ASSERT_EQ(f0.rows.size(), f1.rows.size());
+  std::size_t close = 0;
+  for (std::size_t r = 0; r < f0.rows.size(); ++r) {
+    EXPECT_EQ(f0.str(r, "d"), f1.str(r, "d")) << r;
+    close += std::fabs(f0.num(r, "x") - f1.num(r, "x")) < 1e-2 && std::fabs(f0.num(r, "y") - f1.num(r, "y")) < 1e-2;
+  }
+  EXPECT_GE(close, f0.rows.size() - 5) << "the branch did not start from the source's final positions";
+  // what makes the pack may not change
+  EXPECT_EQ(run_cli(fmt::format("run -q --from {} --out {}/c --set lees_edwards.n_particles=121", src, base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "lees_edwards.n_particles = 121")) << out;
+  EXPECT_FALSE(fs::exists(base + "/c"));
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
 
