@@ -80,11 +80,11 @@ counted:
   if (count == 0) return;
   const ParticleSpec &p = specs[fa], &q = specs[fb];
   throw InputError(fmt::format(
-      "{}: {}{} pairs of disks overlap by more than health.max_overlap = {} of the smaller diameter (the initial health "
+      "{}: {}{} {} of disks overlap by more than health.max_overlap = {} of the smaller diameter (the initial health "
       "check's limit); the first: particle {} (data row {}) at ({}, {}) with d = {} and particle {} (data row {}) at ({}, "
       "{}) with d = {}, an overlap of {:.4g} of the smaller diameter. Move them apart, check the file's units (diameters "
       "in d̄, about 1), or raise health.max_overlap",
-      what, count >= kOverlapCountCap ? "at least " : "", count, max_overlap, fa, fa + 1, p.x, p.y, p.d, fb, fb + 1, q.x, q.y,
+      what, count >= kOverlapCountCap ? "at least " : "", count, count == 1 ? "pair" : "pairs", max_overlap, fa, fa + 1, p.x, p.y, p.d, fb, fb + 1, q.x, q.y,
       q.d, fov));
 }
 

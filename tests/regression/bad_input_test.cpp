@@ -220,7 +220,7 @@ std::vector<Case> cases() {
        "run " + P, 2, {"p.csv:2: 6 fields, the header (line 1) has 7 columns"}},
       {"CsvOverlappingParticles", "particle CSV", "two particles at the same place", "",
        "x,y,vx,vy,omega,d,group\n0,0,0,0,0,1,system\n0,0,0,0,0,1,system\n", "run " + P, 2,
-       {"the initial configuration fails a health check", "overlap by 1", "move them apart"}},
+       {"1 pair of disks overlap by more than health.max_overlap", "an overlap of 1 of the smaller diameter", "Move them apart"}},
       {"CsvIsADirectory", "particle CSV", "particles.file is a directory", "", "",
        "run --set scenario.type=particles --set particles.file={dir} --set time.t_end=1", 2, {"is a directory, not a CSV file"}},
       // ---- shear_cell.packing (docs/extend.md) and domain.area

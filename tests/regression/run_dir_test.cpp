@@ -210,10 +210,11 @@ TEST(RunDir, AHugeVelocityOrDiameterIsAFailureNotComplete) {
   EXPECT_TRUE(has(msg, "non-finite state") || has(msg, "moves 2e+198 per step")) << msg;
   write_text(dir + "/d.csv", "x,y,vx,vy,omega,d,group\n0,0,0.1,0,0,1e200,system\n");
   EXPECT_EQ(run_cli(fmt::format("run -q --set scenario.type=particles --set particles.file={}/d.csv --set time.t_end=1 "
-                                "--out {}/o2", dir, dir), &msg), 1) << msg;
-  EXPECT_TRUE(has(msg, "not a finite number") || has(msg, "non-finite")) << msg;
-  for (const char* o : {"/o1", "/o2"})
-    EXPECT_FALSE(has(read_text(dir + o + "/summary.json"), "\"status\": \"complete\"")) << o;
+                                "--out {}/o2", dir, dir), &msg), 2) << msg;
+  // a diameter whose mass is not a finite double is a bad input, refused before any step
+  EXPECT_TRUE(has(msg, "column 'd' = 1e+200") && has(msg, "allowed 1e-50 ≤ d ≤ 1e+50")) << msg;
+  EXPECT_FALSE(fs::exists(dir + "/o2"));
+  EXPECT_FALSE(has(read_text(dir + "/o1/summary.json"), "\"status\": \"complete\""));
   if (!HasFailure()) fs::remove_all(dir);
 }
 
