@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
+#include "io/files.hpp"
 #include "io/h5md.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/shear_cell.hpp"
@@ -15,6 +18,35 @@
 namespace wetdem {
 
 double SimConfig::paper_period() { return wetdem::paper_period(); }
+
+namespace {
+
+/// Refuse (InputError) a key that only another scenario reads, set to a value other than
+/// its default: it would do nothing in this run. A key at its default passes, as every key
+/// of a config.toml that wetdem wrote is (it renders all of them).
+void refuse_other_scenarios_keys(const config::Tree& t, const std::string& scenario) {
+  // the sections each built-in scenario alone reads
+  static const std::array<std::pair<const char*, const char*>, 6> owner = {{{"shear_cell", "shear_cell"},
+                                                                           {"walls", "shear_cell"},
+                                                                           {"protocol", "shear_cell"},
+                                                                           {"particles", "particles"},
+                                                                           {"domain", "particles"},
+                                                                           {"lees_edwards", "lees_edwards"}}};
+  for (const auto& [key, v] : t.values()) {
+    const std::string section = key.substr(0, key.find('.'));
+    for (const auto& [sec, scen] : owner) {
+      if (section != sec || scenario == scen) continue;
+      const config::KeyDef* def = config::find_key(key);
+      if (def && config::value_to_string(def->def) == config::value_to_string(v.value)) continue;
+      throw InputError(fmt::format("{} ({}) = {}: [{}] is read only by scenario.type = \"{}\", and this run's is \"{}\": the key "
+                                   "would do nothing; remove it (or leave it at its default, {})",
+                                   key, v.origin, io::shortened(config::value_to_string(v.value)), sec, scen, scenario,
+                                   def ? config::value_to_string(def->def) : "none"));
+    }
+  }
+}
+
+}  // namespace
 
 SimConfig resolve(const config::Tree& t) {
   SimConfig c;
@@ -83,6 +115,7 @@ SimConfig resolve(const config::Tree& t) {
     throw InputError(fmt::format("{} = \"{}\" is not a scenario: allowed {}", where("scenario.type"), c.scenario,
                                  scenario_type_list()));
   if (type->resolve) c.scenario_config = type->resolve(t);
+  refuse_other_scenarios_keys(t, c.scenario);
 
   // ---- derived ----
   c.kn = units::kn_sim();

@@ -559,3 +559,27 @@ TEST(Extend, ARunFromALeesEdwardsRunStartsFromItsFinalStateAndCompletes) {
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
 
+// ---------------------------------------------------------------- item 13
+
+TEST(BadInput, KeysOnlyAnotherScenarioReadsAreRefusedUnlessAtTheirDefault) {
+  const std::string base = temp_dir("rel3_other_keys");
+  write_text(base + "/p.csv", "x,y,vx,vy,omega,d,group\n0,0,0,0,0,1,system\n3,0,0,0,0,1,system\n");
+  const std::string particles = fmt::format("--set scenario.type='\"particles\"' --set particles.file={}/p.csv --set time.t_end=1", base);
+  std::string out;
+  // protocol.p_init does nothing in the particles scenario
+  EXPECT_EQ(run_cli(fmt::format("run -q --out {}/a {} --set protocol.p_init=0.3", base, particles), &out), 2) << out;
+  EXPECT_TRUE(has(out, "protocol.p_init (--set protocol.p_init) = 0.3: [protocol] is read only by scenario.type = \"shear_cell\", and this "
+                       "run's is \"particles\"")) << out;
+  EXPECT_FALSE(fs::exists(base + "/a"));
+  // a Lees–Edwards key in a shear cell, from a file
+  write_text(base + "/cell.toml", "[lees_edwards]\nshear_rate = 0.01\n");
+  EXPECT_EQ(run_cli(fmt::format("run -q {}/cell.toml --out {}/b {}", base, base, kSmall), &out), 2) << out;
+  EXPECT_TRUE(has(out, "lees_edwards.shear_rate (" + base + "/cell.toml:2) = 0.01: [lees_edwards] is read only by "
+                       "scenario.type = \"lees_edwards\"")) << out;
+  EXPECT_FALSE(fs::exists(base + "/b"));
+  // at its default it passes (every key of a config.toml wetdem wrote is set), and the
+  // run's own config.toml runs again
+  ASSERT_EQ(run_cli(fmt::format("run -q --out {}/c {} --set protocol.p_init=0.2", base, particles), &out), 0) << out;
+  EXPECT_EQ(run_cli(fmt::format("run -q {}/c/config.toml --out {}/d", base, base), &out), 0) << out;
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
