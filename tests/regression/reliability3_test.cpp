@@ -8,12 +8,14 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -431,5 +433,153 @@ TEST(Extend, ExtensionKilledInsideACheckpointWriteIsCompletedByResumingAgain) {
       EXPECT_TRUE(read_text(ref + "/" + f) == read_text(c + "/" + f)) << f;
     EXPECT_EQ(summary_without_timing(read_text(ref + "/summary.json")), summary_without_timing(read_text(c + "/summary.json")));
   }
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 14
+
+TEST(BadInput, DiametersWhoseMassUnderflowsAreRefusedNamingTheirSource) {
+  // d = 1e-200: d² underflows to 0, the collision time to 0, and the time-step message
+  // would read "collision time 0 ... allowed time.dt ≤ 0"
+  const std::string base = temp_dir("rel3_tiny_d");
+  write_text(base + "/p.csv", "x,y,vx,vy,omega,d,group\n0,0,0,0,0,1e-200,system\n5,0,0,0,0,1,system\n");
+  std::string out;
+  EXPECT_EQ(run_cli(fmt::format("run -q --out {}/a --set scenario.type='\"particles\"' --set particles.file={}/p.csv "
+                                "--set time.t_end=1", base, base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "p.csv:2: column 'd' = 1e-200")) << out;
+  EXPECT_TRUE(has(out, "allowed 1e-50 ≤ d ≤ 1e+50")) << out;
+  EXPECT_FALSE(has(out, "collision time 0")) << out;
+  EXPECT_FALSE(fs::exists(base + "/a"));
+  // the shear cell's own diameters (no file): the keys that set them are named
+  EXPECT_EQ(run_cli(fmt::format("run -q --out {}/b --set shear_cell.d_min=1e-200 --set shear_cell.d_max=1e-200 "
+                                "--set shear_cell.grid_spacing=1", base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "shear_cell.d_min / shear_cell.d_max")) << out;
+  EXPECT_TRUE(has(out, "has d = 1e-200")) << out;
+  EXPECT_FALSE(has(out, "collision time 0")) << out;
+  EXPECT_FALSE(has(out, "time.dt ≤ 0")) << out;
+  EXPECT_FALSE(fs::exists(base + "/b"));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 6
+
+namespace {
+
+/// `wetdem ARGS` (output in `log`): its exit code, wall seconds and peak RSS in MiB.
+struct Measured {
+  int rc = -1;
+  double seconds = 0, rss_mib = 0;
+};
+Measured run_measured(const std::string& args, const std::string& log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = spawn_sh(fmt::format("{} {} > {} 2>&1", WETDEM_BINARY, args, log));
+  int st = 0;
+  struct rusage ru {};
+  while (::wait4(pid, &st, 0, &ru) < 0 && errno == EINTR) {
+  }
+  Measured m;
+  m.rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.rss_mib = static_cast<double>(ru.ru_maxrss) / 1024.0;  // kilobytes on Linux
+  return m;
+}
+
+}  // namespace
+
+TEST(BadInput, AHugeOverlappingPackIsRefusedQuicklyInBoundedMemory) {
+  // 50 176 disks on a unit grid with d = 10 (a file whose diameters are in the wrong
+  // units): each disk overlaps ~300 others, so the neighbour list alone would hold millions
+  // of pairs before the initial health check refused it
+  const std::string base = temp_dir("rel3_crowded");
+  std::string csv = "x,y,vx,vy,omega,d,group\n";
+  const int n = 224;
+  for (int k = 0; k < n * n; ++k) csv += fmt::format("{},{},0,0,0,10,system\n", k % n, k / n);
+  write_text(base + "/big.csv", csv);
+  const Measured m = run_measured(fmt::format("run -q --out {}/a --set scenario.type='\"particles\"' --set "
+                                              "particles.file={}/big.csv --set time.t_end=1", base, base),
+                                  base + "/log");
+  std::string out = read_text(base + "/log");
+  EXPECT_EQ(m.rc, 2) << out;
+  EXPECT_LT(m.seconds, 10.0) << out;
+  EXPECT_LT(m.rss_mib, 200.0) << out;  // the file's text and its rows; no neighbour list
+  EXPECT_TRUE(has(out, "particles.file '" + base + "/big.csv': its 50176 disks cover an area of")) << out;
+  EXPECT_TRUE(has(out, "the bounding box of the disks, 233 × 233")) << out;
+  EXPECT_TRUE(has(out, "is the file in units of the mean diameter")) << out;
+  EXPECT_FALSE(fs::exists(base + "/a"));
+  // a few duplicated rows in a pack of the right density: the overlaps are counted and the
+  // first pair named, before any neighbour list is built
+  std::string pack = "x,y,vx,vy,omega,d,group\n";
+  for (int k = 0; k < 100; ++k) pack += fmt::format("{},{},0,0,0,1,system\n", -9.5 + 2 * (k % 10), -4.5 + (k / 10));
+  pack += "-9.5,-4.5,0,0,0,1,system\n-7.5,-4.5,0,0,0,1,system\n-5.3,-4.5,0,0,0,1,system\n";
+  write_text(base + "/pack.csv", pack);
+  EXPECT_EQ(run_cli(fmt::format("run -q --out {}/b {} --set shear_cell.packing={}/pack.csv", base, kSmall, base), &out), 2)
+      << out;
+  EXPECT_TRUE(has(out, "shear_cell.packing '" + base + "/pack.csv': 3 pairs of disks overlap by more than health.max_overlap = 0.4"))
+      << out;
+  EXPECT_TRUE(has(out, "the first: particle 0 (data row 1) at (-9.5, -4.5) with d = 1 and particle 100 (data row 101)")) << out;
+  EXPECT_FALSE(fs::exists(base + "/b"));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 7
+
+TEST(Extend, ARunFromALeesEdwardsRunStartsFromItsFinalStateAndCompletes) {
+  const std::string base = temp_dir("rel3_le_from");
+  const std::string src = base + "/src", b = base + "/b", one = base + "/one";
+  const std::string le =
+      "--set scenario.type=lees_edwards --set lees_edwards.n_particles=120 --set lees_edwards.window=0.05 "
+      "--set lees_edwards.shear_rate=2e-3 --set lees_edwards.compress_max_time=100 --set lees_edwards.measure_cycles=1 "
+      "--set output.every=300";
+  std::string out;
+  ASSERT_EQ(run_cli(fmt::format("run -q --out {} {}", src, le), &out), 0) << out;
+  // a branch at another shear rate: its own protocol from the beginning, to its end
+  ASSERT_EQ(run_cli(fmt::format("run -q --from {} --out {} --set lees_edwards.shear_rate=4e-3", src, b), &out), 0) << out;
+  const std::string sb = read_text(b + "/summary.json");
+  EXPECT_EQ(json_field(sb, "status"), "complete") << sb;
+  EXPECT_TRUE(has(sb, "\"from\": \"" + src + "\"")) << sb;
+  EXPECT_TRUE(has(read_text(b + "/config.toml"), "shear_rate = 0.004"));
+  const auto ts = wetdem::test::read_csv(b + "/timeseries.csv");
+  ASSERT_GT(ts.rows.size(), 1u);
+  EXPECT_EQ(ts.num(0, "t"), 0.0);  // a new run: its clock and phases from the start
+  EXPECT_EQ(ts.str(0, "phase"), "compress");
+  // one step of the branch: the source's final particles, moved by at most a step
+  ASSERT_EQ(run_cli(fmt::format("run -q --from {} --out {} --set time.t_end=0.02", src, one), &out), 0) << out;
+  const auto f0 = wetdem::test::read_csv(src + "/final_state.csv"), f1 = wetdem::test::read_csv(one + "/final_state.csv");
+  ASSERT_EQ(f0.rows.size(), f1.rows.size());
+  std::size_t close = 0;
+  for (std::size_t r = 0; r < f0.rows.size(); ++r) {
+    EXPECT_EQ(f0.str(r, "d"), f1.str(r, "d")) << r;
+    close += std::fabs(f0.num(r, "x") - f1.num(r, "x")) < 1e-2 && std::fabs(f0.num(r, "y") - f1.num(r, "y")) < 1e-2;
+  }
+  EXPECT_GE(close, f0.rows.size() - 5) << "the branch did not start from the source's final positions";
+  // what makes the pack may not change
+  EXPECT_EQ(run_cli(fmt::format("run -q --from {} --out {}/c --set lees_edwards.n_particles=121", src, base), &out), 2) << out;
+  EXPECT_TRUE(has(out, "lees_edwards.n_particles = 121")) << out;
+  EXPECT_FALSE(fs::exists(base + "/c"));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+// ---------------------------------------------------------------- item 13
+
+TEST(BadInput, KeysOnlyAnotherScenarioReadsAreRefusedUnlessAtTheirDefault) {
+  const std::string base = temp_dir("rel3_other_keys");
+  write_text(base + "/p.csv", "x,y,vx,vy,omega,d,group\n0,0,0,0,0,1,system\n3,0,0,0,0,1,system\n");
+  const std::string particles = fmt::format("--set scenario.type='\"particles\"' --set particles.file={}/p.csv --set time.t_end=1", base);
+  std::string out;
+  // protocol.p_init does nothing in the particles scenario
+  EXPECT_EQ(run_cli(fmt::format("run -q --out {}/a {} --set protocol.p_init=0.3", base, particles), &out), 2) << out;
+  EXPECT_TRUE(has(out, "protocol.p_init (--set protocol.p_init) = 0.3: [protocol] is read only by scenario.type = \"shear_cell\", and this "
+                       "run's is \"particles\"")) << out;
+  EXPECT_FALSE(fs::exists(base + "/a"));
+  // a Lees–Edwards key in a shear cell, from a file
+  write_text(base + "/cell.toml", "[lees_edwards]\nshear_rate = 0.01\n");
+  EXPECT_EQ(run_cli(fmt::format("run -q {}/cell.toml --out {}/b {}", base, base, kSmall), &out), 2) << out;
+  EXPECT_TRUE(has(out, "lees_edwards.shear_rate (" + base + "/cell.toml:2) = 0.01: [lees_edwards] is read only by "
+                       "scenario.type = \"lees_edwards\"")) << out;
+  EXPECT_FALSE(fs::exists(base + "/b"));
+  // at its default it passes (every key of a config.toml wetdem wrote is set), and the
+  // run's own config.toml runs again
+  ASSERT_EQ(run_cli(fmt::format("run -q --out {}/c {} --set protocol.p_init=0.2", base, particles), &out), 0) << out;
+  EXPECT_EQ(run_cli(fmt::format("run -q {}/c/config.toml --out {}/d", base, base), &out), 0) << out;
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
