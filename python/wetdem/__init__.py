@@ -20,6 +20,27 @@ __all__ = ["read_run", "read_sweep", "Run", "Sweep", "ReadError", "read_csv", "s
            "is_sweep_dir", "Simulation", "InputError", "RuntimeError", "HealthError", "have_extension"]
 
 
+def _other_python(d):
+    """The reason the compiled extension in folder d cannot load here when it was built for
+    another Python (its ABI tag, e.g. cpython-311, is not one this interpreter loads), or
+    None. Without it the import fails with Python's misleading "partially initialized
+    module ... (most likely due to a circular import)"."""
+    import importlib.machinery
+    import re
+    sos = sorted(n for n in _os.listdir(d) if n.startswith("_wetdem.") and n.endswith(".so"))
+    if not sos or any(n == "_wetdem" + s for n in sos for s in importlib.machinery.EXTENSION_SUFFIXES):
+        return None
+    built = []
+    for n in sos:
+        m = re.match(r"_wetdem\.cpython-(\d)(\d+)", n)
+        built.append(f"Python {m.group(1)}.{m.group(2)}" if m else n)
+    here = f"Python {_sys.version_info.major}.{_sys.version_info.minor}"
+    return (f"the compiled extension {', '.join(sos)} in {d} was built for {' and '.join(built)}, but this is "
+            f"{here} ({_sys.executable}): run with the interpreter of the build (the configure step names it: "
+            "\"-- Python module: building wetdem for ...\"; by default Debian's /usr/bin/python3), or configure with "
+            f"-DWETDEM_PYTHON_EXECUTABLE={_sys.executable} and rebuild")
+
+
 def _find_extension():
     """Import wetdem._wetdem; when this package is the source tree's python/wetdem (no
     compiled part), look for a built one in another wetdem/ folder on sys.path (for example
@@ -30,12 +51,15 @@ def _find_extension():
         return _wetdem, None
     except ImportError as e:
         has_so = any(n.startswith("_wetdem.") and n.endswith(".so") for n in _os.listdir(here))
-        first = e if has_so else f"no _wetdem*.so in {here} or in a wetdem/ folder on sys.path"
+        first = (_other_python(here) or e) if has_so else f"no _wetdem*.so in {here} or in a wetdem/ folder on sys.path"
         for entry in _sys.path:
             d = _os.path.join(_os.path.abspath(entry or "."), "wetdem")
             if _os.path.normpath(d) == _os.path.normpath(here) or not _os.path.isdir(d):
                 continue
             if any(n.startswith("_wetdem.") and n.endswith(".so") for n in _os.listdir(d)):
+                other = _other_python(d)
+                if other:
+                    return None, other
                 __path__.append(d)  # noqa: F821 - the package's search path
                 try:
                     from . import _wetdem
@@ -47,6 +71,7 @@ def _find_extension():
 
 _ext, _ext_error = _find_extension()
 have_extension = _ext is not None
+_ext_other_python = isinstance(_ext_error, str) and " was built for Python" in _ext_error
 
 if have_extension:
     Simulation = _ext.Simulation
@@ -69,6 +94,8 @@ else:
         """Placeholder: the compiled extension wetdem._wetdem is not available."""
 
         def __init__(self, *args, **kwargs):
+            if _ext_other_python:
+                raise ImportError(f"wetdem.Simulation: {_ext_error}")
             raise ImportError(
                 "wetdem.Simulation needs the compiled extension wetdem._wetdem, which was not found "
                 f"({_ext_error}). Build it (cmake --preset release && cmake --build --preset release; "
