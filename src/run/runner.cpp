@@ -209,6 +209,16 @@ std::unique_ptr<Simulation> build_from(const SimConfig& cfg, const FromSource& s
   return sim;
 }
 
+}  // namespace
+
+std::unique_ptr<Simulation> simulation_from_run(const std::string& dir, config::Tree& tree, bool config_file_given,
+                                                int threads) {
+  const FromSource src = read_from_source(dir, tree, "", config_file_given);
+  return build_from(resolve(tree), src, threads);
+}
+
+namespace {
+
 /// Fault injection for the tests of the extension's switch: WETDEM_TEST_KILL_SWITCH_AT=k
 /// kills the process (SIGKILL, as a power cut) right after step k of the switch below.
 void switch_point(int k) {
@@ -405,6 +415,8 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
   }
 
   run::RunContext run(*sim, cfg, out, opt.threads, opt.quiet || !cfg.progress, rs);
+  run.callback = opt.callback;
+  run.callback_every = opt.callback_every;
   run.files.open(resume, run.rs);
   if (resume && run.rs.end_rows_pending) {
     // an extension cut the streams before the rows of the old last step: its rows on the

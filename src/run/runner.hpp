@@ -8,6 +8,8 @@
 //   run_files.*    the streamed files;  output_schemas.* their columns
 //   summary.*      summary.json;  progress.* the terminal;  signals.* SIGINT/SIGTERM
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,8 @@
 #include "sim/sim_config.hpp"
 
 namespace wetdem {
+
+class Simulation;
 
 struct RunOptions {
   std::string out_dir = "out";
@@ -31,7 +35,16 @@ struct RunOptions {
   /// a CONFIG file was given: with --from, the new run's config is that file (and --set);
   /// without one it is the source's config with the --set overrides on top
   bool config_file_given = false;
+  /// Called after every `callback_every`-th step (by step count; not after the last one)
+  /// with the running simulation, after that step's outputs and health check; false stops
+  /// the run as a signal does (a checkpoint, an "interrupted" summary; --resume continues
+  /// it) and run_simulation returns kStoppedByCallback. The Python module's run(callback=).
+  std::function<bool(Simulation&)> callback;
+  std::int64_t callback_every = 0;
 };
+
+/// run_simulation's exit code when RunOptions::callback stopped the run.
+inline constexpr int kStoppedByCallback = 3;
 
 /// Run to the end. Returns the process exit code (0 success; 1 runtime failure after
 /// writing what could be written; 130/143 when stopped by a signal after a checkpoint).
@@ -52,6 +65,15 @@ void check_periodic_box(const Simulation& sim, const SimConfig& c);
 /// initial health check). Throws InputError; writes nothing. `wetdem sweep` runs it for
 /// every run of its plan, so that a bad grid value is refused before any run starts.
 void check_before_first_step(const SimConfig& cfg);
+
+/// What `wetdem run [CONFIG] --set ... --from DIR` builds before its first step, without a
+/// run: the source directory checked and `tree` (the new config: a CONFIG file and --set
+/// overrides; `config_file_given` as RunOptions') completed with the source's particle-set
+/// keys, then the new run's Simulation at step 0 from DIR's last checkpoint
+/// (Simulation::start_as_new_run), checked like a fresh run's. The Python module's
+/// Simulation.from_run. Throws InputError with the CLI's messages; writes nothing.
+std::unique_ptr<Simulation> simulation_from_run(const std::string& dir, config::Tree& tree, bool config_file_given,
+                                                int threads);
 
 /// Columns of timeseries.csv (a contract: docs/outputs.md).
 std::vector<std::string> timeseries_columns();

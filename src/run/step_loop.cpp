@@ -11,6 +11,7 @@
 
 #include "io/files.hpp"
 #include "run/resume.hpp"
+#include "run/runner.hpp"
 #include "run/scenario.hpp"
 #include "run/signals.hpp"
 
@@ -126,6 +127,11 @@ int step_loop(RunContext& run) {
       run.write_summary("interrupted", fmt::format("stopped by signal {} at step {}; resume with: wetdem run --resume {}", sig, s, run.out), "");
       run.progress.interrupted(sig, s, run.out);
       return 128 + sig;
+    }
+    if (!done && run.callback && run.callback_every > 0 && s % run.callback_every == 0 && !run.callback(sim)) {
+      run.checkpoint();
+      run.write_summary("interrupted", fmt::format("stopped by the callback at step {}; resume with: wetdem run --resume {}", s, run.out), "");
+      return kStoppedByCallback;
     }
     run.progress.tick(sim, cfg, done);
   }

@@ -2,6 +2,7 @@
 // The step loop of a run: step, write the rows due, check health, checkpoint, react to
 // a signal, report progress. The physics is Simulation's; this only orders the outputs.
 #include <chrono>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct RunContext {
   std::vector<CycleRow> measure;  ///< cycles.csv rows of the measure phase (for summary.json)
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
   std::int64_t start_step;
+  std::function<bool(Simulation&)> callback;  ///< RunOptions::callback
+  std::int64_t callback_every = 0;
   io::JsonDoc last_summary;  ///< the document write_summary wrote last (the end-of-run table reads it)
 
   /// Seconds since this process started stepping.
@@ -38,7 +41,8 @@ struct RunContext {
 void write_checkpoints(const std::string& out, const Simulation& sim, const RunnerState& rs);
 
 /// Step until the run is done (returns 0, after a final checkpoint) or a signal arrives
-/// (returns 128 + signal, after a checkpoint and an "interrupted" summary). The caller
+/// (returns 128 + signal, after a checkpoint and an "interrupted" summary) or the callback
+/// says stop (returns kStoppedByCallback, the same way). The caller
 /// holds the SignalGuard (run/signals.hpp) for as long as the run writes.
 int step_loop(RunContext& run);
 

@@ -114,6 +114,13 @@ void Simulation::initial_forces() {
   (void)scen_->ledger(p_, dom_, t, true);
 }
 
+void Simulation::state_changed() {
+  rebuild();
+  const std::vector<double> xi = pl_.xi;
+  initial_forces();
+  pl_.xi = xi;
+}
+
 bool Simulation::want_sample(std::int64_t step) const {
   // a scenario with phase tests or cycle statistics samples regularly; otherwise a sample
   // is only needed for a timeseries row (or the last step)

@@ -140,6 +140,13 @@ class Simulation {
   void check_health(bool dynamics = true) const;
   /// Rebuild the neighbour list now.
   void rebuild();
+  /// The particles' positions, velocities or spins were set from outside the step (the
+  /// Python module's writable views): the neighbour list rebuilt for them (its reference
+  /// positions reset; the system particles may be re-sorted), the bridges of pairs now
+  /// touching formed, and F(t) of the next first half kick computed at the new state, as a
+  /// start does (initial forces). The pair history (tangential springs) is kept: the pass
+  /// that computes F(t) does not advance it. The caller checks the new state first.
+  void state_changed();
 
   // ---- state that checkpoints carry (CheckpointIO is a friend) ----
   struct D2State {

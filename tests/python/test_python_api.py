@@ -2,7 +2,7 @@
 """The Python API (python/wetdem, docs/python.md) against the CLI and closed forms.
 
 - the head-on two-disk collision driven from Python gives e = 0.5 within 0.5 %;
-- .particles are read-only views over the simulator's own arrays (same addresses, no
+- .particles are views over the simulator's own arrays (same addresses, no
   copies), they keep the Simulation alive and fresh views track the state after a step;
 - a bad override raises wetdem.InputError with exactly the message `wetdem run --set` prints;
 - a Python loop of .step() ends in the same state hash as `wetdem run` for the same steps;
@@ -109,14 +109,17 @@ def test_views_are_not_copies(tmp):
     for n in names:
         a = p[n]
         assert a.__array_interface__["data"][0] == addr[n], f"{n}: the view is not over the simulator's array"
-        assert not a.flags.writeable and not a.flags.owndata, n
+        assert not a.flags.owndata, n
         assert a.shape == (n_all,), (n, a.shape)
-        try:
-            a[0] = a[0]
-        except ValueError:
-            pass
-        else:
-            raise AssertionError(f"{n}: view is writeable")
+        # x, y, vx, vy, omega write into the state (test_python_write.py); the rest are read-only
+        assert a.flags.writeable == (n in ("x", "y", "vx", "vy", "omega")), n
+        if not a.flags.writeable:
+            try:
+                a[0] = a[0]
+            except ValueError:
+                pass
+            else:
+                raise AssertionError(f"{n}: view is writeable")
     assert p["x"].dtype == np.float64 and p["id"].dtype == np.int32 and p["group"].dtype == np.uint8
     # two accesses give views of the same memory, not copies
     assert np.shares_memory(sim.particles["x"], sim.particles["x"])
@@ -143,7 +146,7 @@ def test_views_are_not_copies(tmp):
     # between steps a held view is the live array: it equals a fresh one
     xv = sim.particles["x"]
     assert np.array_equal(xv, sim.particles["x"])
-    print(f"views: {len(names)} arrays of {n_all} particles at the simulator's addresses, read-only; "
+    print(f"views: {len(names)} arrays of {n_all} particles at the simulator's addresses, 5 writeable, the rest read-only; "
           f"they follow the state after step()")
 
 
