@@ -17,7 +17,7 @@ import sys as _sys
 from ._readers import ReadError, Run, Sweep, is_run_dir, is_sweep_dir, read_csv, read_run, read_sweep, stream_path
 
 __all__ = ["read_run", "read_sweep", "Run", "Sweep", "ReadError", "read_csv", "stream_path", "is_run_dir",
-           "is_sweep_dir", "Simulation", "InputError", "RuntimeError", "HealthError", "have_extension"]
+           "is_sweep_dir", "Simulation", "InputError", "RuntimeError", "HealthError", "have_extension", "find_binary"]
 
 
 def _other_python(d):
@@ -67,6 +67,34 @@ def _find_extension():
                 except ImportError as e:
                     return None, e
         return None, first
+
+
+def find_binary():
+    """The `wetdem` command of this package's build or install, for running the CLI
+    (`wetdem sweep`, `wetdem plot`) from Python: $WETDEM_BINARY when set; else the one
+    beside the compiled module's folder (the build tree: build/<preset>/python/wetdem ->
+    build/<preset>/apps/wetdem/wetdem; an install: <prefix>/lib/python3.X/dist-packages/wetdem
+    -> <prefix>/bin/wetdem); else `wetdem` on PATH. Raises FileNotFoundError naming the
+    places looked at."""
+    import shutil
+    env = _os.environ.get("WETDEM_BINARY")
+    if env:
+        if _os.path.isfile(env) and _os.access(env, _os.X_OK):
+            return _os.path.abspath(env)
+        raise FileNotFoundError(f"WETDEM_BINARY={env}: not an executable file")
+    pkg = _os.path.dirname(_os.path.abspath(getattr(_ext, "__file__", None) or __file__))
+    up = _os.path.dirname(pkg)
+    tried = [_os.path.join(_os.path.dirname(up), "apps", "wetdem", "wetdem"),  # build/<preset>/python/wetdem
+             _os.path.join(up, "..", "..", "..", "bin", "wetdem")]  # <prefix>/lib/python3.X/dist-packages/wetdem
+    for c in tried:
+        if _os.path.isfile(c) and _os.access(c, _os.X_OK):
+            return _os.path.normpath(_os.path.abspath(c))
+    on_path = shutil.which("wetdem")
+    if on_path:
+        return _os.path.abspath(on_path)
+    raise FileNotFoundError("cannot find the wetdem command: not beside this package (" +
+                            ", ".join(_os.path.normpath(c) for c in tried) +
+                            ") nor on PATH; set WETDEM_BINARY to it")
 
 
 _ext, _ext_error = _find_extension()

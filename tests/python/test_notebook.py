@@ -3,11 +3,13 @@
 python3-nbclient, with the python3 kernel of python3-ipykernel), in well under a minute,
 and is committed without outputs.
 
-The kernel inherits PYTHONPATH (the build tree's wetdem package) and WETDEM_BINARY (for
-the notebook's `wetdem sweep`). Without the compiled extension, nbclient or a python3
+It runs from a copy in a temporary folder with only PYTHONPATH (the build tree's wetdem
+package) set: WETDEM_BINARY is removed, and the notebook finds the `wetdem` command of its
+`wetdem sweep` beside the module (wetdem.find_binary); the test checks it is the build's. Without the compiled extension, nbclient or a python3
 kernel the test exits 77 (skipped) saying which.
 """
 import os
+import shutil
 import sys
 import tempfile
 import time
@@ -55,18 +57,25 @@ def main():
     # inherit this environment: the build's module and binary
     os.environ["PATH"] = "/usr/bin:" + os.environ.get("PATH", "")
     os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")  # the kernel debugger's frozen-modules note
-    # absolute: the kernel runs in examples/
+    # absolute: the kernel runs in the copy's folder
     os.environ["PYTHONPATH"] = os.pathsep.join(os.path.abspath(p) for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p)
-    if os.environ.get("WETDEM_BINARY"):
-        os.environ["WETDEM_BINARY"] = os.path.abspath(os.environ["WETDEM_BINARY"])
+    # without WETDEM_BINARY: the notebook finds the command beside the module (wetdem.find_binary)
+    given = os.environ.pop("WETDEM_BINARY", None)
     with tempfile.TemporaryDirectory(prefix="wetdem_nb_test_") as work:
         os.environ["WETDEM_NOTEBOOK_OUT"] = work
-        client = NotebookClient(nb, timeout=240, kernel_name="python3",
-                                resources={"metadata": {"path": os.path.dirname(NOTEBOOK)}})
+        # run from a copy in a folder of its own, away from the source tree
+        copy_dir = os.path.join(work, "copy")
+        os.makedirs(copy_dir)
+        shutil.copy(NOTEBOOK, copy_dir)
+        client = NotebookClient(nb, timeout=240, kernel_name="python3", resources={"metadata": {"path": copy_dir}})
         t0 = time.time()
         client.execute()
         dt = time.time() - t0
         assert os.path.isfile(os.path.join(work, "tiny_sweep", "sweep.csv")), "the notebook's sweep wrote no sweep.csv"
+    printed = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
+                      if o.get("output_type") == "stream")
+    if given:  # the command the notebook found is the build's (the one ctest names)
+        assert os.path.realpath(given) in printed, (given, printed[:500])
     n_code = sum(1 for c in nb.cells if c.cell_type == "code")
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []) if o.get("output_type") == "error"]
     assert not errors, errors
