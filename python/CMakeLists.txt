@@ -14,8 +14,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
 endif()
 set_target_properties(_wetdem PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${_pkg_dir})
 
-# the pure-Python files, copied (configure_file re-runs CMake when one of them changes)
-file(GLOB _py_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wetdem/*.py)
+# the pure-Python files and the compiled part's type stubs (_wetdem.pyi), copied
+# (configure_file re-runs CMake when one of them changes)
+file(GLOB _py_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wetdem/*.py ${CMAKE_CURRENT_SOURCE_DIR}/wetdem/*.pyi)
 foreach(f ${_py_files})
   get_filename_component(n ${f} NAME)
   configure_file(${f} ${_pkg_dir}/${n} COPYONLY)

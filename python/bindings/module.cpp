@@ -549,8 +549,9 @@ this object holds the state of the stop. An exception in the callback stops it t
 way and is raised again from run().)doc")
       .def_property_readonly("time", [](PySimulation& s) { return s.sim().time(); }, "time in τc (step_count × dt)")
       .def_property_readonly("dt", [](PySimulation& s) { return s.cfg().dt; }, "time step in τc")
-      .def_property_readonly("step_count", [](PySimulation& s) { return s.sim().step_count(); })
-      .def_property_readonly("finished", [](PySimulation& s) { return s.sim().finished(); })
+      .def_property_readonly("step_count", [](PySimulation& s) { return s.sim().step_count(); }, "steps done")
+      .def_property_readonly("finished", [](PySimulation& s) { return s.sim().finished(); },
+                             "the run has reached its end (protocol done, or time.t_end)")
       .def_property_readonly("phase", [](PySimulation& s) { return std::string(phase_name(s.sim().phase())); },
                              "compress, shear_servo, shear_fixed, measure, done; free for the particles scenario")
       .def_property_readonly("cycle", [](PySimulation& s) { return s.sim().cycle(); },
@@ -623,7 +624,7 @@ way and is raised again from run().)doc")
             d["ylo"] = dm.ylo;
             d["yhi"] = dm.yhi;
             return d;
-          })
+          }, "the box: periodic_x, periodic_y, xlo, xhi, ylo, yhi")
       .def_property_readonly("config_toml", [](PySimulation& s) { return config::render(s.tree(), resolved_extras(s.cfg())); },
                              "the fully resolved config as TOML (what OUT/config.toml holds)")
       .def("__repr__", [](PySimulation& s) {

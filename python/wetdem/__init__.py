@@ -101,8 +101,63 @@ _ext, _ext_error = _find_extension()
 have_extension = _ext is not None
 _ext_other_python = isinstance(_ext_error, str) and " was built for Python" in _ext_error
 
+def _from_arrays(x, y, d, vx=None, vy=None, omega=None, group=None, path=None, config=None, overrides=None,
+                 threads=1):
+    """A `particles` scenario (scenario.type = "particles") of these disks: positions x, y,
+    diameters d, velocities vx, vy and spins omega (default 0), groups (names "system",
+    "fixed", "driven" or codes 0, 1, 2; default "system"), all 1-D of one length, written as
+    the scenario's particle file (`path`, default a file in a temporary folder that lives as
+    long as this process) and read back by the engine with its own checks (the CLI's
+    messages, as InputError). `config`, `overrides` as for Simulation (the box:
+    domain.*, the laws: material.*, time.dt, time.t_end ...); a run() of it records the
+    file in config.toml, so give `path` for a run to keep."""
+    import math
+    import tempfile
+    cols = {"x": x, "y": y, "d": d}
+    n = None
+    for k, v in list(cols.items()):
+        v = [float(a) for a in v]
+        if n is not None and len(v) != n:
+            raise InputError(f"from_arrays: '{k}' has {len(v)} values, 'x' has {n}: allowed arrays of one length")
+        n = len(v)
+        cols[k] = v
+    for k, v in (("vx", vx), ("vy", vy), ("omega", omega)):
+        v = [0.0] * n if v is None else [float(a) for a in v]
+        if len(v) != n:
+            raise InputError(f"from_arrays: '{k}' has {len(v)} values, 'x' has {n}: allowed arrays of one length")
+        cols[k] = v
+    names = group_names()
+    g = ["system"] * n if group is None else [names[int(a)] if not isinstance(a, str) and 0 <= int(a) < len(names)
+                                                else str(a) for a in group]
+    if len(g) != n:
+        raise InputError(f"from_arrays: 'group' has {len(g)} values, 'x' has {n}: allowed arrays of one length")
+    if n == 0:
+        raise InputError("from_arrays: no particles (allowed: at least one)")
+    for k in ("x", "y", "vx", "vy", "omega", "d"):
+        for i, a in enumerate(cols[k]):
+            if not math.isfinite(a):
+                raise InputError(f"from_arrays: {k}[{i}] = {a}: allowed a finite number")
+    if path is None:
+        global _arrays_dir
+        if _arrays_dir is None:
+            _arrays_dir = tempfile.TemporaryDirectory(prefix="wetdem_arrays_")
+        path = _os.path.join(_arrays_dir.name, f"particles_{_os.getpid()}_{id(cols)}.csv")
+    path = _os.path.abspath(_os.fspath(path))
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("x,y,vx,vy,omega,d,group\n")
+        for i in range(n):
+            f.write(",".join(repr(cols[k][i]) for k in ("x", "y", "vx", "vy", "omega", "d")) + f",{g[i]}\n")
+    over = dict(overrides or {})
+    over.setdefault("scenario.type", "particles")
+    over["particles.file"] = path
+    return Simulation(config=config, overrides=over, threads=threads)
+
+
+_arrays_dir = None
+
 if have_extension:
     Simulation = _ext.Simulation
+    Simulation.from_arrays = staticmethod(_from_arrays)
     InputError = _ext.InputError
     RuntimeError = _ext.RuntimeError  # noqa: A001 - wetdem.RuntimeError, a subclass of the builtin
     HealthError = _ext.HealthError

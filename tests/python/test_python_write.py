@@ -12,6 +12,7 @@
   bit; a corrupted file is refused and changes nothing;
 - Simulation.from_run(DIR) holds DIR's final state at step 0, and stepped to the end (or
   run()) ends in the state of `wetdem run --from DIR`;
+- Simulation.from_arrays gives the state of the same particle file;
 - run(out, callback=, every=N): called every N steps; a write from it is applied; False or
   an exception stops the run with a checkpoint ("interrupted"), and --resume completes it
   byte-identical to a run never stopped.
@@ -271,6 +272,45 @@ def test_callback(tmp):
           "stop with a checkpoint that --resume completes identically")
 
 
+def test_from_arrays(tmp):
+    over = disks(tmp, [-0.55, 0.55], "arrays_ref")
+    ref = wetdem.Simulation(overrides=over)
+    p = ref.particles
+    p["vx"][slot(ref, 0)], p["vx"][slot(ref, 1)] = 0.5, -0.5
+    rest = {k: v for k, v in over.items() if k != "particles.file"}
+    sim = wetdem.Simulation.from_arrays(x=np.array([-0.55, 0.55]), y=[0.0, 0.0], d=[1.0, 1.0], vx=[0.5, -0.5],
+                                        group=["system", 0], overrides=rest)
+    assert sim.phase == "free" and len(sim.particles["x"]) == 2
+    while not sim.finished:
+        sim.step(100)
+    while not ref.finished:
+        ref.step(100)
+    v = by_id(sim, "vx")
+    e = (v[1] - v[0]) / 1.0
+    assert abs(e / 0.5 - 1.0) < 0.005, e
+    assert sim.state_hash == ref.state_hash
+    expect_refused(lambda: wetdem.Simulation.from_arrays([0, 1], [0], [1, 1], overrides=rest), "'y' has 1 values")
+    expect_refused(lambda: wetdem.Simulation.from_arrays([float("inf")], [0], [1], overrides=rest), "x[0] = inf",
+                   "finite")
+    expect_refused(lambda: wetdem.Simulation.from_arrays([0], [0], [1], group=["walls"], overrides=rest), "walls")
+    print(f"from_arrays: two disks, e = {e:.5f}, the same state as from the particle file")
+
+
+def test_stubs():
+    """_wetdem.pyi names every public member of the compiled Simulation, and each has a docstring."""
+    import ast
+    pyi = os.path.join(os.path.dirname(wetdem.__file__), "_wetdem.pyi")
+    tree = ast.parse(open(pyi).read())
+    cls = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == "Simulation")
+    stub = {n.name for n in cls.body if isinstance(n, ast.FunctionDef)}
+    stub |= {n.target.id for n in cls.body if isinstance(n, ast.AnnAssign)}
+    real = {k for k in dir(wetdem.Simulation) if not k.startswith("__")}
+    assert stub - {"__init__"} == real, (sorted(real - stub), sorted(stub - real - {"__init__"}))
+    undocumented = [k for k in real if not k.startswith("_") and not (getattr(wetdem.Simulation, k).__doc__ or "").strip()]
+    assert not undocumented, undocumented
+    print(f"_wetdem.pyi: the {len(real)} members of Simulation, each with a docstring")
+
+
 def main():
     tmp = tempfile.mkdtemp(prefix="wetdem_pywrite_")
     try:
@@ -281,6 +321,8 @@ def main():
         test_save_load(tmp)
         test_from_run(tmp)
         test_callback(tmp)
+        test_from_arrays(tmp)
+        test_stubs()
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print("python API (writes): all passed")
