@@ -19,7 +19,7 @@ except ImportError:  # pragma: no cover - Python < 3.11
     tomllib = None
 
 __all__ = ["ReadError", "Run", "Sweep", "read_run", "read_sweep", "read_csv", "stream_path", "is_run_dir",
-           "is_sweep_dir"]
+           "is_sweep_dir", "read_vtp", "read_snapshot", "read_trajectory"]
 
 RUN_CSVS = ("timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv")
 
@@ -56,6 +56,126 @@ def read_csv(path):
                            float_precision="round_trip")
     except Exception as e:  # pandas' ParserError and friends
         raise ReadError(f"{path}: not a readable CSV file ({e})") from e
+
+
+_VTK_TYPES = {"Float64": "<f8", "Float32": "<f4", "Int64": "<i8", "Int32": "<i4", "UInt64": "<u8", "UInt32": "<u4",
+              "Int8": "<i1", "UInt8": "<u1"}
+
+
+def read_vtp(path):
+    """A VTK PolyData file as wetdem writes it (snapshots/*.vtp, docs/visualization.md):
+    {"field": {name: value}, "points": (n, 3) array, name: array} for every point or cell
+    array ((n,) or (n, k)); ASCII or base64 encoding (output.vtk_encoding)."""
+    import base64
+    import xml.etree.ElementTree as ET
+
+    import numpy as np
+
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as e:
+        raise ReadError(f"{path}: not a readable VTK file ({e})") from e
+    header = _VTK_TYPES.get(root.get("header_type", "UInt32"), "<u4")
+
+    def array(el):
+        dt = _VTK_TYPES.get(el.get("type"))
+        if dt is None:
+            raise ReadError(f"{path}: DataArray {el.get('Name')}: type {el.get('type')} is not one wetdem writes")
+        text = el.text or ""
+        if el.get("format", "ascii") == "binary":
+            raw = base64.b64decode("".join(text.split()))
+            nh = np.dtype(header).itemsize
+            nbytes = int(np.frombuffer(raw[:nh], dtype=header)[0])
+            a = np.frombuffer(raw[nh:nh + nbytes], dtype=dt).copy()
+        else:
+            a = np.array(text.split(), dtype=np.float64).astype(dt) if dt.startswith("<f") else \
+                np.array([int(v) for v in text.split()], dtype=dt)
+        k = int(el.get("NumberOfComponents", "1"))
+        return a.reshape(-1, k) if k > 1 else a
+
+    out = {"field": {}}
+    for el in root.iter("FieldData"):
+        for da in el.findall("DataArray"):
+            a = array(da)
+            out["field"][da.get("Name")] = a[0].item() if a.size == 1 else a
+    for tag in ("Points", "PointData", "CellData", "Lines", "Verts"):
+        for el in root.iter(tag):
+            for da in el.findall("DataArray"):
+                name = da.get("Name")
+                out["points" if tag == "Points" else name if tag in ("PointData", "CellData") else f"{tag.lower()}_{name}"] = array(da)
+    return out
+
+
+def read_snapshot(path):
+    """A particles_NNNNNN.vtp snapshot as a DataFrame in id order (the order of
+    final_state.csv): id, x, y, vx, vy, omega, d, group, wall, fx, fy, torque and the other
+    point arrays (fn_total, fn_norm, n_contacts, n_bridges, d2min); the field data (step,
+    TimeValue, alpha_deg, cycle) in .attrs."""
+    import numpy as np
+    import pandas as pd
+
+    v = read_vtp(path)
+    if "points" not in v or "id" not in v:
+        raise ReadError(f"{path}: not a wetdem particle snapshot (no Points or id array)")
+    cols = {"id": v["id"], "x": v["points"][:, 0], "y": v["points"][:, 1]}
+    for name, a in v.items():
+        if name in ("field", "points", "id") or name.startswith(("lines_", "verts_")):
+            continue
+        if name == "velocity":
+            cols["vx"], cols["vy"] = a[:, 0], a[:, 1]
+        elif name == "force":
+            cols["fx"], cols["fy"] = a[:, 0], a[:, 1]
+        elif name == "radius":
+            cols["d"] = 2.0 * a
+        elif a.ndim == 1:
+            cols[name] = a
+    df = pd.DataFrame(cols).iloc[np.argsort(v["id"], kind="stable")].reset_index(drop=True)
+    df.attrs.update(v["field"])
+    return df
+
+
+def read_trajectory(path):
+    """trajectory.h5 (H5MD, output.h5md; needs h5py) or trajectory.gsd (GSD, output.gsd;
+    needs gsd) as a dict of NumPy arrays: step (F,), time (F,), and per frame in id order
+    position, velocity (F, N, 2), spin (F, N), plus id, diameter, group (N,). GSD positions
+    are stored relative to the box centre (shifted back here by the frames' origin) as 32-bit
+    floats, and GSD has no spins (None); trajectory.h5 holds the exact doubles."""
+    import numpy as np
+
+    if path.endswith(".h5"):
+        try:
+            import h5py
+        except ImportError as e:
+            raise ReadError(f"{path}: reading H5MD needs h5py (apt install python3-h5py)") from e
+        with h5py.File(path, "r") as f:
+            g = f["particles/all"]
+            out = {"step": g["position/step"][()] if "step" in g["position"] else None,
+                   "time": g["position/time"][()] if "time" in g["position"] else None,
+                   "position": g["position/value"][()], "velocity": g["velocity/value"][()],
+                   "spin": g["spin/value"][()], "id": g["id"][()], "diameter": g["diameter"][()],
+                   "group": g["species"][()]}
+        return out
+    if path.endswith(".gsd"):
+        try:
+            import gsd.hoomd
+        except ImportError as e:
+            raise ReadError(f"{path}: reading GSD needs gsd (apt install python3-gsd)") from e
+        with gsd.hoomd.open(path, "rb") as t:
+            frames = list(t)
+        steps, times, pos, vel = [], [], [], []
+        for fr in frames:
+            steps.append(fr.configuration.step)
+            times.append(float(np.asarray(fr.log.get("wetdem/t", [np.nan])).ravel()[0]))
+            origin = np.asarray(fr.log.get("wetdem/box_origin", [0.0, 0.0]), dtype=np.float64).ravel()[:2]
+            pos.append(np.asarray(fr.particles.position, dtype=np.float64)[:, :2] + origin)
+            vel.append(np.asarray(fr.particles.velocity, dtype=np.float64)[:, :2])
+        last = frames[-1].particles if frames else None
+        return {"step": np.array(steps), "time": np.array(times), "position": np.array(pos),
+                "velocity": np.array(vel), "spin": None,
+                "id": np.arange(last.N) if last is not None else np.array([], dtype=int),
+                "diameter": np.asarray(last.diameter) if last is not None else None,
+                "group": np.asarray(last.typeid) if last is not None else None}
+    raise ReadError(f"{path}: not a trajectory file (trajectory.h5 or trajectory.gsd)")
 
 
 def _read_json(path):
@@ -143,6 +263,43 @@ class Run:
     def cfg(self, section, key, default=None):
         """A value of the run's resolved config (default when the file or key is absent)."""
         return (self.config or {}).get(section, {}).get(key, default)
+
+    @property
+    def snapshots(self):
+        """snapshots/index.csv: step, t, particles, contacts (one row per snapshot), or None."""
+        return self._csv(os.path.join("snapshots", "index.csv"))
+
+    def _snapshot_row(self, k):
+        idx = self.snapshots
+        if idx is None or len(idx) == 0:
+            raise ReadError(f"{self.path}: no snapshots (snapshots/index.csv; output.snapshot_every)")
+        if not -len(idx) <= k < len(idx):
+            raise ReadError(f"{self.path}: snapshot {k}: allowed -{len(idx)} … {len(idx) - 1}")
+        return idx.iloc[k]
+
+    def snapshot(self, k=-1):
+        """The particles of snapshot k (a row of .snapshots; -1 the last) as read_snapshot reads them."""
+        return read_snapshot(os.path.join(self.path, self._snapshot_row(k)["particles"]))
+
+    def contacts(self, k=-1):
+        """The contact table of snapshot k (snapshots/contacts_NNNNNN.csv, docs/outputs.md) as a DataFrame."""
+        row = self._snapshot_row(k)
+        p = os.path.join(self.path, os.path.splitext(row["particles"])[0].replace("particles_", "contacts_") + ".csv")
+        if not os.path.exists(p):
+            raise ReadError(f"{p}: no contact table for snapshot {k}")
+        return read_csv(p)
+
+    def trajectory(self, fmt=None):
+        """trajectory.h5 (fmt "h5md") or trajectory.gsd (fmt "gsd"; default: whichever exists,
+        H5MD first) as read_trajectory reads it."""
+        names = {"h5md": "trajectory.h5", "gsd": "trajectory.gsd"}
+        if fmt is not None and fmt not in names:
+            raise ValueError(f"trajectory(fmt={fmt!r}): allowed 'h5md', 'gsd' or None")
+        for f in ([names[fmt]] if fmt else list(names.values())):
+            p = os.path.join(self.path, f)
+            if os.path.exists(p):
+                return read_trajectory(p)
+        raise ReadError(f"{self.path}: no trajectory file (output.h5md = true or output.gsd = true writes one)")
 
     def __repr__(self):
         return f"<wetdem.Run {self.path}>"
