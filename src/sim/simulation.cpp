@@ -174,7 +174,7 @@ std::string Simulation::start_as_new_run() {
   nb_.stats() = NeighborBuilder::Stats{};
   // the bridge reach of the loaded particles (a scenario that builds its own pack, as the
   // Lees–Edwards box does, set it from the pack its seed made)
-  bs_ = contact::make_bridge_setup(p_, cfg_.capillary, cfg_.wall_bridges, cfg_.bridge);
+  bs_ = contact::make_bridge_setup(p_, cfg_.capillary, cfg_.wall_bridges, cfg_.law.bridge);
   // bridges the new config cannot hold: none when dry; none beyond the new reach (their
   // pairs would drop out of the list)
   for (std::size_t q = 0; q < pl_.size(); ++q) {
