@@ -9,13 +9,14 @@
 #include <fmt/format.h>
 
 #include "io/config.hpp"
+#include "scenario/scenario.hpp"
 #include "sim/sim_config.hpp"
 #include "sim/simulation.hpp"
 
 namespace wetdem::bench {
 
 inline SimConfig cell_config(double scale, bool wet, const std::vector<std::string>& extra = {}) {
-  config::Tree t;
+  config::Tree t = config_tree();
   config::apply_override(fmt::format("shear_cell.lx={}", 47.0 * std::sqrt(scale)), t);
   config::apply_override(fmt::format("shear_cell.ly={}", 17.0 * std::sqrt(scale)), t);
   config::apply_override(fmt::format("capillary.enabled={}", wet ? "true" : "false"), t);

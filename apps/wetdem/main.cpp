@@ -14,6 +14,7 @@
 #include "io/config.hpp"
 #include "run/output_schemas.hpp"
 #include "run/runner.hpp"
+#include "scenario/scenario.hpp"
 #include "sim/sim_config.hpp"
 #include "sweep/sweep.hpp"
 #include "tools/tools.hpp"
@@ -22,7 +23,7 @@
 namespace {
 
 wetdem::config::Tree make_tree(const std::string& file, const std::vector<std::string>& sets) {
-  wetdem::config::Tree t;
+  wetdem::config::Tree t = wetdem::config_tree();
   if (!file.empty()) wetdem::config::parse_file(file, t);
   for (const auto& s : sets) wetdem::config::apply_override(s, t);
   // record particles.file and shear_cell.packing as absolute paths so OUT/config.toml is self-contained
@@ -131,7 +132,7 @@ int main(int argc, char** argv) {
         opt.resume = true;
         opt.resume_sets = sets;
         opt.out_dir = resume_dir;
-        return wetdem::run_simulation(wetdem::config::Tree{}, opt);
+        return wetdem::run_simulation(wetdem::config_tree(), opt);
       }
       if (from_opt->count() > 0) {
         if (from_dir.empty())
@@ -146,7 +147,7 @@ int main(int argc, char** argv) {
       return wetdem::run_simulation(make_tree(cfg_file, sets), opt);
     }
     if (cfg->parsed() && markdown) {
-      std::fputs(wetdem::config::reference_markdown().c_str(), stdout);
+      std::fputs(wetdem::config::reference_markdown(*wetdem::config_registry()).c_str(), stdout);
       return 0;
     }
     if (cfg->parsed()) {

@@ -29,6 +29,7 @@
 #include "io/config.hpp"
 #include "run/runner.hpp"
 #include "run/step_loop.hpp"
+#include "scenario/scenario.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/sim_config.hpp"
 #include "sim/simulation.hpp"
@@ -45,7 +46,7 @@ namespace {
 std::string toml_text(const std::string& key, const py::handle& v) {
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
   if (py::isinstance<py::str>(v)) {
-    const config::KeyDef* k = config::find_key(key);
+    const config::KeyDef* k = config_registry()->find(key);
     if (!k || k->type != config::Type::string) return v.cast<std::string>();
     // a TOML basic string: the value arrives as the string itself, whatever it looks like
     std::string s = v.cast<std::string>(), out = "\"";
@@ -76,7 +77,7 @@ std::string toml_text(const std::string& key, const py::handle& v) {
 
 /// The config tree of `wetdem run [CONFIG] --set k=v ...` (apps/wetdem/main.cpp make_tree).
 config::Tree make_tree(const std::optional<std::string>& file, const py::dict& overrides) {
-  config::Tree t;
+  config::Tree t = config_tree();
   if (file && !file->empty()) config::parse_file(*file, t);
   for (auto item : overrides) {
     if (!py::isinstance<py::str>(item.first)) throw py::type_error("overrides: keys are strings 'section.key'");

@@ -9,15 +9,12 @@
 
 namespace wetdem::config::detail {
 
-/// Sections of the registry, in registry order ("scenario", "particles", ...).
-std::vector<std::string> sections();
-bool is_section(const std::string& s);
 /// "[scenario], [particles], ..." for messages.
-std::string section_list();
+std::string section_list(const Registry& keys);
 /// The nearest section name within edit distance 3, or "".
-std::string suggest_section(const std::string& s);
+std::string suggest_section(const Registry& keys, const std::string& s);
 /// "unknown key" with a suggestion, or else the keys of its section (or the sections).
-InputError unknown_key(const std::string& origin, const std::string& key);
+InputError unknown_key(const Registry& keys, const std::string& origin, const std::string& key);
 /// A real value as written in configs: 2000.0, 0.02, 1e-08.
 std::string fmt_real(double v);
 

@@ -1,5 +1,6 @@
-// The config registry: every key with its type, default, allowed range, unit and meaning
-// (docs/config.md is generated from it), and how its allowed values are described.
+// The config registry: io's keys (the common sections) with their type, default, allowed
+// range, unit and meaning, the scenario types' keys placed among them (docs/config.md is
+// generated from the whole), and how allowed values are described.
 #include "io/config.hpp"
 
 #include <fmt/format.h>
@@ -8,13 +9,12 @@
 #include <cmath>
 #include <limits>
 
+#include "core/error.hpp"
 #include "io/config_internal.hpp"
 
 namespace wetdem::config {
 
-namespace {
-
-constexpr double inf = std::numeric_limits<double>::infinity();
+namespace key {
 
 KeyDef real(std::string key, double def, double lo, double hi, bool lo_open, bool hi_open, std::string unit,
             std::string doc) {
@@ -70,56 +70,20 @@ KeyDef string(std::string key, std::string def, std::vector<std::string> choices
   return k;
 }
 
-/// The [lees_edwards] keys (the Lees–Edwards scenario, docs/experiments/lees_edwards.md).
-void add_lees_edwards_keys(std::vector<KeyDef>& r) {
-  r.push_back(integer("lees_edwards.n_particles", 400, 2, 1e8, "", "number of disks in the periodic box"));
-  r.push_back(real("lees_edwards.d_min", 0.8, 0.0, 10.0, true, false, "d̄", "smallest diameter (uniform in [d_min, d_max])"));
-  r.push_back(real("lees_edwards.d_max", 1.2, 0.0, 10.0, true, false, "d̄", "largest diameter"));
-  r.push_back(real("lees_edwards.phi_init", 0.45, 0.0, 0.55, true, false, "",
-                   "packing fraction of the random initial placement (the box is then compressed to p_target)"));
-  r.push_back(real("lees_edwards.aspect", 0.6, 0.05, 20.0, false, false, "",
-                   "lx/ly of the initial box (the compression shortens ly: 0.6 gives a box about square)"));
-  r.push_back(string("lees_edwards.mode", "steady", {"steady", "oscillatory"},
-                     "steady shear at shear_rate, or oscillatory: γ(t) = amplitude sin(2πt/period)"));
-  r.push_back(real("lees_edwards.shear_rate", 1e-3, -10.0, 10.0, false, false, "1/τc", "γ̇ of the steady mode (≠ 0)"));
-  r.push_back(real("lees_edwards.amplitude", 0.1, 0.0, 100.0, true, false, "", "strain amplitude γ0 of the oscillatory mode"));
-  r.push_back(real("lees_edwards.period", 2000.0, 0.0, inf, true, false, "τc", "period of the oscillatory mode (one cycle)"));
-  r.push_back(real("lees_edwards.window", 0.5, 0.0, 1e6, true, false, "",
-                   "strain per cycle of the steady mode (the statistics of cycles.csv run over these windows)"));
-  r.push_back(string("lees_edwards.normal", "stress", {"stress", "volume"},
-                     "while shearing: constant normal stress (the box height servo-controlled to p_target) or constant volume"));
-  r.push_back(real("lees_edwards.p_target", 0.1, 0.0, 10.0, true, false, "m̄/τc²", "normal stress p_yy: the compression's target and, with normal = \"stress\", the shear's"));
-  r.push_back(real("lees_edwards.servo_damping", 1.0, 0.0, 1e9, true, false, "m̄/(d̄ τc)",
-                   "box-height servo: d ly/dt = (p_yy − p_target) / servo_damping"));
-  r.push_back(real("lees_edwards.compress_max_time", 5000.0, 0.0, inf, true, false, "τc", "the compression stops here even if not at rest"));
-  r.push_back(real("lees_edwards.compress_ke_tol", 1e-7, 0.0, inf, true, false, "m̄d̄²/τc² per particle",
-                   "at rest when the kinetic energy per particle is below this ..."));
-  r.push_back(real("lees_edwards.compress_p_tol", 0.01, 0.0, 1.0, true, true, "", "... and p_yy is within this fraction of p_target ..."));
-  r.push_back(real("lees_edwards.compress_hold_time", 20.0, 0.0, inf, false, false, "τc", "... continuously for this long"));
-  r.push_back(integer("lees_edwards.settle_cycles", 1, 0, 1e6, "cycles", "cycles (steady: strain windows) sheared before measuring"));
-  r.push_back(integer("lees_edwards.measure_cycles", 4, 1, 1e6, "cycles", "measured cycles (steady: strain windows); then the run ends"));
-}
+}  // namespace key
 
-std::vector<KeyDef> make_registry() {
+namespace {
+
+using namespace key;
+
+/// io's own keys: the common sections, in the order `wetdem config` prints them (the
+/// scenario types' sections are placed among them by Registry). scenario.type's choices
+/// and doc are the registered types'.
+std::vector<KeyDef> base_keys() {
   std::vector<KeyDef> r;
   // [scenario]
-  r.push_back(string("scenario.type", "shear_cell", {"shear_cell", "particles", "lees_edwards"},
-                     "what to simulate: the paper's shear cell, particles read from [particles] file, or a Lees–Edwards periodic box ([lees_edwards])"));
+  r.push_back(string("scenario.type", "", {}, "what to simulate"));
   r.push_back(integer("scenario.seed", 1, 0, 9.2e18, "", "random seed: diameters, initial velocities (a run is reproducible from it)"));
-  // [particles]
-  r.push_back(string("particles.file", "", {},
-                     "CSV with columns x,y,vx,vy,omega,d,group (group: system|fixed|driven); relative to the config file"));
-  // [domain]
-  r.push_back(boolean("domain.periodic_x", false, "periodic in x (particles scenario only; box [xlo, xhi))"));
-  r.push_back(boolean("domain.periodic_y", false, "periodic in y (particles scenario only; box [ylo, yhi))"));
-  r.push_back(real("domain.xlo", 0.0, -inf, inf, false, false, "d̄", "periodic box, lower x"));
-  r.push_back(real("domain.xhi", 0.0, -inf, inf, false, false, "d̄", "periodic box, upper x"));
-  r.push_back(real("domain.ylo", 0.0, -inf, inf, false, false, "d̄", "periodic box, lower y"));
-  r.push_back(real("domain.yhi", 0.0, -inf, inf, false, false, "d̄", "periodic box, upper y"));
-  r.push_back(real("domain.area", 0.0, 0.0, 1e15, false, false, "d̄²",
-                   "area A of the stress tensor (sxx, sxy, syy, p_stress) for a box that is open or periodic in one "
-                   "direction only (particles scenario; 0 = none: those columns are nan); a box periodic in x and y "
-                   "uses its own area (xhi − xlo)(yhi − ylo) and refuses this key"));
   // [material]
   r.push_back(real("material.kn", 4000.0, 0.0, 1e9, true, false, "m̄g/d̄",
                    "normal spring constant in the paper's units; sets τc, hence g and σ in simulation units "
@@ -161,47 +125,6 @@ std::vector<KeyDef> make_registry() {
   r.push_back(real("physical.diameter", 5e-4, 0.0, 1.0, true, false, "m", "physical mean diameter d̄ (sets σ in simulation units)"));
   r.push_back(real("physical.density", 2500.0, 0.0, 1e5, true, false, "kg/m³", "particle density (glass 2500)"));
   r.push_back(real("physical.g", 9.81, 0.0, 1e3, true, false, "m/s²", "gravitational acceleration (enters τc)"));
-  // [shear_cell]
-  r.push_back(real("shear_cell.lx", 47.0, 4.0, 1e6, false, false, "d̄", "initial box width between the side walls"));
-  r.push_back(real("shear_cell.ly", 17.0, 3.0, 1e6, false, false, "d̄", "initial box height between the top and bottom walls"));
-  r.push_back(real("shear_cell.d_min", 0.8, 0.0, 10.0, true, false, "d̄", "smallest system particle diameter"));
-  r.push_back(real("shear_cell.d_max", 1.2, 0.0, 10.0, true, false, "d̄", "largest system particle diameter"));
-  r.push_back(real("shear_cell.wall_d", 1.0, 0.0, 10.0, true, false, "d̄", "diameter of the wall particles"));
-  r.push_back(real("shear_cell.wall_spacing", 1.0, 0.0, 10.0, true, false, "d̄",
-                   "centre distance of neighbouring wall particles (≤ wall_d: no gaps)"));
-  r.push_back(real("shear_cell.grid_spacing", 0.0, 0.0, 10.0, false, false, "d̄", "initial grid spacing (0 = d_max)"));
-  r.push_back(real("shear_cell.init_speed", 0.1, 0.0, 10.0, false, false, "d̄/τc", "initial velocity components uniform in ±init_speed"));
-  r.push_back(integer("shear_cell.n_particles", 0, 0, 1e9, "", "number of system particles (0 = fill the grid)"));
-  r.push_back(string("shear_cell.packing", "", {},
-                     "CSV of the system particles (columns x,y,vx,vy,omega,d,group as particles.file, every row "
-                     "group = system; relative to the config file) placed inside the cell instead of the generated "
-                     "grid; the walls are still built from lx, ly, wall_d, wall_spacing (empty = generate the pack)"));
-  add_lees_edwards_keys(r);
-  // [walls]
-  r.push_back(real("walls.mass", 0.0, 0.0, 1e12, false, false, "m̄", "mass of a servo-driven wall (0 = number of its particles)"));
-  r.push_back(real("walls.damping", 1.0, 0.0, 1e6, false, false, "1/τc", "servo wall damping rate: force −damping·mass·velocity"));
-  // [protocol]
-  r.push_back(real("protocol.p_init", 0.2, 0.0, 10.0, true, false, "m̄/τc² (force per unit wall length)", "confining pressure P_init (force per unit wall length)"));
-  r.push_back(real("protocol.period", 2000.0, 0.0, inf, true, false, "τc",
-                   "shear period T (paper: 6.573e4; the default is shortened for a one-minute run)"));
-  r.push_back(real("protocol.alpha_max_deg", 4.0, 0.0, 30.0, true, true, "degree", "largest shear angle α_m"));
-  r.push_back(string("protocol.first_direction", "up", {"up", "down"},
-                     "direction of the first quarter cycle: up (α rises to +α_m first, the paper) or down"));
-  r.push_back(real("protocol.compress_max_time", 5000.0, 0.0, inf, true, false, "τc", "compression stops here even if not at rest"));
-  r.push_back(real("protocol.compress_ke_tol", 1e-8, 0.0, inf, true, false, "m̄d̄²/τc² per particle",
-                   "at rest when the kinetic energy per system particle is below this"));
-  r.push_back(real("protocol.compress_v_tol", 1e-4, 0.0, inf, true, false, "d̄/τc", "... and both wall speeds are below this"));
-  r.push_back(real("protocol.compress_p_tol", 0.01, 0.0, 1.0, true, false, "", "... and both wall pressures are within this fraction of P_init"));
-  r.push_back(real("protocol.compress_hold_time", 20.0, 0.0, inf, false, false, "τc", "... continuously for this long"));
-  r.push_back(integer("protocol.servo_min_cycles", 1, 0, 1e6, "cycles", "phase A (top wall under P_init): at least this many cycles"));
-  r.push_back(integer("protocol.servo_max_cycles", 2, 0, 1e6, "cycles", "phase A: at most this many cycles"));
-  r.push_back(real("protocol.servo_tol", 2e-3, 0.0, 1.0, true, false, "",
-                   "phase A ends when the cycle-mean gap changes by less than this fraction"));
-  r.push_back(integer("protocol.fixed_min_cycles", 1, 0, 1e6, "cycles", "phase B (both baselines fixed): at least this many cycles"));
-  r.push_back(integer("protocol.fixed_max_cycles", 2, 0, 1e6, "cycles", "phase B: at most this many cycles"));
-  r.push_back(real("protocol.fixed_tol", 0.02, 0.0, 1.0, true, false, "",
-                   "phase B ends when the cycle-mean stress-tensor pressure changes by less than this fraction"));
-  r.push_back(integer("protocol.measure_cycles", 3, 1, 1e6, "cycles", "cycles averaged for the statistics (paper: 15)"));
   // [analysis]
   r.push_back(integer("analysis.sample_every", 10, 1, 1e9, "steps", "steps between samples of pressures and counts"));
   r.push_back(real("analysis.d2min_interval", 1.0 / 72.0, 0.0, 0.5, true, false, "T",
@@ -230,17 +153,52 @@ std::vector<KeyDef> make_registry() {
   return r;
 }
 
+std::string section_of(const std::string& key) { return key.substr(0, key.find('.')); }
+
 }  // namespace
 
-const std::vector<KeyDef>& registry() {
-  static const std::vector<KeyDef> r = make_registry();
-  return r;
+Registry::Registry(const std::vector<TypeChoice>& scenario_types, const std::vector<KeyBlock>& blocks) : keys_(base_keys()) {
+  for (KeyDef& k : keys_) {
+    if (k.key != "scenario.type") continue;
+    // "what to simulate: A, B, or C"
+    for (std::size_t i = 0; i < scenario_types.size(); ++i) {
+      k.choices.push_back(scenario_types[i].name);
+      const bool last = i + 1 == scenario_types.size();
+      k.doc += (i == 0 ? ": " : last ? (i == 1 ? " or " : ", or ") : ", ") + scenario_types[i].doc;
+    }
+    k.def = scenario_types.empty() ? std::string() : scenario_types.front().name;
+  }
+  for (const KeyBlock& b : blocks) {
+    const auto at = std::find_if(keys_.begin(), keys_.end(), [&](const KeyDef& k) { return section_of(k.key) == b.before; });
+    if (at == keys_.end())
+      throw RuntimeError(fmt::format("config keys: a block of keys goes before [{}], which is no section", b.before));
+    for (const KeyDef& k : b.keys)
+      if (std::any_of(keys_.begin(), keys_.end(), [&](const KeyDef& o) { return section_of(o.key) == section_of(k.key); }))
+        throw RuntimeError(fmt::format("config keys: '{}' is added to [{}], a section that exists already", k.key, section_of(k.key)));
+    keys_.insert(at, b.keys.begin(), b.keys.end());
+  }
+  for (std::size_t i = 0; i < keys_.size(); ++i) {
+    const std::string& key = keys_[i].key;
+    if (key.find('.') == std::string::npos || !index_.emplace(key, i).second)
+      throw RuntimeError(fmt::format("config keys: '{}' is {}", key, key.find('.') == std::string::npos ? "not section.name" : "defined twice"));
+    const std::string sec = section_of(key);
+    if (sections_.empty() || sections_.back() != sec) {
+      if (is_section(sec)) throw RuntimeError(fmt::format("config keys: the keys of [{}] are not together", sec));
+      sections_.push_back(sec);
+    }
+  }
 }
 
-const KeyDef* find_key(const std::string& key) {
-  for (const auto& k : registry())
-    if (k.key == key) return &k;
-  return nullptr;
+const KeyDef* Registry::find(const std::string& key) const {
+  const auto it = index_.find(key);
+  return it == index_.end() ? nullptr : &keys_[it->second];
+}
+
+bool Registry::is_section(const std::string& s) const { return std::find(sections_.begin(), sections_.end(), s) != sections_.end(); }
+
+const Registry& Tree::registry() const {
+  if (!keys_) throw RuntimeError("internal: a config tree made without its keys (make it with wetdem::config_tree())");
+  return *keys_;
 }
 
 std::string type_name(Type t) {
@@ -270,31 +228,17 @@ std::string allowed(const KeyDef& k) {
 
 namespace detail {
 
-std::vector<std::string> sections() {
-  std::vector<std::string> out;
-  for (const auto& k : registry()) {
-    const std::string sec = k.key.substr(0, k.key.find('.'));
-    if (std::find(out.begin(), out.end(), sec) == out.end()) out.push_back(sec);
-  }
-  return out;
-}
-
-bool is_section(const std::string& s) {
-  const auto all = sections();
-  return std::find(all.begin(), all.end(), s) != all.end();
-}
-
-std::string section_list() {
+std::string section_list(const Registry& keys) {
   std::string out;
-  for (const auto& s : sections()) out += (out.empty() ? "" : ", ") + ("[" + s + "]");
+  for (const auto& s : keys.sections()) out += (out.empty() ? "" : ", ") + ("[" + s + "]");
   return out;
 }
 
-std::string suggest_section(const std::string& s) {
+std::string suggest_section(const Registry& keys, const std::string& s) {
   if (s.size() > 64) return "";
   std::size_t best = 1000;
   std::string out;
-  for (const auto& c : sections()) {
+  for (const auto& c : keys.sections()) {
     const std::size_t d = edit_distance(s, c);
     if (d < best) {
       best = d;

@@ -50,7 +50,7 @@ std::string render(const Tree& tree, const Resolved& resolved) {
   out += "# wetdem resolved configuration: every key with its value.\n";
   out += "# Each comment says where the value came from (default, file:line, --set), its unit and allowed range.\n";
   std::string section;
-  for (const auto& k : registry()) {
+  for (const auto& k : tree.registry().keys()) {
     const std::string sec = k.key.substr(0, k.key.find('.'));
     const std::string name = k.key.substr(k.key.find('.') + 1);
     if (sec != section) {
@@ -79,7 +79,7 @@ std::string render(const Tree& tree, const Resolved& resolved) {
   return out;
 }
 
-std::string reference_markdown() {
+std::string reference_markdown(const Registry& keys) {
   std::string out;
   std::string section;
   auto esc = [](std::string t) {
@@ -87,7 +87,7 @@ std::string reference_markdown() {
     for (char c : t) o += (c == '|') ? std::string("\\|") : std::string(1, c);
     return o;
   };
-  for (const auto& k : registry()) {
+  for (const auto& k : keys.keys()) {
     const std::string sec = k.key.substr(0, k.key.find('.'));
     if (sec != section) {
       out += "\n### [" + sec + "]\n\n| key | type | default | unit | allowed | meaning |\n|---|---|---|---|---|---|\n";

@@ -22,7 +22,6 @@
 namespace wetdem::config {
 
 using detail::fmt_real;
-using detail::is_section;
 using detail::section_list;
 using detail::suggest_section;
 using detail::unknown_key;
@@ -205,7 +204,7 @@ void parse_toml(const std::string& text, const std::string& source_name, Tree& t
     const std::string sec(sk.str());
     const std::string org = where(sn.source(), source_name);
     if (!sn.is_table()) {
-      const std::string s = suggest(sec);
+      const std::string s = suggest(tree.registry(), sec);
       if (sn.is_array_of_tables())
         throw InputError(fmt::format("{}: [[{}]] is an array of tables; wetdem sections are plain tables: write [{}]", org, sec, sec));
       throw InputError(fmt::format("{}: key '{}' is outside any [section]; every key belongs to a section{}", org, sec,
@@ -213,17 +212,17 @@ void parse_toml(const std::string& text, const std::string& source_name, Tree& t
                                              : fmt::format(" (did you mean '{}', i.e. [{}] {} = ...?)", s, s.substr(0, s.find('.')),
                                                            s.substr(s.find('.') + 1))));
     }
-    if (!is_section(sec)) {
-      const std::string s = suggest_section(sec);
+    if (!tree.registry().is_section(sec)) {
+      const std::string s = suggest_section(tree.registry(), sec);
       throw InputError(fmt::format("{}: unknown section [{}]{}; the sections are {}", org, sec,
-                                   s.empty() ? "" : " (did you mean [" + s + "]?)", section_list()));
+                                   s.empty() ? "" : " (did you mean [" + s + "]?)", section_list(tree.registry())));
     }
     for (auto&& [kk, kn] : *sn.as_table()) {
       const std::string key = sec + "." + std::string(kk.str());
       const std::string o = where(kn.source(), source_name);
-      const KeyDef* k = find_key(key);
+      const KeyDef* k = tree.registry().find(key);
       if (!k) {
-        throw unknown_key(o, key);
+        throw unknown_key(tree.registry(), o, key);
       }
       tree.set(key, from_node(kn, *k, o), o);
     }
@@ -258,10 +257,10 @@ void apply_override(const std::string& assignment, Tree& tree) {
   };
   trim(key);
   trim(val);
-  const KeyDef* k = find_key(key);
+  const KeyDef* k = tree.registry().find(key);
   const std::string origin = "--set " + key;
   if (!k) {
-    throw unknown_key(origin, key);
+    throw unknown_key(tree.registry(), origin, key);
   }
   toml::table t;
   bool parsed = false;

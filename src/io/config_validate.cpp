@@ -12,7 +12,6 @@
 
 namespace wetdem::config {
 
-using detail::is_section;
 using detail::section_list;
 using detail::unknown_key;
 
@@ -28,7 +27,7 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
-std::string suggest(const std::string& key) {
+std::string suggest(const Registry& keys, const std::string& key) {
   if (key.size() > 64) return "";  // no key is that long; spare the edit distances
   // a near miss of a whole key ("time.dtt"), or the right name in another section
   // ("time.mu" -> "material.mu"); short words need closer matches ("foo" is no "xlo")
@@ -38,7 +37,7 @@ std::string suggest(const std::string& key) {
   const std::size_t tol_name = std::min<std::size_t>(3, name.size() / 3);
   std::size_t best = 1000;
   std::string out;
-  for (const auto& k : registry()) {
+  for (const auto& k : keys.keys()) {
     const std::size_t d_full = edit_distance(key, k.key);
     const std::size_t d_name = edit_distance(name, k.key.substr(k.key.find('.') + 1));
     std::size_t d = 1000;
@@ -55,15 +54,15 @@ std::string suggest(const std::string& key) {
 namespace detail {
 
 /// "unknown key" with a suggestion, or else the keys of its section (or the sections).
-InputError unknown_key(const std::string& origin, const std::string& key) {
-  const std::string s = suggest(key);
+InputError unknown_key(const Registry& keys, const std::string& origin, const std::string& key) {
+  const std::string s = suggest(keys, key);
   if (!s.empty()) return InputError(fmt::format("{}: unknown key '{}' (did you mean '{}'?)", origin, key, s));
   const auto dot = key.find('.');
   const std::string sec = dot == std::string::npos ? key : key.substr(0, dot);
-  if (dot == std::string::npos || !is_section(sec))
-    return InputError(fmt::format("{}: unknown key '{}'; keys are section.name, the sections are {}", origin, key, section_list()));
+  if (dot == std::string::npos || !keys.is_section(sec))
+    return InputError(fmt::format("{}: unknown key '{}'; keys are section.name, the sections are {}", origin, key, section_list(keys)));
   std::string names;
-  for (const auto& k : registry())
+  for (const auto& k : keys.keys())
     if (k.key.compare(0, sec.size() + 1, sec + ".") == 0) names += (names.empty() ? "" : ", ") + k.key.substr(sec.size() + 1);
   return InputError(fmt::format("{}: unknown key '{}'; the keys of [{}] are {} (`wetdem config` lists every key)", origin, key, sec,
                                 names));
@@ -72,9 +71,9 @@ InputError unknown_key(const std::string& origin, const std::string& key) {
 }  // namespace detail
 
 void Tree::set(const std::string& key, Value v, const std::string& origin) {
-  const KeyDef* k = find_key(key);
+  const KeyDef* k = registry().find(key);
   if (!k) {
-    throw unknown_key(origin, key);
+    throw unknown_key(registry(), origin, key);
   }
   if (k->type == Type::real || k->type == Type::integer) {
     const double x = k->type == Type::real ? std::get<double>(v) : static_cast<double>(std::get<std::int64_t>(v));
@@ -95,7 +94,7 @@ void Tree::set(const std::string& key, Value v, const std::string& origin) {
 Value Tree::get(const std::string& key) const {
   auto it = values_.find(key);
   if (it != values_.end()) return it->second.value;
-  const KeyDef* k = find_key(key);
+  const KeyDef* k = registry().find(key);
   if (!k) throw InputError("internal: unknown config key '" + key + "'");
   return k->def;
 }

@@ -27,6 +27,7 @@ namespace fs = std::filesystem;
 
 StartDecision decide_start(const config::Tree& given, const std::string& out, bool resume, bool changing) {
   StartDecision d;
+  d.tree = config::Tree(given.keys());  // a checkpoint's config is read over the same keys
   if (!resume) {
     d.tree = given;
     return d;

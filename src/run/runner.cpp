@@ -139,6 +139,7 @@ struct FromSource {
 FromSource read_from_source(const std::string& dir, config::Tree& t, const std::string& out, bool config_file_given) {
   namespace fs = std::filesystem;
   FromSource src;
+  src.tree = config::Tree(t.keys());
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw InputError(fmt::format("--from '{}': no such run directory (give the --out directory of the run to start from)", dir));

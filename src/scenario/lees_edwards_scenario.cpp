@@ -341,11 +341,47 @@ LeesEdwardsConfig resolve_lees_edwards(const config::Tree& t) {
   return le;
 }
 
+/// The [lees_edwards] keys (docs/experiments/lees_edwards.md), between the shear cell's
+/// [shear_cell] and [walls] where config files have had them.
+std::vector<config::KeyBlock> lees_edwards_keys() {
+  using namespace config::key;
+  std::vector<config::KeyDef> r;
+  r.push_back(integer("lees_edwards.n_particles", 400, 2, 1e8, "", "number of disks in the periodic box"));
+  r.push_back(real("lees_edwards.d_min", 0.8, 0.0, 10.0, true, false, "d̄", "smallest diameter (uniform in [d_min, d_max])"));
+  r.push_back(real("lees_edwards.d_max", 1.2, 0.0, 10.0, true, false, "d̄", "largest diameter"));
+  r.push_back(real("lees_edwards.phi_init", 0.45, 0.0, 0.55, true, false, "",
+                   "packing fraction of the random initial placement (the box is then compressed to p_target)"));
+  r.push_back(real("lees_edwards.aspect", 0.6, 0.05, 20.0, false, false, "",
+                   "lx/ly of the initial box (the compression shortens ly: 0.6 gives a box about square)"));
+  r.push_back(string("lees_edwards.mode", "steady", {"steady", "oscillatory"},
+                     "steady shear at shear_rate, or oscillatory: γ(t) = amplitude sin(2πt/period)"));
+  r.push_back(real("lees_edwards.shear_rate", 1e-3, -10.0, 10.0, false, false, "1/τc", "γ̇ of the steady mode (≠ 0)"));
+  r.push_back(real("lees_edwards.amplitude", 0.1, 0.0, 100.0, true, false, "", "strain amplitude γ0 of the oscillatory mode"));
+  r.push_back(real("lees_edwards.period", 2000.0, 0.0, inf, true, false, "τc", "period of the oscillatory mode (one cycle)"));
+  r.push_back(real("lees_edwards.window", 0.5, 0.0, 1e6, true, false, "",
+                   "strain per cycle of the steady mode (the statistics of cycles.csv run over these windows)"));
+  r.push_back(string("lees_edwards.normal", "stress", {"stress", "volume"},
+                     "while shearing: constant normal stress (the box height servo-controlled to p_target) or constant volume"));
+  r.push_back(real("lees_edwards.p_target", 0.1, 0.0, 10.0, true, false, "m̄/τc²", "normal stress p_yy: the compression's target and, with normal = \"stress\", the shear's"));
+  r.push_back(real("lees_edwards.servo_damping", 1.0, 0.0, 1e9, true, false, "m̄/(d̄ τc)",
+                   "box-height servo: d ly/dt = (p_yy − p_target) / servo_damping"));
+  r.push_back(real("lees_edwards.compress_max_time", 5000.0, 0.0, inf, true, false, "τc", "the compression stops here even if not at rest"));
+  r.push_back(real("lees_edwards.compress_ke_tol", 1e-7, 0.0, inf, true, false, "m̄d̄²/τc² per particle",
+                   "at rest when the kinetic energy per particle is below this ..."));
+  r.push_back(real("lees_edwards.compress_p_tol", 0.01, 0.0, 1.0, true, true, "", "... and p_yy is within this fraction of p_target ..."));
+  r.push_back(real("lees_edwards.compress_hold_time", 20.0, 0.0, inf, false, false, "τc", "... continuously for this long"));
+  r.push_back(integer("lees_edwards.settle_cycles", 1, 0, 1e6, "cycles", "cycles (steady: strain windows) sheared before measuring"));
+  r.push_back(integer("lees_edwards.measure_cycles", 4, 1, 1e6, "cycles", "measured cycles (steady: strain windows); then the run ends"));
+  return {{"walls", std::move(r)}};
+}
+
 }  // namespace
 
 ScenarioType lees_edwards_scenario_type() {
   ScenarioType st;
   st.name = "lees_edwards";
+  st.doc = "a Lees–Edwards periodic box ([lees_edwards])";
+  st.keys = lees_edwards_keys();
   st.resolve = [](const config::Tree& t) { return std::any(resolve_lees_edwards(t)); };
   st.make = [](const ScenarioContext& ctx, const std::any& c) -> std::unique_ptr<Scenario> {
     return std::make_unique<LeesEdwardsScenario>(ctx, scenario_config_as<LeesEdwardsConfig>(c, "lees_edwards"));

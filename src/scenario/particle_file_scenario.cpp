@@ -132,11 +132,34 @@ ParticleFileConfig resolve_particle_file(const config::Tree& t) {
   return c;
 }
 
+/// The [particles] and [domain] keys, before [material].
+std::vector<config::KeyBlock> particle_file_keys() {
+  using namespace config::key;
+  std::vector<config::KeyDef> r;
+  // [particles]
+  r.push_back(string("particles.file", "", {},
+                     "CSV with columns x,y,vx,vy,omega,d,group (group: system|fixed|driven); relative to the config file"));
+  // [domain]
+  r.push_back(boolean("domain.periodic_x", false, "periodic in x (particles scenario only; box [xlo, xhi))"));
+  r.push_back(boolean("domain.periodic_y", false, "periodic in y (particles scenario only; box [ylo, yhi))"));
+  r.push_back(real("domain.xlo", 0.0, -inf, inf, false, false, "d̄", "periodic box, lower x"));
+  r.push_back(real("domain.xhi", 0.0, -inf, inf, false, false, "d̄", "periodic box, upper x"));
+  r.push_back(real("domain.ylo", 0.0, -inf, inf, false, false, "d̄", "periodic box, lower y"));
+  r.push_back(real("domain.yhi", 0.0, -inf, inf, false, false, "d̄", "periodic box, upper y"));
+  r.push_back(real("domain.area", 0.0, 0.0, 1e15, false, false, "d̄²",
+                   "area A of the stress tensor (sxx, sxy, syy, p_stress) for a box that is open or periodic in one "
+                   "direction only (particles scenario; 0 = none: those columns are nan); a box periodic in x and y "
+                   "uses its own area (xhi − xlo)(yhi − ylo) and refuses this key"));
+  return {{"material", std::move(r)}};
+}
+
 }  // namespace
 
 ScenarioType particle_file_scenario_type() {
   ScenarioType st;
   st.name = "particles";
+  st.doc = "particles read from [particles] file";
+  st.keys = particle_file_keys();
   st.resolve = [](const config::Tree& t) { return std::any(resolve_particle_file(t)); };
   st.make = [](const ScenarioContext& ctx, const std::any& c) -> std::unique_ptr<Scenario> {
     return std::make_unique<ParticleFileScenario>(ctx, scenario_config_as<ParticleFileConfig>(c, "particles"));

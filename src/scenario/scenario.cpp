@@ -3,14 +3,14 @@
 #include <fmt/format.h>
 
 #include <limits>
+#include <mutex>
 
 #include "core/error.hpp"
 
 namespace wetdem {
 
-// The built-in scenario types, in the order of scenario.type's choices
-// (io/config_registry.cpp). Each function is in its scenario's own .cpp; a new scenario
-// adds its line here.
+// The built-in scenario types, in the order of scenario.type's choices (the first is its
+// default). Each function is in its scenario's own .cpp; a new scenario adds its line here.
 ScenarioType shear_cell_scenario_type();
 ScenarioType particle_file_scenario_type();
 ScenarioType lees_edwards_scenario_type();
@@ -27,7 +27,35 @@ std::vector<ScenarioType>& registry() {
   return r;
 }
 
+config::Registry make_config_registry(const std::vector<ScenarioType>& types) {
+  std::vector<config::TypeChoice> choices;
+  std::vector<config::KeyBlock> blocks;
+  for (const ScenarioType& t : types) {
+    choices.push_back({t.name, t.doc});
+    blocks.insert(blocks.end(), t.keys.begin(), t.keys.end());
+  }
+  return config::Registry(choices, blocks);
+}
+
+std::mutex& config_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::shared_ptr<const config::Registry>& config_cache() {
+  static std::shared_ptr<const config::Registry> r;
+  return r;
+}
+
 }  // namespace
+
+std::shared_ptr<const config::Registry> config_registry() {
+  const std::lock_guard<std::mutex> lock(config_mutex());
+  auto& r = config_cache();
+  if (!r) r = std::make_shared<const config::Registry>(make_config_registry(registry()));
+  return r;
+}
+
+config::Tree config_tree() { return config::Tree(config_registry()); }
 
 const std::vector<PhaseRecord>& Scenario::history() const {
   static const std::vector<PhaseRecord> none;
@@ -51,7 +79,17 @@ void register_scenario(ScenarioType type) {
   if (type.name.empty() || !type.make) throw RuntimeError("register_scenario: a scenario type needs a name and a factory");
   for (const ScenarioType& t : registry())
     if (t.name == type.name) throw RuntimeError(fmt::format("register_scenario: scenario.type \"{}\" is registered already", type.name));
+  std::vector<ScenarioType> with = registry();
+  with.push_back(type);
+  std::shared_ptr<const config::Registry> keys;
+  try {
+    keys = std::make_shared<const config::Registry>(make_config_registry(with));
+  } catch (const RuntimeError& e) {
+    throw RuntimeError(fmt::format("register_scenario: scenario.type \"{}\": {}", type.name, e.what()));
+  }
+  const std::lock_guard<std::mutex> lock(config_mutex());
   registry().push_back(std::move(type));
+  config_cache() = std::move(keys);
 }
 
 std::string scenario_type_list() {

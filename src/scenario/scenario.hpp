@@ -27,9 +27,11 @@
 //   report()      ScenarioReport: walls and a sheared box for the output columns, the
 //                 scalars and notes of summary.json
 //
-// Each scenario type is registered once (ScenarioType: its name, how its config is filled
-// and checked from the config tree, its factory, the keys the run layer asks about) in
-// the list of scenario_types() (scenario/scenario.cpp).
+// Each scenario type is registered once (ScenarioType: its name, its config keys, how its
+// config is filled and checked from the config tree, its factory, the keys the run layer
+// asks about) in the list of scenario_types() (scenario/scenario.cpp); the config keys of
+// every registered type, with io's, are config_registry(), which every config tree is
+// made over (config_tree()).
 #include <any>
 #include <cstdint>
 #include <functional>
@@ -229,6 +231,12 @@ class ScenarioReport {
 /// which config, and what the run layer asks about it before a Simulation exists.
 struct ScenarioType {
   std::string name;
+  /// What it simulates, for scenario.type's doc ("the paper's shear cell").
+  std::string doc;
+  /// Its config keys: sections of its own, each block placed before a section of the
+  /// registry (io's, or one of a type registered before it), in the order `wetdem config`
+  /// prints them; a new scenario's sections go before "analysis".
+  std::vector<config::KeyBlock> keys;
   /// Fills and checks the scenario's config from the config tree: its own keys, and their
   /// contradictions with the common keys it reads (time.dt, analysis.*). Throws
   /// InputError naming the keys. The result is what `make` receives (SimConfig holds it).
@@ -248,7 +256,8 @@ struct ScenarioType {
 
 /// The registered scenario types, in registration order (the built-in ones first).
 const std::vector<ScenarioType>& scenario_types();
-/// Add a scenario type (a test's, say). Throws RuntimeError for an empty or taken name.
+/// Add a scenario type (a test's, say). Throws RuntimeError for an empty or taken name, or
+/// keys that do not fit the registry (a key twice, a section taken, an unknown `before`).
 void register_scenario(ScenarioType type);
 /// The type registered as `name` (nullptr: none).
 const ScenarioType* find_scenario_type(const std::string& name);
@@ -257,6 +266,14 @@ const ScenarioType* find_scenario_type(const std::string& name);
 const ScenarioType& scenario_type(const std::string& name);
 /// "\"shear_cell\", \"particles\", ..." for messages.
 std::string scenario_type_list();
+
+/// Every config key: io's (the common sections) and every registered type's, scenario.type's
+/// choices the registered names. Built when first asked for and again after a
+/// register_scenario; a tree keeps the keys it was made over.
+std::shared_ptr<const config::Registry> config_registry();
+/// An empty config tree over config_registry(): what every config is parsed into (the CLI,
+/// the sweep plan, the Python module, the tests).
+config::Tree config_tree();
 
 /// The scenario named by scenario.type, from its config (ScenarioType::resolve's result).
 /// Throws InputError for an unknown type.

@@ -1,9 +1,9 @@
 #pragma once
 // What every scenario is told besides its own config. Each scenario's config struct is
 // its own (ShearCellConfig in shear_cell.hpp, ParticleFileConfig and LeesEdwardsConfig in
-// their scenario headers), filled and checked by its ScenarioType::resolve from the config
-// keys (io/config_registry.cpp); SimConfig holds it without knowing its type. The scenario
-// layer never sees SimConfig.
+// their scenario headers), filled and checked by its ScenarioType::resolve from its config
+// keys (ScenarioType::keys, declared in its .cpp); SimConfig holds it without knowing its
+// type. The scenario layer never sees SimConfig.
 #include <cstdint>
 #include <functional>
 #include <string>

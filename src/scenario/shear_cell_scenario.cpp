@@ -232,6 +232,55 @@ void check_shear_cell(const config::Tree& t, const ShearCellConfig& cell) {
                                  where("analysis.sample_every"), sample_every, steps_per_cycle, steps_per_cycle));
 }
 
+/// The [shear_cell] keys, and the [walls] and [protocol] keys: two blocks, before
+/// [analysis] (the Lees–Edwards box puts its section between them).
+std::vector<config::KeyBlock> shear_cell_keys() {
+  using namespace config::key;
+  std::vector<config::KeyDef> r;
+  // [shear_cell]
+  r.push_back(real("shear_cell.lx", 47.0, 4.0, 1e6, false, false, "d̄", "initial box width between the side walls"));
+  r.push_back(real("shear_cell.ly", 17.0, 3.0, 1e6, false, false, "d̄", "initial box height between the top and bottom walls"));
+  r.push_back(real("shear_cell.d_min", 0.8, 0.0, 10.0, true, false, "d̄", "smallest system particle diameter"));
+  r.push_back(real("shear_cell.d_max", 1.2, 0.0, 10.0, true, false, "d̄", "largest system particle diameter"));
+  r.push_back(real("shear_cell.wall_d", 1.0, 0.0, 10.0, true, false, "d̄", "diameter of the wall particles"));
+  r.push_back(real("shear_cell.wall_spacing", 1.0, 0.0, 10.0, true, false, "d̄",
+                   "centre distance of neighbouring wall particles (≤ wall_d: no gaps)"));
+  r.push_back(real("shear_cell.grid_spacing", 0.0, 0.0, 10.0, false, false, "d̄", "initial grid spacing (0 = d_max)"));
+  r.push_back(real("shear_cell.init_speed", 0.1, 0.0, 10.0, false, false, "d̄/τc", "initial velocity components uniform in ±init_speed"));
+  r.push_back(integer("shear_cell.n_particles", 0, 0, 1e9, "", "number of system particles (0 = fill the grid)"));
+  r.push_back(string("shear_cell.packing", "", {},
+                     "CSV of the system particles (columns x,y,vx,vy,omega,d,group as particles.file, every row "
+                     "group = system; relative to the config file) placed inside the cell instead of the generated "
+                     "grid; the walls are still built from lx, ly, wall_d, wall_spacing (empty = generate the pack)"));
+  std::vector<config::KeyDef> w;
+  // [walls]
+  w.push_back(real("walls.mass", 0.0, 0.0, 1e12, false, false, "m̄", "mass of a servo-driven wall (0 = number of its particles)"));
+  w.push_back(real("walls.damping", 1.0, 0.0, 1e6, false, false, "1/τc", "servo wall damping rate: force −damping·mass·velocity"));
+  // [protocol]
+  w.push_back(real("protocol.p_init", 0.2, 0.0, 10.0, true, false, "m̄/τc² (force per unit wall length)", "confining pressure P_init (force per unit wall length)"));
+  w.push_back(real("protocol.period", 2000.0, 0.0, inf, true, false, "τc",
+                   "shear period T (paper: 6.573e4; the default is shortened for a one-minute run)"));
+  w.push_back(real("protocol.alpha_max_deg", 4.0, 0.0, 30.0, true, true, "degree", "largest shear angle α_m"));
+  w.push_back(string("protocol.first_direction", "up", {"up", "down"},
+                     "direction of the first quarter cycle: up (α rises to +α_m first, the paper) or down"));
+  w.push_back(real("protocol.compress_max_time", 5000.0, 0.0, inf, true, false, "τc", "compression stops here even if not at rest"));
+  w.push_back(real("protocol.compress_ke_tol", 1e-8, 0.0, inf, true, false, "m̄d̄²/τc² per particle",
+                   "at rest when the kinetic energy per system particle is below this"));
+  w.push_back(real("protocol.compress_v_tol", 1e-4, 0.0, inf, true, false, "d̄/τc", "... and both wall speeds are below this"));
+  w.push_back(real("protocol.compress_p_tol", 0.01, 0.0, 1.0, true, false, "", "... and both wall pressures are within this fraction of P_init"));
+  w.push_back(real("protocol.compress_hold_time", 20.0, 0.0, inf, false, false, "τc", "... continuously for this long"));
+  w.push_back(integer("protocol.servo_min_cycles", 1, 0, 1e6, "cycles", "phase A (top wall under P_init): at least this many cycles"));
+  w.push_back(integer("protocol.servo_max_cycles", 2, 0, 1e6, "cycles", "phase A: at most this many cycles"));
+  w.push_back(real("protocol.servo_tol", 2e-3, 0.0, 1.0, true, false, "",
+                   "phase A ends when the cycle-mean gap changes by less than this fraction"));
+  w.push_back(integer("protocol.fixed_min_cycles", 1, 0, 1e6, "cycles", "phase B (both baselines fixed): at least this many cycles"));
+  w.push_back(integer("protocol.fixed_max_cycles", 2, 0, 1e6, "cycles", "phase B: at most this many cycles"));
+  w.push_back(real("protocol.fixed_tol", 0.02, 0.0, 1.0, true, false, "",
+                   "phase B ends when the cycle-mean stress-tensor pressure changes by less than this fraction"));
+  w.push_back(integer("protocol.measure_cycles", 3, 1, 1e6, "cycles", "cycles averaged for the statistics (paper: 15)"));
+  return {{"analysis", std::move(r)}, {"analysis", std::move(w)}};
+}
+
 /// The [shear_cell], [walls] and [protocol] keys.
 ShearCellConfig resolve_shear_cell(const config::Tree& t) {
   ShearCellConfig c;
@@ -276,6 +325,8 @@ ShearCellConfig resolve_shear_cell(const config::Tree& t) {
 ScenarioType shear_cell_scenario_type() {
   ScenarioType st;
   st.name = "shear_cell";
+  st.doc = "the paper's shear cell";
+  st.keys = shear_cell_keys();
   st.resolve = [](const config::Tree& t) { return std::any(resolve_shear_cell(t)); };
   st.make = [](const ScenarioContext& ctx, const std::any& c) -> std::unique_ptr<Scenario> {
     return std::make_unique<ShearCellScenario>(ctx, scenario_config_as<ShearCellConfig>(c, "shear_cell"));

@@ -1,5 +1,5 @@
 #pragma once
-// The typed configuration of a run: one field per config key (io/config_registry.cpp),
+// The typed configuration of a run: one field per common config key (io/config_registry.cpp),
 // plus the quantities derived from them (σ in simulation units, ηn, ...). Built once
 // from a config::Tree by resolve(), which also checks contradictions between keys. The
 // sections of each scenario are its own struct, filled and checked by its registry entry

@@ -19,6 +19,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
+#include "scenario/scenario.hpp"
 #include "sim/sim_config.hpp"
 
 namespace wetdem::sweep {
@@ -55,9 +56,10 @@ const char* node_kind(const toml::node& n) {
 }
 
 const config::KeyDef& key_def(const std::string& key, const std::string& origin) {
-  const config::KeyDef* k = config::find_key(key);
+  const auto keys = config_registry();
+  const config::KeyDef* k = keys->find(key);
   if (!k) {
-    const std::string s = config::suggest(key);
+    const std::string s = config::suggest(*keys, key);
     throw InputError(fmt::format("{}: unknown config key '{}'{}; keys are written \"section.name\", e.g. \"protocol.p_init\"",
                                  origin, key, s.empty() ? "" : " (did you mean '" + s + "'?)"));
   }
@@ -93,7 +95,7 @@ Value to_value(const toml::node& n, const config::KeyDef& k, const std::string& 
       else throw bad();
       break;
   }
-  config::Tree scratch;
+  config::Tree scratch = config_tree();
   scratch.set(k.key, v, origin);  // throws InputError naming origin, key, value and allowed
   return v;
 }
@@ -170,7 +172,7 @@ std::string value_text(const Value& v) {
 std::string render_set_values(const config::Tree& tree) {
   std::string out;
   std::string section;
-  for (const auto& k : config::registry()) {
+  for (const auto& k : tree.registry().keys()) {
     if (!tree.is_set(k.key)) continue;
     const auto dot = k.key.find('.');
     const std::string sec = k.key.substr(0, dot);
@@ -328,7 +330,7 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source, const 
 
 void add_command_line_sets(SweepSpec& spec, const std::vector<std::string>& sets) {
   for (const auto& a : sets) {
-    config::Tree t;
+    config::Tree t = config_tree();
     config::apply_override(a, t);  // validates key and value; InputError naming them
     const std::string key = t.values().begin()->first;
     config::SetValue sv = t.values().begin()->second;
@@ -409,7 +411,7 @@ std::vector<RunSpec> expand(const SweepSpec& spec) {
   for (std::size_t vi = 0; vi < n_var; ++vi) {
     const Variant* var = spec.variants.empty() ? nullptr : &spec.variants[vi];
     const std::string base = var && !var->base.empty() ? var->base : spec.base;
-    config::Tree base_tree;
+    config::Tree base_tree = config_tree();
     if (!base.empty()) {
       config::parse_file(base, base_tree);
       if (base_tree.is_set("particles.file")) {

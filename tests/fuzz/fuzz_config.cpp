@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "io/config.hpp"
+#include "scenario/scenario.hpp"
 #include "sim/sim_config.hpp"
 
 namespace {
@@ -34,7 +35,7 @@ std::string values_only(const std::string& rendered) {
 void round_trip(const wetdem::config::Tree& tree) {
   const wetdem::SimConfig c = wetdem::resolve(tree);
   const std::string text = wetdem::config::render(tree, wetdem::resolved_extras(c));
-  wetdem::config::Tree again;
+  wetdem::config::Tree again = wetdem::config_tree();
   try {
     wetdem::config::parse_toml(text, "checkpoint (config)", again);
     const wetdem::SimConfig c2 = wetdem::resolve(again);
@@ -49,13 +50,13 @@ void round_trip(const wetdem::config::Tree& tree) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    wetdem::config::Tree tree;
+    wetdem::config::Tree tree = wetdem::config_tree();
     wetdem::config::parse_toml(text, "fuzz.toml", tree);
     round_trip(tree);
   } catch (const wetdem::InputError&) {
   }
   try {
-    wetdem::config::Tree tree;
+    wetdem::config::Tree tree = wetdem::config_tree();
     std::size_t pos = 0;
     while (pos < text.size()) {
       std::size_t e = text.find('\n', pos);

@@ -83,7 +83,7 @@ TEST(Cli, ConfigPrintsEveryKeyAndItsOrigin) {
   EXPECT_NE(out.find("--set material.restitution"), std::string::npos);
   EXPECT_NE(out.find("period = 2000.0"), std::string::npos);
   EXPECT_NE(out.find("sigma_sim"), std::string::npos);
-  for (const auto& k : config::registry()) EXPECT_NE(out.find(k.key.substr(k.key.find('.') + 1) + " = "), std::string::npos) << k.key;
+  for (const auto& k : config_registry()->keys()) EXPECT_NE(out.find(k.key.substr(k.key.find('.') + 1) + " = "), std::string::npos) << k.key;
 }
 
 TEST(Cli, ConfigReferenceDocIsUpToDate) {

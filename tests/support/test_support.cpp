@@ -12,11 +12,12 @@
 #include <sstream>
 
 #include "core/rng.hpp"
+#include "scenario/scenario.hpp"
 
 namespace wetdem::test {
 
 config::Tree tree(const std::vector<std::string>& sets) {
-  config::Tree t;
+  config::Tree t = config_tree();
   for (const auto& s : sets) config::apply_override(s, t);
   return t;
 }

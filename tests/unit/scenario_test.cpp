@@ -104,25 +104,50 @@ TEST(Scenario, RegistryKnowsTheShearCellAndParticlesAndRefusesOthers) {
   }
 }
 
-TEST(Scenario, EveryChoiceOfScenarioTypeIsRegisteredAndEveryRegisteredTypeIsAChoice) {
-  // the config key lists the types (docs/config.md, the "not allowed" message); resolve()
-  // asks the registry: a choice without its entry would be refused by resolve, never
-  // validated as another scenario
-  const config::KeyDef* k = config::find_key("scenario.type");
+TEST(Scenario, ScenarioTypeChoicesAndKeysAreThoseOfTheRegisteredTypes) {
+  // the config keys come from the registry of scenario types: scenario.type's choices (in
+  // docs/config.md and the "not allowed" message) are the registered names, in order, and
+  // every type's own keys are keys of the config
+  const auto keys = config_registry();
+  const config::KeyDef* k = keys->find("scenario.type");
   ASSERT_NE(k, nullptr);
-  for (const std::string& name : k->choices) {
-    const ScenarioType* t = find_scenario_type(name);
-    ASSERT_NE(t, nullptr) << name;
-    EXPECT_TRUE(t->resolve && t->make) << name;
-    EXPECT_EQ(resolve(test::tree({"scenario.type=" + name, "particles.file=x.csv", "time.t_end=1"})).scenario, name);
-  }
-  // every type registered by src/ (not by a test: test_*) can be named in a config
+  std::vector<std::string> names;
   for (const ScenarioType& t : scenario_types()) {
-    if (t.name.rfind("test_", 0) == 0) continue;
-    EXPECT_NE(std::find(k->choices.begin(), k->choices.end(), t.name), k->choices.end())
-        << t.name << " is registered but not among scenario.type's choices (io/config_registry.cpp)";
+    names.push_back(t.name);
+    EXPECT_TRUE(t.resolve && t.make) << t.name;
+    EXPECT_FALSE(t.doc.empty()) << t.name;
+    EXPECT_NE(k->doc.find(t.doc), std::string::npos) << k->doc;
+    for (const config::KeyBlock& b : t.keys)
+      for (const config::KeyDef& own : b.keys) EXPECT_NE(keys->find(own.key), nullptr) << t.name << ": " << own.key;
   }
+  EXPECT_EQ(k->choices, names);
+  EXPECT_EQ(std::get<std::string>(k->def), names.front());
+  for (const std::string name : {"shear_cell", "particles", "lees_edwards"})
+    EXPECT_EQ(resolve(test::tree({"scenario.type=" + name, "particles.file=x.csv", "time.t_end=1"})).scenario, name);
+  // the shear cell's keys are its own (io declares none of them)
+  const ScenarioType* cell = find_scenario_type("shear_cell");
+  ASSERT_NE(cell, nullptr);
+  ASSERT_FALSE(cell->keys.empty());
+  EXPECT_EQ(cell->keys.front().keys.front().key, "shear_cell.lx");
   EXPECT_EQ(find_scenario_type("gas"), nullptr);
+}
+
+TEST(Scenario, KeysThatDoNotFitTheRegistryAreRefusedAtRegistration) {
+  const std::size_t n = scenario_types().size();
+  auto type = [](std::string name, std::string before, std::string key) {
+    ScenarioType t;
+    t.name = std::move(name);
+    t.doc = "a test";
+    t.make = [](const ScenarioContext&, const std::any&) -> std::unique_ptr<Scenario> { return nullptr; };
+    t.keys = {{std::move(before), {config::key::boolean(std::move(key), false, "a test key")}}};
+    return t;
+  };
+  // a key in a section that is another's, a key twice, a place that is no section
+  EXPECT_THROW(register_scenario(type("test_bad_a", "analysis", "time.test_flag")), RuntimeError);
+  EXPECT_THROW(register_scenario(type("test_bad_b", "analysis", "shear_cell.lx")), RuntimeError);
+  EXPECT_THROW(register_scenario(type("test_bad_c", "no_such_section", "test_bad_c.flag")), RuntimeError);
+  EXPECT_EQ(scenario_types().size(), n);  // none of them was registered
+  EXPECT_EQ(config_registry()->find("test_bad_c.flag"), nullptr);
 }
 
 namespace {
@@ -155,15 +180,20 @@ class TwoDisks final : public Scenario {
   TwoDisksConfig cfg_;
 };
 
-/// Registers "test_two_disks" once: its config from the tree (time.t_end decides the gap,
-/// so that a value reaches the scenario through resolve), its factory; nothing else.
+/// Registers "test_two_disks" once: its name, its keys (a section of its own), its config
+/// from the tree, its factory; nothing else. No file of src/ names it.
 const ScenarioType& two_disks_type() {
   static const bool once = [] {
     ScenarioType t;
     t.name = "test_two_disks";
+    t.doc = "two disks colliding head-on (a test)";
+    t.keys = {{"analysis",
+               {config::key::real("test_two_disks.gap", 0.2, 0.0, 1.0, true, false, "d̄", "gap between the two disks"),
+                config::key::real("test_two_disks.speed", 0.1, 0.0, 1.0, true, false, "d̄/τc", "speed of each disk")}}};
     t.resolve = [](const config::Tree& tree) {
       TwoDisksConfig c;
-      c.gap = 0.01 * tree.get_real("time.t_end");
+      c.gap = tree.get_real("test_two_disks.gap");
+      c.speed = tree.get_real("test_two_disks.speed");
       return std::any(c);
     };
     t.make = [](const ScenarioContext& ctx, const std::any& c) -> std::unique_ptr<Scenario> {
@@ -179,16 +209,52 @@ const ScenarioType& two_disks_type() {
 }  // namespace
 
 TEST(Scenario, AScenarioAddedThroughTheRegistryAloneRunsThroughSimulation) {
+  const bool first = find_scenario_type("test_two_disks") == nullptr;
+  const config::Tree before = config_tree();  // made over the keys before the registration
   const ScenarioType& type = two_disks_type();
   EXPECT_THROW(register_scenario(type), RuntimeError);  // a name is registered once
   EXPECT_NE(scenario_type_list().find("\"test_two_disks\""), std::string::npos);
 
-  // the common keys as the CLI resolves them, the scenario's own from its entry
-  const config::Tree tree = test::tree({"capillary.enabled=false", "time.t_end=20", "output.every=100"});
-  SimConfig c = resolve(tree);
-  c.scenario = type.name;
-  c.scenario_config = type.resolve(tree);
-  EXPECT_DOUBLE_EQ(c.scenario_as<TwoDisksConfig>().gap, 0.2);
+  // its keys reach its config through the public parse path: a TOML file and --set
+  config::Tree tree = config_tree();
+  config::parse_toml("[scenario]\ntype = \"test_two_disks\"\n[capillary]\nenabled = false\n[time]\nt_end = 20.0\n"
+                     "[test_two_disks]\ngap = 0.3\n[output]\nevery = 100\n",
+                     "two_disks.toml", tree);
+  config::apply_override("test_two_disks.speed=0.05", tree);
+  const SimConfig c = resolve(tree);
+  EXPECT_EQ(c.scenario, "test_two_disks");
+  EXPECT_DOUBLE_EQ(c.scenario_as<TwoDisksConfig>().gap, 0.3);
+  EXPECT_DOUBLE_EQ(c.scenario_as<TwoDisksConfig>().speed, 0.05);
+  // they are checked as io's are (range, unknown names in its section) and rendered in
+  // its section, before [analysis]
+  try {
+    config::apply_override("test_two_disks.gap=2", tree);
+    FAIL() << "an out-of-range gap was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'test_two_disks.gap' = 2.0 is out of range: allowed (0, 1]"), std::string::npos) << e.what();
+  }
+  try {
+    config::apply_override("test_two_disks.gapp=0.1", tree);
+    FAIL() << "an unknown key was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'test_two_disks.gap'"), std::string::npos) << e.what();
+  }
+  const std::string text = config::render(tree, resolved_extras(c));
+  const auto own = text.find("\n[test_two_disks]\n");
+  ASSERT_NE(own, std::string::npos) << text;
+  EXPECT_LT(text.find("\n[protocol]\n"), own);
+  EXPECT_LT(own, text.find("\n[analysis]\n"));
+  EXPECT_NE(text.find("# gap between the two disks\n#   [two_disks.toml:8; unit d̄; allowed (0, 1]]\ngap = 0.3\n"), std::string::npos)
+      << text.substr(own, 400);
+  // the rendered config reads back (a checkpoint's config does)
+  config::Tree again = config_tree();
+  config::parse_toml(text, "config.toml", again);
+  EXPECT_DOUBLE_EQ(resolve(again).scenario_as<TwoDisksConfig>().gap, 0.3);
+  // a tree keeps the keys it was made over
+  config::Tree old = before;
+  if (first) {
+    EXPECT_THROW(old.set("test_two_disks.gap", 0.3, "--set"), InputError);
+  }
 
   Simulation sim(c);
   EXPECT_STREQ(sim.scenario().type(), "test_two_disks");
@@ -196,7 +262,8 @@ TEST(Scenario, AScenarioAddedThroughTheRegistryAloneRunsThroughSimulation) {
   EXPECT_EQ(sim.scenario().report(), nullptr);
   ASSERT_EQ(sim.particles().n_system, 2u);
   const double v0 = sim.particles().vx[0];
-  ASSERT_GT(v0, 0.0);
+  ASSERT_DOUBLE_EQ(v0, 0.05);
+  EXPECT_NEAR(sim.particles().x[1] - sim.particles().x[0], 1.3, 1e-12);  // unit diameters, gap 0.3
   while (!sim.finished()) sim.step();
   EXPECT_EQ(sim.step_count(), std::llround(20.0 / c.dt));
   // they met and bounced (restitution < 1): apart, each going back, momentum kept

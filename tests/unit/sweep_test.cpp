@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "scenario/scenario.hpp"
 #include "support/test_support.hpp"
 #include "sweep/executor.hpp"
 #include "sweep/run_state.hpp"
@@ -63,7 +64,7 @@ TEST(SweepPlan, GridCountOrderAndNames) {
   EXPECT_EQ(runs[0].context[1].value, "0.25");
   EXPECT_EQ(runs[2].context[1].value, "0.29");
   // the flattened config holds every set value and parses back to the same values
-  config::Tree t;
+  config::Tree t = config_tree();
   config::parse_toml(runs[3].config_text, "cfg", t);
   EXPECT_DOUBLE_EQ(t.get_real("protocol.p_init"), 0.06);
   EXPECT_FALSE(t.get_bool("capillary.enabled"));
@@ -140,12 +141,12 @@ base = "dry.toml"
   EXPECT_EQ(runs[3].name, "run_0003_dry_p_init=0.2");
   EXPECT_EQ(coord_columns(spec)[0], "variant");
   EXPECT_EQ(runs[3].coords[0].value, "dry");
-  config::Tree t;
+  config::Tree t = config_tree();
   config::parse_toml(runs[3].config_text, "cfg", t);
   EXPECT_FALSE(t.get_bool("capillary.enabled"));
   EXPECT_DOUBLE_EQ(t.get_real("material.restitution"), 0.7);
   EXPECT_DOUBLE_EQ(t.get_real("protocol.period"), 250.0);
-  config::Tree w;
+  config::Tree w = config_tree();
   config::parse_toml(runs[0].config_text, "cfg", w);
   EXPECT_TRUE(w.get_bool("capillary.enabled"));
   EXPECT_FALSE(w.is_set("material.restitution"));
@@ -159,7 +160,7 @@ TEST(SweepPlan, ParticlesFileBecomesAbsolute) {
   // planning checks every run as its first step would: the file must exist and be valid
   test::write_text(dir + "/pack.csv", "x,y,vx,vy,omega,d,group\n0,0,0,0,0,1,system\n2,0,0.1,0,0,1,system\n");
   const auto runs = expand(parse_sweep_file(dir + "/s.toml"));
-  config::Tree t;
+  config::Tree t = config_tree();
   config::parse_toml(runs[0].config_text, "cfg", t);
   EXPECT_EQ(t.get_string("particles.file"), fs::path(dir).lexically_normal().string() + "/pack.csv");
   fs::remove_all(dir);
@@ -379,7 +380,7 @@ TEST(SweepExamples, ShippedSweepFilesExpand) {
       // wet and dry in every sweep, with the paper's friction coefficients
       bool wet = false, dry = false;
       for (const auto& r : runs) {
-        config::Tree t;
+        config::Tree t = config_tree();
         config::parse_toml(r.config_text, name, t);
         const SimConfig c = resolve(t);
         (c.capillary ? wet : dry) = true;
@@ -415,7 +416,7 @@ TEST(SweepExamples, WetStudySweepsExpandToTheirVariants) {
     ASSERT_EQ(runs.size(), c.count) << c.file;
     int special = 0;
     for (const auto& r : runs) {
-      config::Tree t;
+      config::Tree t = config_tree();
       config::parse_toml(r.config_text, c.file, t);
       const SimConfig s = resolve(t);
       EXPECT_TRUE(s.capillary) << r.name;
