@@ -89,6 +89,15 @@ void check_initial(const Simulation& sim_ref, const SimConfig& cfg, bool fresh) 
 /// file still reads back as the config).
 std::string config_toml_header() { return "# written by wetdem " WETDEM_VERSION_FULL "\n"; }
 
+/// Fault injection for the tests of the extension's switch: WETDEM_TEST_KILL_SWITCH_AT=k
+/// kills the process (SIGKILL, as a power cut) right after step k (1–6) of the switch
+/// (prepare_changed_resume), or of the end of the run (7: the streams finished, 8:
+/// final_state.csv written; execute).
+void switch_point(int k) {
+  static const char* at = std::getenv("WETDEM_TEST_KILL_SWITCH_AT");
+  if (at && std::atoi(at) == k) std::raise(SIGKILL);
+}
+
 /// Step to the end and finish the outputs; on a failure keep what can be kept.
 int execute(run::RunContext& run) {
   const std::string& out = run.out;
@@ -120,7 +129,9 @@ int execute(run::RunContext& run) {
                                    "wetdem run --resume {})", e.what(), run.sim.step_count(), out));
   }
   run.files.finish();
+  switch_point(7);
   io::write_atomic(out + "/final_state.csv", run::final_state_csv(run.sim.particles()));
+  switch_point(8);
   run.write_summary("complete", "", "");
   run.progress.finished(run.sim, run.last_summary, run.rs.wall_seconds + run.elapsed(), out);
   return 0;
@@ -210,13 +221,6 @@ std::unique_ptr<Simulation> build_from(const SimConfig& cfg, const FromSource& s
   return sim;
 }
 
-/// Fault injection for the tests of the extension's switch: WETDEM_TEST_KILL_SWITCH_AT=k
-/// kills the process (SIGKILL, as a power cut) right after step k of the switch below.
-void switch_point(int k) {
-  static const char* at = std::getenv("WETDEM_TEST_KILL_SWITCH_AT");
-  if (at && std::atoi(at) == k) std::raise(SIGKILL);
-}
-
 /// `--resume DIR --set ...` changed end conditions of the run just loaded into `sim`
 /// (built from the changed config `cfg`): check them against the state, reopen a protocol
 /// that ended, and, for a run that had reached its end, switch the directory over to the
@@ -258,12 +262,13 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
     extended = true;
   }
   // The switch, in an order where a kill at any moment leaves a directory that --resume
-  // continues: (1) the finished streams become NAME.partial again (the run is no longer
-  // "complete"; nothing is cut yet, so the old final checkpoint still fits them); (2) the
-  // mark takes the new config, keeping the old one's hash as the previous config; (3) the
-  // new checkpoint (the changed config; for an extension the lengths before the last
-  // step's rows), as checkpoint.bin and checkpoint.prev.bin; (4) config.toml; (5) the mark
-  // without the old config. The streams are cut to those lengths when they are opened.
+  // continues: (1) the finished streams become NAME.partial again and summary.json goes (the
+  // run is no longer "complete"; nothing is cut yet, so the old final checkpoint still fits
+  // them); (2) the mark takes the new config, keeping the old one's hash as the previous
+  // config; (3) the new checkpoint (the changed config; for an extension the lengths before
+  // the last step's rows), as checkpoint.bin and checkpoint.prev.bin; (4) config.toml; (5)
+  // the mark without the old config. The streams are cut to those lengths when they are
+  // opened.
   if (extended) {
     for (const char* name : {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "snapshots/index.csv", "snapshots/dump.lammpstrj"}) {
       const std::string f = out + "/" + name, part = f + ".partial";
@@ -273,6 +278,11 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
         if (ec) throw RuntimeError(fmt::format("cannot rename '{}' to '{}': {}", f, part, ec.message()));
       }
     }
+    // the finished run's summary says "complete": left in place, a kill after the extended
+    // run's streams are finished (before its own summary) would look like a finished run
+    std::error_code ec;
+    std::filesystem::remove(out + "/summary.json", ec);
+    if (ec) throw RuntimeError(fmt::format("cannot remove '{}/summary.json': {}", out, ec.message()));
   }
   switch_point(1);
   const std::uint64_t old_hash = run::text_hash(rs.config_text);

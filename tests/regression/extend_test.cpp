@@ -125,9 +125,10 @@ TEST(Extend, FinishedRunResumedWithMoreMeasureCyclesEqualsAFreshRunByteForByte) 
 TEST(Extend, ExtensionKilledAtAnyMomentIsCompletedByResumingAgain) {
   // SIGKILL at every step of the extension's switch 3 -> 5 (the fault points of
   // WETDEM_TEST_KILL_SWITCH_AT, src/run/runner.cpp: after the streams are reopened, the mark,
-  // each of the two checkpoints, config.toml, the final mark) and at two moments of the
-  // extended run's steps; a plain --resume, then the same --resume --set again, end with
-  // the bytes of the fresh run with 5
+  // each of the two checkpoints, config.toml, the final mark), at two moments of the
+  // extended run's steps and at its end (the streams finished, then final_state.csv: the
+  // finished run's summary.json must not make that look complete); a plain --resume, then
+  // the same --resume --set again, end with the bytes of the fresh run with 5
   const std::string base = temp_dir("extend_kill");
   const std::string a = base + "/a", b = base + "/b";
   ASSERT_EQ(run_cli("run -q --out " + a + " " + small_cell(3)), 0);
@@ -136,7 +137,7 @@ TEST(Extend, ExtensionKilledAtAnyMomentIsCompletedByResumingAgain) {
     int point;     ///< a fault point of the switch (0: none)
     double after;  ///< else a SIGKILL after this many seconds
   };
-  for (const Kill k : {Kill{1, 0}, Kill{2, 0}, Kill{3, 0}, Kill{4, 0}, Kill{5, 0}, Kill{6, 0}, Kill{0, 0.6}, Kill{0, 1.5}}) {
+  for (const Kill k : {Kill{1, 0}, Kill{2, 0}, Kill{3, 0}, Kill{4, 0}, Kill{5, 0}, Kill{6, 0}, Kill{7, 0}, Kill{8, 0}, Kill{0, 0.6}, Kill{0, 1.5}}) {
     SCOPED_TRACE(k.point ? fmt::format("killed at switch point {}", k.point) : fmt::format("killed after {} s", k.after));
     const std::string c = base + fmt::format("/c{}_{}", k.point, static_cast<int>(k.after * 100));
     fs::copy(a, c, fs::copy_options::recursive);
