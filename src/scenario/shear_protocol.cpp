@@ -40,12 +40,12 @@ void ShearProtocol::init(const ShearCellConfig& c, double dt, double gravity, co
   y_prev_.assign(nw, 0.0);
   fx_prev_.assign(nw, 0.0);
   fy_prev_.assign(nw, 0.0);
-  walls.fill(WallState{});
-  for (WallState& ws : walls) ws.begin = ws.end = -1;
+  walls_.fill(WallState{});
+  for (WallState& ws : walls_) ws.begin = ws.end = -1;
   for (std::size_t k = p.n_system; k < p.size(); ++k) {
     const int w = p.wall[k];
     if (w < 0 || w >= kNumWalls) continue;
-    WallState& ws = walls[static_cast<std::size_t>(w)];
+    WallState& ws = walls_[static_cast<std::size_t>(w)];
     if (ws.begin < 0) ws.begin = static_cast<std::int32_t>(k);
     ws.end = static_cast<std::int32_t>(k + 1);
     const double xr = 2.0 * p.x[k] / lx_;
@@ -151,7 +151,7 @@ void ShearProtocol::move_walls(Particles& p, std::int64_t step) {
 double ShearProtocol::after_force(Particles& p, bool initial) {
   double ew = 0.0;
   // slope of the shape for the outward normals: y' = −8 h x / Lx²
-  for (WallState& ws : walls) {
+  for (WallState& ws : walls_) {
     double fxs = 0.0, fys = 0.0, pn = 0.0, wk = 0.0;
     for (std::int32_t k = ws.begin; k < ws.end; ++k) {
       const std::size_t q = static_cast<std::size_t>(k) - n_system_;

@@ -113,16 +113,8 @@ class ShearProtocol {
   /// P_init + W/Lx, W the weight of the system particles (W = 0 without gravity).
   double target_pressure(WallId id) const { return id == WallId::bottom ? p_init_ + weight_ / lx_ : p_init_; }
   const std::vector<PhaseRecord>& history() const { return history_; }
-  WallState& wall(WallId w) { return walls[static_cast<std::size_t>(index(w))]; }
-  const WallState& wall(WallId w) const { return walls[static_cast<std::size_t>(index(w))]; }
-
-  // compat: remove after merge (runner.cpp reads these; callers should read clock())
-  std::int64_t steps_per_cycle() const { return clock_.steps_per_cycle(); }
-  std::int64_t shear_start() const { return clock_.shear_start(); }
-  double period_effective() const { return clock_.period_effective(); }
-
-  /// Indexed by WallId (use wall()); public for the runner's timeseries (compat).
-  std::array<WallState, kNumWalls> walls{};
+  WallState& wall(WallId w) { return walls_[static_cast<std::size_t>(index(w))]; }
+  const WallState& wall(WallId w) const { return walls_[static_cast<std::size_t>(index(w))]; }
 
   /// Checkpoint: every field by name (io/binio.hpp). load() checks the layout against
   /// this protocol (built from the same config) and throws InputError if it differs.
@@ -139,6 +131,7 @@ class ShearProtocol {
   double hdot_at_phase(double phi) const;
 
   CycleClock clock_;
+  std::array<WallState, kNumWalls> walls_{};  ///< indexed by WallId (wall())
   // per non-system particle (index k − n_system): shape factor, previous y and force
   std::vector<double> shape_, y_prev_, fx_prev_, fy_prev_;
   double h_now_ = 0.0;  ///< h at the current positions
