@@ -82,7 +82,7 @@ void refuse_other_scenarios_keys(const config::Tree& t, const std::string& scena
     const std::string section = key.substr(0, key.find('.'));
     for (const auto& [sec, scen] : owner) {
       if (section != sec || scenario == scen) continue;
-      const config::KeyDef* def = config::find_key(key);
+      const config::KeyDef* def = t.registry().find(key);
       if (def && config::value_to_string(def->def) == config::value_to_string(v.value)) continue;
       throw InputError(fmt::format("{} ({}) = {}: [{}] is read only by scenario.type = \"{}\", and this run's is \"{}\": the key "
                                    "would do nothing; remove it (or leave it at its default, {})",

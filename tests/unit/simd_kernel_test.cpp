@@ -21,6 +21,7 @@
 #include "contact/force_pass.hpp"
 #include "contact/kernel_table.hpp"
 #include "io/config.hpp"
+#include "scenario/scenario.hpp"
 #include "support/test_support.hpp"
 
 using namespace wetdem;
@@ -74,7 +75,8 @@ void expect_same_totals(const StepTotals& ta, const StepTotals& tb) {
 /// The allowed strings of a choice key (the registry's list: a new model of a law is
 /// enumerated here without an edit of this test).
 const std::vector<std::string>& choices(const char* key) {
-  const config::KeyDef* k = config::find_key(key);
+  static const std::shared_ptr<const config::Registry> keys = config_registry();
+  const config::KeyDef* k = keys->find(key);
   if (!k) throw std::runtime_error(fmt::format("no key {}", key));
   return k->choices;
 }
