@@ -57,6 +57,6 @@ int main(int argc, char** argv) {
   const auto [amin, amed] = stat(ta);
   const auto [bmin, bmed] = stat(tb);
   std::printf("%s force pass: A (%s) min %.2f median %.2f us | B (%s) min %.2f median %.2f us | B/A median %.3f\n",
-              wet ? "wet" : "dry", ledger_ab ? "no ledger" : "scalar loop", amin, amed,
-              b_name, bmin, bmed, bmed / amed);
+              wet ? "wet" : "dry", ledger_ab ? "no ledger" : "scalar loop", amin, amed, b_name, bmin, bmed,
+              bmed / amed);
 }

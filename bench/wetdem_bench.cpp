@@ -32,9 +32,11 @@ int main(int argc, char** argv) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double n = static_cast<double>(sim.particles().size());
   std::printf("%s scale=%g N=%zu (system %zu) steps=%ld threads=%d phase=%s ns/particle-step=%.2f", kind.c_str(), scale,
-              sim.particles().size(), sim.particles().n_system, steps, threads, phase_name(sim.phase()), s * 1e9 / (n * static_cast<double>(steps)));
+              sim.particles().size(), sim.particles().n_system, steps, threads, phase_name(sim.phase()),
+              s * 1e9 / (n * static_cast<double>(steps)));
   for (std::size_t st = 0; st < static_cast<std::size_t>(Stage::count); ++st)
-    std::printf(" %s=%.6fms", stage_name(static_cast<Stage>(st)), sim.timers().seconds(static_cast<Stage>(st)) * 1e3 / static_cast<double>(steps) * 1.0);
+    std::printf(" %s=%.6fms", stage_name(static_cast<Stage>(st)),
+                sim.timers().seconds(static_cast<Stage>(st)) * 1e3 / static_cast<double>(steps) * 1.0);
   std::printf(" pairs=%zu contacts=%lld bridges=%lld builds=%lld hash=%016llx\n", sim.pairs().size(),
               static_cast<long long>(sim.stored().n_contacts), static_cast<long long>(sim.stored().n_bridges),
               static_cast<long long>(sim.neighbor().stats().builds), static_cast<unsigned long long>(sim.state_hash()));

@@ -19,6 +19,7 @@ PKGS=(
   libxsimd-dev nlohmann-json3-dev
   libhdf5-dev
   pybind11-dev python3-dev python3-pandas python3-nbclient python3-nbformat python3-ipykernel
+  clang-format
   python3-gsd python3-h5py help2man
 )
 missing=()

@@ -68,3 +68,8 @@ foreach(f ${_py})
   set_tests_properties(python.${n} PROPERTIES LABELS python SKIP_RETURN_CODE 77
     ENVIRONMENT "WETDEM_BINARY=$<TARGET_FILE:wetdem>;WETDEM_PYTHON_DIR=${PROJECT_SOURCE_DIR}/python;WETDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${_pypath}")
 endforeach()
+
+# The tree keeps the style of .clang-format (scripts/format.sh applies it); skipped (77)
+# where clang-format is not installed.
+add_test(NAME Style.TreeIsFormatted COMMAND ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
+set_tests_properties(Style.TreeIsFormatted PROPERTIES LABELS unit SKIP_RETURN_CODE 77)

@@ -49,8 +49,9 @@ void add_set_option(CLI::App* cmd, std::vector<std::string>& sets, const std::st
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"wetdem: 2D discrete-element simulation of sheared wet and dry granular packs\n"
-               "(Kovalcinova, Kondic et al., 'Energy dissipation in sheared wet granular assemblies')"};
+  CLI::App app{
+      "wetdem: 2D discrete-element simulation of sheared wet and dry granular packs\n"
+      "(Kovalcinova, Kondic et al., 'Energy dissipation in sheared wet granular assemblies')"};
   app.set_version_flag("--version", std::string("wetdem ") + WETDEM_VERSION_FULL);
   app.require_subcommand(1);
 
@@ -59,21 +60,26 @@ int main(int argc, char** argv) {
   int threads = 1;
   bool quiet = false, force = false;
 
-  auto* run = app.add_subcommand("run", "run a simulation (no CONFIG: the built-in default, a shortened wet shear cell)");
+  auto* run =
+      app.add_subcommand("run", "run a simulation (no CONFIG: the built-in default, a shortened wet shear cell)");
   run->add_option("config", cfg_file, "config file (TOML)");
   add_set_option(run, sets, "override a key: --set section.key=value (repeatable)");
   auto* out_opt = run->add_option("--out", out_dir, "output directory")->capture_default_str();
-  run->add_option("--threads", threads, "OpenMP threads (results are identical for any number)")->check(CLI::Range(1, 1024));
+  run->add_option("--threads", threads, "OpenMP threads (results are identical for any number)")
+      ->check(CLI::Range(1, 1024));
   run->add_flag("--quiet,-q", quiet, "no progress lines");
-  auto* resume_opt = run->add_option("--resume", resume_dir,
-                                     "continue the run in DIR from its last checkpoint (with --set: changed end conditions, "
-                                     "which may extend a finished run; docs/extend.md)");
+  auto* resume_opt =
+      run->add_option("--resume", resume_dir,
+                      "continue the run in DIR from its last checkpoint (with --set: changed end conditions, "
+                      "which may extend a finished run; docs/extend.md)");
   std::string from_dir;
-  auto* from_opt = run->add_option("--from", from_dir,
-                                   "start a new run (CONFIG, --out NEW) from the last state of the run in DIR: particles, "
-                                   "springs and bridges (docs/extend.md)");
-  run->add_flag("--force,--overwrite", force,
-                "start afresh in an --out that holds a complete earlier run (replaces only the files wetdem wrote there)");
+  auto* from_opt =
+      run->add_option("--from", from_dir,
+                      "start a new run (CONFIG, --out NEW) from the last state of the run in DIR: particles, "
+                      "springs and bridges (docs/extend.md)");
+  run->add_flag(
+      "--force,--overwrite", force,
+      "start afresh in an --out that holds a complete earlier run (replaces only the files wetdem wrote there)");
 
   auto* cfg = app.add_subcommand("config", "print the fully resolved config, every default included, with comments");
   cfg->add_option("config", cfg_file, "config file (TOML)");
@@ -95,9 +101,11 @@ int main(int argc, char** argv) {
   outputs->add_flag("--markdown", markdown, "print the column tables of docs/outputs.md");
 
   std::string dir;
-  auto* plot = app.add_subcommand("plot", "draw the paper's figures (PNG, PDF) from a run or sweep directory (options: wetdem plot --help)");
+  auto* plot = app.add_subcommand(
+      "plot", "draw the paper's figures (PNG, PDF) from a run or sweep directory (options: wetdem plot --help)");
   plot->add_option("dir", dir, "run or sweep output directory")->required();
-  auto* render = app.add_subcommand("render", "draw pictures of the pack (PNG) and a movie of a cycle (MP4) (options: wetdem render --help)");
+  auto* render = app.add_subcommand(
+      "render", "draw pictures of the pack (PNG) and a movie of a cycle (MP4) (options: wetdem render --help)");
   render->add_option("dir", dir, "run output directory with snapshots")->required();
   // everything after DIR goes to the script unchanged (options included, in order)
   plot->prefix_command();
@@ -111,7 +119,8 @@ int main(int argc, char** argv) {
   // options after it, which all go to the script anyway; it is dropped
   std::vector<char*> args(argv, argv + argc);
   if (argc > 2 && (std::string(argv[1]) == "plot" || std::string(argv[1]) == "render"))
-    args.erase(std::remove_if(args.begin() + 2, args.end(), [](const char* a) { return std::string(a) == "--"; }), args.end());
+    args.erase(std::remove_if(args.begin() + 2, args.end(), [](const char* a) { return std::string(a) == "--"; }),
+               args.end());
   try {
     app.parse(static_cast<int>(args.size()), args.data());
   } catch (const CLI::ParseError& e) {
@@ -133,20 +142,24 @@ int main(int argc, char** argv) {
       // --resume given (even as "", an unset shell variable) means resume: never a fresh run
       if (resume_opt->count() > 0) {
         if (resume_dir.empty())
-          throw wetdem::InputError("--resume: the directory is empty (an unset shell variable?); give the --out directory of "
-                                   "the run to continue");
+          throw wetdem::InputError(
+              "--resume: the directory is empty (an unset shell variable?); give the --out directory of "
+              "the run to continue");
         if (force) throw wetdem::InputError("--force is for a fresh run; --resume continues the run in its directory");
         if (!cfg_file.empty())
-          throw wetdem::InputError("--resume takes the config from the checkpoint: give no CONFIG with it (--set may change "
-                                   "its end conditions, docs/extend.md; for other changes: wetdem run CONFIG --from DIR --out NEW)");
-        if (from_opt->count() > 0) throw wetdem::InputError("--from starts a new run; --resume continues the run in its directory");
+          throw wetdem::InputError(
+              "--resume takes the config from the checkpoint: give no CONFIG with it (--set may change "
+              "its end conditions, docs/extend.md; for other changes: wetdem run CONFIG --from DIR --out NEW)");
+        if (from_opt->count() > 0)
+          throw wetdem::InputError("--from starts a new run; --resume continues the run in its directory");
         if (out_opt->count() > 0) {
           std::error_code ec;
           if (!std::filesystem::equivalent(out_dir, resume_dir, ec))
-            throw wetdem::InputError(fmt::format("--resume '{}' --out '{}': a resumed run continues in its own directory and "
-                                                 "writes nowhere else; give no --out (to start a new run from its state in "
-                                                 "another directory: --from {} --out {})",
-                                                 resume_dir, out_dir, resume_dir, out_dir));
+            throw wetdem::InputError(
+                fmt::format("--resume '{}' --out '{}': a resumed run continues in its own directory and "
+                            "writes nowhere else; give no --out (to start a new run from its state in "
+                            "another directory: --from {} --out {})",
+                            resume_dir, out_dir, resume_dir, out_dir));
         }
         opt.resume = true;
         opt.resume_sets = sets;
@@ -155,10 +168,12 @@ int main(int argc, char** argv) {
       }
       if (from_opt->count() > 0) {
         if (from_dir.empty())
-          throw wetdem::InputError("--from: the directory is empty (an unset shell variable?); give the --out directory of the "
-                                   "run whose last state the new run starts from");
+          throw wetdem::InputError(
+              "--from: the directory is empty (an unset shell variable?); give the --out directory of the "
+              "run whose last state the new run starts from");
         if (out_opt->count() == 0)
-          throw wetdem::InputError("--from DIR needs --out NEW: the new run's own directory (it never writes into DIR)");
+          throw wetdem::InputError(
+              "--from DIR needs --out NEW: the new run's own directory (it never writes into DIR)");
         opt.from_dir = from_dir;
         opt.config_file_given = !cfg_file.empty();
       }

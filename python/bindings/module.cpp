@@ -204,12 +204,13 @@ class PySimulation {
       for (std::size_t i = 0; i < a.size(); ++i) {
         if (std::memcmp(&a[i], &s[i], sizeof(double)) == 0) continue;
         if (i >= p.n_system)
-          refuse(fmt::format("particles['{}'][{}] = {}: particle id {} is a {} particle, which its scenario moves; allowed: "
-                             "the system particles, indices [0, {})", kWritable[k], i, a[i], p.id[i],
-                             group_name(p.group[i]), p.n_system));
+          refuse(fmt::format(
+              "particles['{}'][{}] = {}: particle id {} is a {} particle, which its scenario moves; allowed: "
+              "the system particles, indices [0, {})",
+              kWritable[k], i, a[i], p.id[i], group_name(p.group[i]), p.n_system));
         if (!std::isfinite(a[i]))
-          refuse(fmt::format("particles['{}'][{}] = {} (particle id {}): allowed a finite number", kWritable[k], i, a[i],
-                             p.id[i]));
+          refuse(fmt::format("particles['{}'][{}] = {} (particle id {}): allowed a finite number", kWritable[k], i,
+                             a[i], p.id[i]));
       }
     }
     if (!changed) return;
@@ -237,9 +238,10 @@ class PySimulation {
       const double ov = pl.dsum_half[k] - std::sqrt(dx * dx + dy * dy);
       const double dmin = std::min(q.d[i], q.d[j]);
       if (ov > cfg_.max_overlap * dmin)
-        refuse(fmt::format("particles['x'], ['y']: particles id {} and id {} would overlap by {:.4g}, {:.3g} of the smaller "
-                           "diameter: allowed at most health.max_overlap = {}", q.id[i], q.id[j], ov, ov / dmin,
-                           cfg_.max_overlap));
+        refuse(fmt::format(
+            "particles['x'], ['y']: particles id {} and id {} would overlap by {:.4g}, {:.3g} of the smaller "
+            "diameter: allowed at most health.max_overlap = {}",
+            q.id[i], q.id[j], ov, ov / dmin, cfg_.max_overlap));
     }
   }
 
@@ -292,12 +294,14 @@ class PySimulation {
   /// Run this simulation's config from its start to the end through the run layer, with
   /// every output of `wetdem run` (checkpoints included) in out_dir; afterwards this object
   /// holds the final state (loaded from the run's last checkpoint).
-  int run(const std::string& out_dir, bool quiet, const py::object& callback, std::int64_t every, const py::object& self) {
+  int run(const std::string& out_dir, bool quiet, const py::object& callback, std::int64_t every,
+          const py::object& self) {
     if (active_) throw py::value_error("run(): not inside run()'s callback");
     if (!callback.is_none() && !PyCallable_Check(callback.ptr()))
       throw py::type_error("run(callback=...): the callback must be callable (it is called as callback(sim))");
     if (!callback.is_none() && every < 1)
-      throw InputError(fmt::format("run(every = {}): out of range: allowed every ≥ 1 (steps between two callback calls)", every));
+      throw InputError(
+          fmt::format("run(every = {}): out of range: allowed every ≥ 1 (steps between two callback calls)", every));
     if (sim_->step_count() != 0)
       throw py::value_error("run(): this Simulation has already done " + std::to_string(sim_->step_count()) +
                             " steps; run() starts from step 0 (make a new Simulation, or keep stepping with step())");
@@ -350,7 +354,8 @@ class PySimulation {
       PyErr_SetNone(PyExc_KeyboardInterrupt);
       throw py::error_already_set();
     }
-    if (rc != 0) throw RuntimeError("run() failed (exit code " + std::to_string(rc) + "); the outputs so far are in " + out_dir);
+    if (rc != 0)
+      throw RuntimeError("run() failed (exit code " + std::to_string(rc) + "); the outputs so far are in " + out_dir);
     return rc;
   }
 
@@ -379,7 +384,9 @@ class PySimulation {
 };
 
 /// A str or os.PathLike as a path string.
-std::string fspath(const py::object& p) { return py::module_::import("os").attr("fspath")(p).cast<std::string>(); }
+std::string fspath(const py::object& p) {
+  return py::module_::import("os").attr("fspath")(p).cast<std::string>();
+}
 
 /// A read-only 1-D view of v with `owner` (the Python Simulation) as its base: no copy.
 template <class T, class Elem = T>
@@ -521,32 +528,41 @@ key or value raises wetdem.InputError with the CLI's message). threads: OpenMP t
              return std::make_unique<PySimulation>(file, overrides, threads);
            }),
            py::arg("config") = py::none(), py::arg("overrides") = py::dict(), py::arg("threads") = 1)
-      .def_static("from_run", [](const py::object& dir, const py::object& config, const py::dict& overrides, int threads) {
-             std::optional<std::string> file;
-             if (!config.is_none()) file = fspath(config);
-             return std::make_unique<PySimulation>(fspath(dir), file, overrides, threads);
-           }, py::arg("dir"), py::arg("config") = py::none(), py::arg("overrides") = py::dict(), py::arg("threads") = 1,
-           R"doc(A new run from the last state of the run in `dir`, as `wetdem run [CONFIG] --set ... --from DIR`
+      .def_static(
+          "from_run",
+          [](const py::object& dir, const py::object& config, const py::dict& overrides, int threads) {
+            std::optional<std::string> file;
+            if (!config.is_none()) file = fspath(config);
+            return std::make_unique<PySimulation>(fspath(dir), file, overrides, threads);
+          },
+          py::arg("dir"), py::arg("config") = py::none(), py::arg("overrides") = py::dict(), py::arg("threads") = 1,
+          R"doc(A new run from the last state of the run in `dir`, as `wetdem run [CONFIG] --set ... --from DIR`
 builds it: the run's final (or newest) checkpoint, its particles and pair history, at step 0 with
 the new config (`config`: a TOML file; None: the source run's config; `overrides` on top).
 `run(out)` then writes that new run as `wetdem run --from DIR --out OUT` does.)doc")
-      .def("save", [](PySimulation& s, const py::object& path) { s.save(fspath(path)); }, py::arg("path"),
-           "Write the complete state to a checkpoint file (the engine's format, as checkpoint.bin); load(path) "
-           "restores it bit for bit.")
-      .def("load", [](PySimulation& s, const py::object& path) { s.load(fspath(path)); }, py::arg("path"),
-           "Overwrite the state from a checkpoint (save(path), or a run's OUT/checkpoint.bin) of a Simulation with "
-           "the same particles and scenario; a bad or foreign file raises InputError and changes nothing.")
-      .def("sync", [](PySimulation& s) { s.ready(); },
-           "Check now what was written into the views (otherwise checked at the next step() or reading): "
-           "a refused write raises InputError (a ValueError) and is undone.")
+      .def(
+          "save", [](PySimulation& s, const py::object& path) { s.save(fspath(path)); }, py::arg("path"),
+          "Write the complete state to a checkpoint file (the engine's format, as checkpoint.bin); load(path) "
+          "restores it bit for bit.")
+      .def(
+          "load", [](PySimulation& s, const py::object& path) { s.load(fspath(path)); }, py::arg("path"),
+          "Overwrite the state from a checkpoint (save(path), or a run's OUT/checkpoint.bin) of a Simulation with "
+          "the same particles and scenario; a bad or foreign file raises InputError and changes nothing.")
+      .def(
+          "sync", [](PySimulation& s) { s.ready(); },
+          "Check now what was written into the views (otherwise checked at the next step() or reading): "
+          "a refused write raises InputError (a ValueError) and is undone.")
       .def("step", &PySimulation::step, py::arg("n") = 1,
            "Advance up to n steps (fewer if the run finishes); returns the number of steps done. "
            "Views from .particles are invalid afterwards: take them again.")
-      .def("run", [](py::object self, const py::object& out_dir, bool quiet, const py::object& callback, std::int64_t every) {
-             return self.cast<PySimulation&>().run(fspath(out_dir), quiet, callback, every, self);
-           },
-           py::arg("out_dir") = "out", py::arg("quiet") = true, py::arg("callback") = py::none(), py::arg("every") = 1000,
-           R"doc(Run the config from step 0 to the end with every output of `wetdem run` (checkpoints
+      .def(
+          "run",
+          [](py::object self, const py::object& out_dir, bool quiet, const py::object& callback, std::int64_t every) {
+            return self.cast<PySimulation&>().run(fspath(out_dir), quiet, callback, every, self);
+          },
+          py::arg("out_dir") = "out", py::arg("quiet") = true, py::arg("callback") = py::none(),
+          py::arg("every") = 1000,
+          R"doc(Run the config from step 0 to the end with every output of `wetdem run` (checkpoints
 included) in out_dir; this object then holds the final state. Returns 0.
 
 callback(sim), if given, is called after every `every`-th step with this Simulation showing
@@ -555,51 +571,66 @@ applied). Returning False stops the run as Ctrl-C does: a checkpoint and an "int
 summary in out_dir (`wetdem run --resume out_dir` continues it); run() then returns 3 and
 this object holds the state of the stop. An exception in the callback stops it the same
 way and is raised again from run().)doc")
-      .def_property_readonly("time", [](PySimulation& s) { return s.sim().time(); }, "time in τc (step_count × dt)")
-      .def_property_readonly("dt", [](PySimulation& s) { return s.cfg().dt; }, "time step in τc")
-      .def_property_readonly("step_count", [](PySimulation& s) { return s.sim().step_count(); }, "steps done")
-      .def_property_readonly("finished", [](PySimulation& s) { return s.sim().finished(); },
-                             "the run has reached its end (protocol done, or time.t_end)")
-      .def_property_readonly("phase", [](PySimulation& s) { return std::string(phase_name(s.sim().phase())); },
-                             "compress, shear_servo, shear_fixed, measure, done; free for the particles scenario")
-      .def_property_readonly("cycle", [](PySimulation& s) { return s.sim().cycle(); },
-                             "shear cycle of the step just completed (1-based; 0 before shearing)")
-      .def_property_readonly("alpha", [](PySimulation& s) { return s.sim().alpha() * 180.0 / 3.14159265358979323846; },
-                             "shear angle α in degrees")
-      .def_property_readonly("n_system", [](PySimulation& s) { return s.sim().particles().n_system; },
-                             "particles [0, n_system) are the integrated ones; walls follow")
-      .def_property_readonly("particles", [](py::object self) { return particles_dict(self.cast<PySimulation&>(), self); },
-                             "dict of NumPy views over the particle arrays (x, y, vx, vy, omega writeable, d, m, id, "
-                             "group, wall, fx, fy, torque read-only), no copies; valid until the next step(). A write is "
-                             "checked at the next use (or sync()) and undone with InputError when refused")
-      .def("_buffer_addresses", [](PySimulation& s) {
-            // the addresses of the simulator's own arrays now (tests: views are not copies)
-            const Particles& p = s.sim().particles();
-            auto a = [](const auto& v) { return reinterpret_cast<std::uintptr_t>(v.data()); };
-            py::dict d;
-            d["x"] = a(p.x);
-            d["y"] = a(p.y);
-            d["vx"] = a(p.vx);
-            d["vy"] = a(p.vy);
-            d["omega"] = a(p.omega);
-            d["d"] = a(p.d);
-            d["m"] = a(p.m);
-            d["id"] = a(p.id);
-            d["group"] = a(p.group);
-            d["wall"] = a(p.wall);
-            d["fx"] = a(p.fx);
-            d["fy"] = a(p.fy);
-            d["torque"] = a(p.tq);
-            return d;
-          })
-      .def_property_readonly("contacts", &contacts_dict,
-                             "the touching or bridged pairs now: dict of arrays i, j (particle indices), id_i, id_j, fn, "
-                             "ft, fcap, S (surface separation), dx, dy, contact, bridge")
-      .def_property_readonly("ledger", [](PySimulation& s) { return ledger_dict(s.sim().ledger()); },
-                             "cumulative energy ledger (timeseries.csv names)")
-      .def_property_readonly("stored", [](PySimulation& s) { return stored_dict(s.ready().stored()); },
-                             "stored energies and counts now (timeseries.csv names)")
-      .def_property_readonly("pressures", [](PySimulation& s) {
+      .def_property_readonly(
+          "time", [](PySimulation& s) { return s.sim().time(); }, "time in τc (step_count × dt)")
+      .def_property_readonly(
+          "dt", [](PySimulation& s) { return s.cfg().dt; }, "time step in τc")
+      .def_property_readonly(
+          "step_count", [](PySimulation& s) { return s.sim().step_count(); }, "steps done")
+      .def_property_readonly(
+          "finished", [](PySimulation& s) { return s.sim().finished(); },
+          "the run has reached its end (protocol done, or time.t_end)")
+      .def_property_readonly(
+          "phase", [](PySimulation& s) { return std::string(phase_name(s.sim().phase())); },
+          "compress, shear_servo, shear_fixed, measure, done; free for the particles scenario")
+      .def_property_readonly(
+          "cycle", [](PySimulation& s) { return s.sim().cycle(); },
+          "shear cycle of the step just completed (1-based; 0 before shearing)")
+      .def_property_readonly(
+          "alpha", [](PySimulation& s) { return s.sim().alpha() * 180.0 / 3.14159265358979323846; },
+          "shear angle α in degrees")
+      .def_property_readonly(
+          "n_system", [](PySimulation& s) { return s.sim().particles().n_system; },
+          "particles [0, n_system) are the integrated ones; walls follow")
+      .def_property_readonly(
+          "particles", [](py::object self) { return particles_dict(self.cast<PySimulation&>(), self); },
+          "dict of NumPy views over the particle arrays (x, y, vx, vy, omega writeable, d, m, id, "
+          "group, wall, fx, fy, torque read-only), no copies; valid until the next step(). A write is "
+          "checked at the next use (or sync()) and undone with InputError when refused")
+      .def("_buffer_addresses",
+           [](PySimulation& s) {
+             // the addresses of the simulator's own arrays now (tests: views are not copies)
+             const Particles& p = s.sim().particles();
+             auto a = [](const auto& v) { return reinterpret_cast<std::uintptr_t>(v.data()); };
+             py::dict d;
+             d["x"] = a(p.x);
+             d["y"] = a(p.y);
+             d["vx"] = a(p.vx);
+             d["vy"] = a(p.vy);
+             d["omega"] = a(p.omega);
+             d["d"] = a(p.d);
+             d["m"] = a(p.m);
+             d["id"] = a(p.id);
+             d["group"] = a(p.group);
+             d["wall"] = a(p.wall);
+             d["fx"] = a(p.fx);
+             d["fy"] = a(p.fy);
+             d["torque"] = a(p.tq);
+             return d;
+           })
+      .def_property_readonly(
+          "contacts", &contacts_dict,
+          "the touching or bridged pairs now: dict of arrays i, j (particle indices), id_i, id_j, fn, "
+          "ft, fcap, S (surface separation), dx, dy, contact, bridge")
+      .def_property_readonly(
+          "ledger", [](PySimulation& s) { return ledger_dict(s.sim().ledger()); },
+          "cumulative energy ledger (timeseries.csv names)")
+      .def_property_readonly(
+          "stored", [](PySimulation& s) { return stored_dict(s.ready().stored()); },
+          "stored energies and counts now (timeseries.csv names)")
+      .def_property_readonly(
+          "pressures",
+          [](PySimulation& s) {
             const Sample now = s.ready().make_sample(s.sim().last_totals());
             py::dict d;
             d["p1"] = now.p1;
@@ -607,8 +638,11 @@ way and is raised again from run().)doc")
             d["p_cf"] = now.p_cf;
             d["gap"] = now.gap;
             return d;
-          }, "wall pressures p1 (top), p2 (bottom), p_cf and the gap, now (nan without walls)")
-      .def_property_readonly("stress", [](PySimulation& s) {
+          },
+          "wall pressures p1 (top), p2 (bottom), p_cf and the gap, now (nan without walls)")
+      .def_property_readonly(
+          "stress",
+          [](PySimulation& s) {
             const Sample& smp = s.last_sample();
             py::dict d;
             d["sxx"] = smp.sxx;
@@ -617,12 +651,16 @@ way and is raised again from run().)doc")
             d["p_stress"] = smp.p_stress;
             d["step"] = s.last_sample_step();
             return d;
-          }, "stress tensor (compression positive) of the last sampled step (its number: 'step')")
-      .def_property_readonly("state_hash", [](PySimulation& s) { return s.ready().state_hash(); },
-                             "determinism hash of positions, velocities and spins in id order")
+          },
+          "stress tensor (compression positive) of the last sampled step (its number: 'step')")
+      .def_property_readonly(
+          "state_hash", [](PySimulation& s) { return s.ready().state_hash(); },
+          "determinism hash of positions, velocities and spins in id order")
       .def_property("threads", &PySimulation::threads, &PySimulation::set_threads,
                     "OpenMP threads, 1 … 1024 (results are bit-identical for any number)")
-      .def_property_readonly("domain", [](PySimulation& s) {
+      .def_property_readonly(
+          "domain",
+          [](PySimulation& s) {
             const Domain& dm = s.sim().domain();
             py::dict d;
             d["periodic_x"] = dm.periodic_x;
@@ -632,14 +670,20 @@ way and is raised again from run().)doc")
             d["ylo"] = dm.ylo;
             d["yhi"] = dm.yhi;
             return d;
-          }, "the box: periodic_x, periodic_y, xlo, xhi, ylo, yhi")
-      .def_property_readonly("config_toml", [](PySimulation& s) { return config::render(s.tree(), resolved_extras(s.cfg())); },
-                             "the fully resolved config as TOML (what OUT/config.toml holds)")
+          },
+          "the box: periodic_x, periodic_y, xlo, xhi, ylo, yhi")
+      .def_property_readonly(
+          "config_toml", [](PySimulation& s) { return config::render(s.tree(), resolved_extras(s.cfg())); },
+          "the fully resolved config as TOML (what OUT/config.toml holds)")
       .def("__repr__", [](PySimulation& s) {
         return "<wetdem.Simulation step " + std::to_string(s.sim().step_count()) + ", phase " +
                phase_name(s.sim().phase()) + ", " + std::to_string(s.sim().particles().size()) + " particles>";
       });
 
-  m.def("group_names", []() { return std::vector<std::string>{group_name(Group::system), group_name(Group::fixed), group_name(Group::driven)}; },
-        "names of the particle groups by their code in particles['group']");
+  m.def(
+      "group_names",
+      []() {
+        return std::vector<std::string>{group_name(Group::system), group_name(Group::fixed), group_name(Group::driven)};
+      },
+      "names of the particle groups by their code in particles['group']");
 }

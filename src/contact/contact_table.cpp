@@ -8,7 +8,8 @@
 
 namespace wetdem::contact {
 
-std::vector<ContactRecord> contact_table(const Particles& p, const PairList& pl, const Domain& dom, const ForceParams& fp) {
+std::vector<ContactRecord> contact_table(const Particles& p, const PairList& pl, const Domain& dom,
+                                         const ForceParams& fp) {
   std::vector<ContactRecord> out;
   for (std::size_t q = 0; q < pl.size(); ++q) {
     const std::uint8_t f = pl.flags[q];

@@ -28,6 +28,7 @@ struct ContactRecord {
 };
 
 /// Every touching or bridged pair of pl, in pair order.
-std::vector<ContactRecord> contact_table(const Particles& p, const PairList& pl, const Domain& dom, const ForceParams& fp);
+std::vector<ContactRecord> contact_table(const Particles& p, const PairList& pl, const Domain& dom,
+                                         const ForceParams& fp);
 
 }  // namespace wetdem::contact

@@ -26,13 +26,19 @@ void ForceScratch::resize(const PairList& pl) {
 namespace contact {
 // The instruction sets this build did not compile (CMake option WETDEM_SIMD) have no loop.
 #if !WETDEM_SIMD_AVX512
-const KernelTable* kernels_avx512() { return nullptr; }
+const KernelTable* kernels_avx512() {
+  return nullptr;
+}
 #endif
 #if !WETDEM_SIMD_AVX2
-const KernelTable* kernels_avx2() { return nullptr; }
+const KernelTable* kernels_avx2() {
+  return nullptr;
+}
 #endif
 #if !WETDEM_SIMD_NEON
-const KernelTable* kernels_neon() { return nullptr; }
+const KernelTable* kernels_neon() {
+  return nullptr;
+}
 #endif
 }  // namespace contact
 
@@ -57,7 +63,9 @@ const std::vector<const contact::KernelTable*>& simd_tables() {
   return t;
 }
 
-const contact::KernelTable* simd_table() { return simd_tables().empty() ? nullptr : simd_tables().front(); }
+const contact::KernelTable* simd_table() {
+  return simd_tables().empty() ? nullptr : simd_tables().front();
+}
 
 // The pair loop of `fp`: the one it names, else the best SIMD loop here (fp.simd), else the
 // reference.
@@ -130,8 +138,8 @@ void spill_phase(Particles& p, const PairList& pl, const ForceScratch& sc, std::
 // One pass over the blocks of core/parallel.hpp with a static schedule (the same blocks
 // on the same thread as the integrator's loops): prepare, kernel + in-block scatter,
 // then the spills into each block. Each phase ends at a barrier.
-StepTotals run_pass(Particles& p, PairList& pl, const contact::KernelArgs& a, contact::KernelFn kernel, ForceScratch& sc,
-                    int threads, const ForcePrep* prep) {
+StepTotals run_pass(Particles& p, PairList& pl, const contact::KernelArgs& a, contact::KernelFn kernel,
+                    ForceScratch& sc, int threads, const ForcePrep* prep) {
   const std::size_t n = p.size();
   const auto nb = static_cast<std::ptrdiff_t>(pl.n_blocks());
   const auto nbp = static_cast<std::ptrdiff_t>(par::n_blocks(n));
@@ -163,11 +171,17 @@ StepTotals run_pass(Particles& p, PairList& pl, const contact::KernelArgs& a, co
 
 }  // namespace
 
-bool simd_kernel_available() { return simd_table() != nullptr; }
+bool simd_kernel_available() {
+  return simd_table() != nullptr;
+}
 
-std::vector<const contact::KernelTable*> simd_kernels_here() { return simd_tables(); }
+std::vector<const contact::KernelTable*> simd_kernels_here() {
+  return simd_tables();
+}
 
-const char* simd_kernel_name() { return simd_table() ? simd_table()->name : "scalar"; }
+const char* simd_kernel_name() {
+  return simd_table() ? simd_table()->name : "scalar";
+}
 
 ForcePrep::ForcePrep(Particles& p, const ForceParams& fp, ForceScratch& sc)
     : p_(&p), gravity_(fp.gravity), pack_(pair_loop_table(fp)->pack) {
@@ -187,10 +201,12 @@ void ForcePrep::rows(std::size_t lo, std::size_t hi) const {
 
 StepTotals force_pass(Particles& p, PairList& pl, const Domain& dom, const ForceParams& fp, ForceScratch& sc,
                       bool sample, int threads, bool prepared) {
-  if (sc.block_totals.size() != pl.n_blocks() || sc.spill_fx.size() != static_cast<std::size_t>(pl.n_spill)) sc.resize(pl);
+  if (sc.block_totals.size() != pl.n_blocks() || sc.spill_fx.size() != static_cast<std::size_t>(pl.n_spill))
+    sc.resize(pl);
   const contact::KernelTable* table = pair_loop_table(fp);
   std::optional<ForcePrep> prep;
-  if (!prepared) prep.emplace(p, fp, sc);
+  if (!prepared)
+    prep.emplace(p, fp, sc);
   else if (table->pack && sc.hot.size() != p.size())
     throw RuntimeError("force_pass: called as prepared, but no particle records were packed");
   const contact::KernelArgs a = kernel_args(p, pl, dom, fp, sc);

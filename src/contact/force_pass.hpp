@@ -35,7 +35,7 @@ std::vector<const contact::KernelTable*> simd_kernels_here();
 /// the packed particle records, and the share of j of every pair whose j lies in a later
 /// block, written by the pair loop and added by the spill phase.
 struct ForceScratch {
-  std::vector<HotParticle> hot;  ///< packed at the start of every pass
+  std::vector<HotParticle> hot;                      ///< packed at the start of every pass
   std::vector<double> spill_fx, spill_fy, spill_tq;  ///< per spill slot: −F and the torque on j
   std::vector<StepTotals> block_totals;
   void resize(const PairList& pl);

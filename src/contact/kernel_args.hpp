@@ -47,7 +47,7 @@ struct KernelArgs {
   bool periodic_x = false, periodic_y = false;
   bool lees_edwards = false;  ///< then periodic in x and y, with the images below
   double le_shift = 0, le_vx = 0, le_vy = 0;
-  bool ledger = true;  ///< sum the losses (false only to measure their cost)
+  bool ledger = true;     ///< sum the losses (false only to measure their cost)
   bool prefetch = false;  ///< prefetch pairs and j records ahead (large packs; contact/pair_loop.hpp)
 };
 

@@ -10,7 +10,9 @@ namespace wetdem::contact {
 
 /// The compiled pair loop's choice for these laws (laws::Choice, the last index of
 /// KernelTable::fn).
-constexpr int law_choice(const PairLaws& law) { return laws::choice_index(law.tangential.rule, law.normal.model); }
+constexpr int law_choice(const PairLaws& law) {
+  return laws::choice_index(law.tangential.rule, law.normal.model);
+}
 
 /// The variants of one instruction set, indexed [periodic][capillary][sample][law choice]
 /// (laws::Choice: slip rule and normal model; contact::law_choice), and the packing of the

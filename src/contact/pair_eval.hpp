@@ -39,9 +39,9 @@ struct PairIn {
   T dvx, dvy;        ///< v_i − v_j
   T wi, wj, ri, rj;  ///< spins and radii
   T dsum_half, m_red;
-  T xi, fdn, fdt;               ///< history: spring, dashpot forces of the last step
+  T xi, fdn, fdt;                   ///< history: spring, dashpot forces of the last step
   T cap_f0, cap_k, s_max, ec_smax;  ///< bridge constants (read only when wet)
-  M bridged, allowed, wall;     ///< flags: bridge before the step, bridge allowed, j not a system particle
+  M bridged, allowed, wall;         ///< flags: bridge before the step, bridge allowed, j not a system particle
 };
 
 /// What it returns: the force on i (−F on j), the torques, the new history and flags,

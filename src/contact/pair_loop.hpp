@@ -21,9 +21,9 @@
 #include <utility>
 
 #include "contact/kernel_table.hpp"
-#include "neighbor/domain.hpp"
 #include "contact/pair_eval.hpp"
 #include "core/simd.hpp"
+#include "neighbor/domain.hpp"
 
 namespace wetdem::contact {
 inline namespace WETDEM_ARCH_NS {
@@ -130,8 +130,8 @@ WETDEM_INLINE void transpose8x8(const __m512d (&r)[8], __m512d (&out)[8]) {
 }
 
 // Eight records of 8 doubles, transposed in registers (fields x y vx vy w r of each).
-WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx, xsimd::batch<double, xsimd::avx512bw> (&f)[6],
-                              xsimd::avx512bw) {
+WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx,
+                              xsimd::batch<double, xsimd::avx512bw> (&f)[6], xsimd::avx512bw) {
   __m512d r[8], t[8];
   for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&h[idx[l]].x);
   transpose8x8(r, t);
@@ -151,11 +151,13 @@ WETDEM_INLINE void transpose4x4(__m256d r0, __m256d r1, __m256d r2, __m256d r3, 
 }
 
 // Four records: two 4×4 transposes of their halves (x y vx vy | w r pad pad).
-WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx, xsimd::batch<double, xsimd::avx2> (&f)[6], xsimd::avx2) {
+WETDEM_INLINE void gather_hot(const HotParticle* h, const std::int32_t* idx, xsimd::batch<double, xsimd::avx2> (&f)[6],
+                              xsimd::avx2) {
   const double* p[4] = {&h[idx[0]].x, &h[idx[1]].x, &h[idx[2]].x, &h[idx[3]].x};
   __m256d lo[4], hi[4];
   transpose4x4(_mm256_load_pd(p[0]), _mm256_load_pd(p[1]), _mm256_load_pd(p[2]), _mm256_load_pd(p[3]), lo);
-  transpose4x4(_mm256_load_pd(p[0] + 4), _mm256_load_pd(p[1] + 4), _mm256_load_pd(p[2] + 4), _mm256_load_pd(p[3] + 4), hi);
+  transpose4x4(_mm256_load_pd(p[0] + 4), _mm256_load_pd(p[1] + 4), _mm256_load_pd(p[2] + 4), _mm256_load_pd(p[3] + 4),
+               hi);
   for (int k = 0; k < 4; ++k) f[k] = lo[k];
   f[4] = hi[0];
   f[5] = hi[1];
@@ -195,9 +197,14 @@ inline void pack_hot<xsimd::avx512bw>(HotParticle* h, const double* x, const dou
   std::size_t k = lo;
   const __m512d half = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
   for (; k + 8 <= hi; k += 8) {
-    const __m512d fields[8] = {_mm512_loadu_pd(x + k), _mm512_loadu_pd(y + k), _mm512_loadu_pd(vx + k),
-                               _mm512_loadu_pd(vy + k), _mm512_loadu_pd(w + k),
-                               _mm512_mul_pd(half, _mm512_loadu_pd(d + k)), zero, zero};
+    const __m512d fields[8] = {_mm512_loadu_pd(x + k),
+                               _mm512_loadu_pd(y + k),
+                               _mm512_loadu_pd(vx + k),
+                               _mm512_loadu_pd(vy + k),
+                               _mm512_loadu_pd(w + k),
+                               _mm512_mul_pd(half, _mm512_loadu_pd(d + k)),
+                               zero,
+                               zero};
     __m512d rec[8];
     transpose8x8(fields, rec);
     for (int l = 0; l < 8; ++l) _mm512_store_pd(&h[k + l].x, rec[l]);
@@ -248,8 +255,8 @@ inline void pack_flags(std::uint8_t* f, const M& contact, const M& bridge, A) {
 
 #if defined(__AVX512F__) && XSIMD_WITH_AVX512BW
 inline void unpack_flags(const std::uint8_t* f, xsimd::batch_bool<double, xsimd::avx512bw>& bridged,
-                         xsimd::batch_bool<double, xsimd::avx512bw>& allowed, xsimd::batch_bool<double, xsimd::avx512bw>& wall,
-                         xsimd::avx512bw) {
+                         xsimd::batch_bool<double, xsimd::avx512bw>& allowed,
+                         xsimd::batch_bool<double, xsimd::avx512bw>& wall, xsimd::avx512bw) {
   const __m128i v = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(f));
   bridged = static_cast<__mmask8>(_mm_test_epi8_mask(v, _mm_set1_epi8(static_cast<char>(pairflag::bridge))));
   allowed = static_cast<__mmask8>(_mm_test_epi8_mask(v, _mm_set1_epi8(static_cast<char>(pairflag::bridge_allowed))));
@@ -260,10 +267,12 @@ inline void pack_flags(std::uint8_t* f, const xsimd::batch_bool<double, xsimd::a
                        const xsimd::batch_bool<double, xsimd::avx512bw>& bridge, xsimd::avx512bw) {
   __m128i v = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(f));
   const __m128i bc = _mm_set1_epi8(static_cast<char>(pairflag::contact));
-  v = _mm_mask_blend_epi8(static_cast<__mmask16>(static_cast<__mmask8>(contact)), _mm_andnot_si128(bc, v), _mm_or_si128(v, bc));
+  v = _mm_mask_blend_epi8(static_cast<__mmask16>(static_cast<__mmask8>(contact)), _mm_andnot_si128(bc, v),
+                          _mm_or_si128(v, bc));
   if constexpr (Capillary) {
     const __m128i bb = _mm_set1_epi8(static_cast<char>(pairflag::bridge));
-    v = _mm_mask_blend_epi8(static_cast<__mmask16>(static_cast<__mmask8>(bridge)), _mm_andnot_si128(bb, v), _mm_or_si128(v, bb));
+    v = _mm_mask_blend_epi8(static_cast<__mmask16>(static_cast<__mmask8>(bridge)), _mm_andnot_si128(bb, v),
+                            _mm_or_si128(v, bb));
   }
   _mm_storel_epi64(reinterpret_cast<__m128i*>(f), v);
 }
@@ -275,7 +284,8 @@ inline __m256d flag_lanes_avx2(__m256i bytes64, std::uint8_t bit) {
   return _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(bytes64, m), m));
 }
 inline void unpack_flags(const std::uint8_t* f, xsimd::batch_bool<double, xsimd::avx2>& bridged,
-                         xsimd::batch_bool<double, xsimd::avx2>& allowed, xsimd::batch_bool<double, xsimd::avx2>& wall, xsimd::avx2) {
+                         xsimd::batch_bool<double, xsimd::avx2>& allowed, xsimd::batch_bool<double, xsimd::avx2>& wall,
+                         xsimd::avx2) {
   std::int32_t four;
   __builtin_memcpy(&four, f, 4);
   const __m256i v = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(four));

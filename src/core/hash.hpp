@@ -19,7 +19,9 @@ class Fnv1a {
     }
   }
   template <class T>
-  void add_vector(const std::vector<T>& v) { add(v.data(), v.size() * sizeof(T)); }
+  void add_vector(const std::vector<T>& v) {
+    add(v.data(), v.size() * sizeof(T));
+  }
   void add_string(std::string_view s) { add(s.data(), s.size()); }
   std::uint64_t value() const { return h_; }
 

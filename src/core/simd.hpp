@@ -46,12 +46,22 @@ struct traits<double> {
 template <class T>
 using mask_t = typename traits<T>::mask;
 
-inline double select(bool c, double a, double b) { return c ? a : b; }
-inline double abs(double x) { return std::fabs(x); }
-inline double sqrt(double x) { return std::sqrt(x); }
-inline double copysign(double magnitude, double sign) { return std::copysign(magnitude, sign); }
+inline double select(bool c, double a, double b) {
+  return c ? a : b;
+}
+inline double abs(double x) {
+  return std::fabs(x);
+}
+inline double sqrt(double x) {
+  return std::sqrt(x);
+}
+inline double copysign(double magnitude, double sign) {
+  return std::copysign(magnitude, sign);
+}
 /// Round to the nearest integer, ties to even (the default rounding mode).
-inline double round_nearest(double x) { return std::nearbyint(x); }
+inline double round_nearest(double x) {
+  return std::nearbyint(x);
+}
 
 #if WETDEM_HAVE_XSIMD
 template <class A>
@@ -99,10 +109,17 @@ inline T atan(const T& x0) {
   const T y0 = select(big, T(1.57079632679489661923), select(mid, T(0.78539816339744830962), T(0.0)));
   const T more = select(big, T(6.123233995736765886130e-17), select(mid, T(0.5 * 6.123233995736765886130e-17), T(0.0)));
   const T z = xr * xr;
-  const T p = (((T(-8.750608600031904122785e-1) * z + T(-1.615753718733365076637e1)) * z +
-                T(-7.500855792314704667340e1)) * z + T(-1.228866684490136173410e2)) * z + T(-6.485021904942025371773e1);
-  const T q = ((((z + T(2.485846490142306297962e1)) * z + T(1.650270098316988542046e2)) * z +
-                T(4.328810604912902668951e2)) * z + T(4.853903996359136964868e2)) * z + T(1.945506571482613964425e2);
+  const T p =
+      (((T(-8.750608600031904122785e-1) * z + T(-1.615753718733365076637e1)) * z + T(-7.500855792314704667340e1)) * z +
+       T(-1.228866684490136173410e2)) *
+          z +
+      T(-6.485021904942025371773e1);
+  const T q =
+      ((((z + T(2.485846490142306297962e1)) * z + T(1.650270098316988542046e2)) * z + T(4.328810604912902668951e2)) *
+           z +
+       T(4.853903996359136964868e2)) *
+          z +
+      T(1.945506571482613964425e2);
   const T r = xr * (z * p / q) + xr;
   return copysign(y0 + (r + more), x0);
 }

@@ -15,12 +15,15 @@ namespace wetdem::units {
 
 using std::numbers::pi;  // π is spelled std::numbers::pi everywhere; this only shortens the formulas below
 
-
 /// Normal spring constant in simulation units (independent of the paper's kn).
-inline constexpr double kn_sim() { return pi * pi / 2.0; }
+inline constexpr double kn_sim() {
+  return pi * pi / 2.0;
+}
 
 /// Gravity in simulation units, g τc² / d̄ = π² / (2 kn).
-inline double g_sim(double kn_paper) { return pi * pi / (2.0 * kn_paper); }
+inline double g_sim(double kn_paper) {
+  return pi * pi / (2.0 * kn_paper);
+}
 
 /// τc in seconds for a physical mean diameter (m), gravity (m/s²) and the paper's kn.
 inline double tau_c_seconds(double diameter_m, double g, double kn_paper) {

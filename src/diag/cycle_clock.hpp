@@ -21,7 +21,8 @@ class CycleClock {
  public:
   CycleClock() = default;
   /// `alpha_m` signed amplitude (radians), `steps_per_cycle` ≥ 1, time step `dt`.
-  CycleClock(double alpha_m, std::int64_t steps_per_cycle, double dt) : alpha_m_(alpha_m), spc_(steps_per_cycle), dt_(dt) {}
+  CycleClock(double alpha_m, std::int64_t steps_per_cycle, double dt)
+      : alpha_m_(alpha_m), spc_(steps_per_cycle), dt_(dt) {}
 
   /// The shear starts at `step` (t_s = step · dt); −1: not started.
   void start(std::int64_t step) { shear_start_ = step; }
@@ -47,8 +48,8 @@ class CycleClock {
   /// Steps since the start of the current cycle (0 at a cycle boundary).
   std::int64_t offset_in_cycle(std::int64_t step) const { return (step - shear_start_) % spc_; }
 
-  double alpha_m() const { return alpha_m_; }                  ///< signed amplitude
-  double amplitude() const { return std::fabs(alpha_m_); }     ///< |α_m|
+  double alpha_m() const { return alpha_m_; }               ///< signed amplitude
+  double amplitude() const { return std::fabs(alpha_m_); }  ///< |α_m|
   std::int64_t steps_per_cycle() const { return spc_; }
   std::int64_t shear_start() const { return shear_start_; }
   double dt() const { return dt_; }

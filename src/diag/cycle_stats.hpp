@@ -60,7 +60,6 @@ class CycleStats {
   /// Close the cycle; returns its row and fills `bins` (up, down, all per bin).
   CycleRow end_cycle(std::int64_t step, const Stored& s, std::vector<BinRow>& bins);
 
-
   struct Acc {
     double e_bb = 0, e_w = 0, e_l_direct = 0;
     std::int64_t n_ruptured = 0, n_formed = 0, steps = 0;

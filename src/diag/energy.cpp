@@ -42,8 +42,10 @@ Stored stored_energies(const Particles& p, const PairList& pl, const Domain& dom
     }
     if (f & pairflag::bridge) {
       ++s.n_bridges;
-      if (ov > 0.0) s.e_cap_overlap += capillary::energy_overlapping(-ov, pl.cap_f0[q]);
-      else s.e_cap += capillary::energy(-ov, pl.cap_d[q], fp.law.bridge);
+      if (ov > 0.0)
+        s.e_cap_overlap += capillary::energy_overlapping(-ov, pl.cap_f0[q]);
+      else
+        s.e_cap += capillary::energy(-ov, pl.cap_d[q], fp.law.bridge);
     }
   }
   return s;

@@ -34,12 +34,12 @@ double kinetic_energy(const Particles& p);
 
 /// Cumulative energy ledger (from the start of the run).
 struct Ledger {
-  double e_w = 0;      ///< work done by the walls on the system, ∫ Σ F_j·v_j dt
-  double e_bb = 0;     ///< bridge rupture: Σ E_c(S_max) over ruptures
-  double e_bf = 0;     ///< brought by bridges formed apart (capillary.formation = "distance"; docs/model.md §5.2)
-  double damp_n = 0;   ///< normal dashpot loss
-  double damp_t = 0;   ///< tangential dashpot loss
-  double slip = 0;     ///< Coulomb slip loss (incl. spring shortening and release)
+  double e_w = 0;     ///< work done by the walls on the system, ∫ Σ F_j·v_j dt
+  double e_bb = 0;    ///< bridge rupture: Σ E_c(S_max) over ruptures
+  double e_bf = 0;    ///< brought by bridges formed apart (capillary.formation = "distance"; docs/model.md §5.2)
+  double damp_n = 0;  ///< normal dashpot loss
+  double damp_t = 0;  ///< tangential dashpot loss
+  double slip = 0;    ///< Coulomb slip loss (incl. spring shortening and release)
   std::int64_t formed = 0, ruptured = 0;
   double e_l_direct() const { return damp_n + damp_t + slip; }
   void add(const StepTotals& s, double ew) {

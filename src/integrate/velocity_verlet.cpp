@@ -45,8 +45,16 @@ struct Rows {
   double *x, *y, *vx, *vy, *w;
   const double *fx, *fy, *tq, *im, *ii;
   explicit Rows(Particles& p)
-      : x(p.x.data()), y(p.y.data()), vx(p.vx.data()), vy(p.vy.data()), w(p.omega.data()), fx(p.fx.data()),
-        fy(p.fy.data()), tq(p.tq.data()), im(p.inv_m.data()), ii(p.inv_I.data()) {}
+      : x(p.x.data()),
+        y(p.y.data()),
+        vx(p.vx.data()),
+        vy(p.vy.data()),
+        w(p.omega.data()),
+        fx(p.fx.data()),
+        fy(p.fy.data()),
+        tq(p.tq.data()),
+        im(p.inv_m.data()),
+        ii(p.inv_I.data()) {}
   void kick(double h, std::size_t lo, std::size_t hi) const { kick_rows(vx, vy, w, fx, fy, tq, im, ii, h, lo, hi); }
   void drift(double dt, std::size_t lo, std::size_t hi) const { drift_rows(x, y, vx, vy, dt, lo, hi); }
 };

@@ -58,7 +58,9 @@ class BinReader {
     return v;
   }
   template <class T>
-  void pod(T& v) { v = pod<T>(); }
+  void pod(T& v) {
+    v = pod<T>();
+  }
   template <class T>
   void vec(std::vector<T>& v) {
     const auto n = pod<std::uint64_t>();
@@ -84,7 +86,9 @@ class BinReader {
   void need(std::size_t n) {
     if (n > left_) fail();
   }
-  [[noreturn]] void fail() { throw InputError(what_ + ": the data ends early (truncated or corrupted); refusing to load it"); }
+  [[noreturn]] void fail() {
+    throw InputError(what_ + ": the data ends early (truncated or corrupted); refusing to load it");
+  }
   const char* p_;
   std::size_t left_;
   std::string what_;
@@ -181,7 +185,8 @@ class FieldReader {
   }
   BinReader& raw() { return r_; }
   [[noreturn]] void bad(std::string_view name, std::string_view why) const {
-    throw InputError(what_ + ": field '" + std::string(name) + "' " + std::string(why) + " (corrupted, or written by another layout); refusing to load it");
+    throw InputError(what_ + ": field '" + std::string(name) + "' " + std::string(why) +
+                     " (corrupted, or written by another layout); refusing to load it");
   }
 
  private:

@@ -28,7 +28,7 @@ using Value = std::variant<std::monostate, bool, std::int64_t, double, std::stri
 struct KeyDef {
   std::string key;  ///< "section.name"
   Type type = Type::real;
-  Value def;        ///< monostate: derived from other keys (see `derived`)
+  Value def;  ///< monostate: derived from other keys (see `derived`)
   double lo = 0, hi = 0;
   bool has_lo = false, has_hi = false, lo_open = false, hi_open = false;
   std::vector<std::string> choices;  ///< allowed strings (empty: any)
@@ -41,10 +41,11 @@ struct KeyDef {
 namespace key {
 inline constexpr double inf = std::numeric_limits<double>::infinity();
 /// A number in [lo, hi] (a bound open when its flag says so; ±inf: no bound).
-KeyDef real(std::string key, double def, double lo, double hi, bool lo_open, bool hi_open, std::string unit, std::string doc);
+KeyDef real(std::string key, double def, double lo, double hi, bool lo_open, bool hi_open, std::string unit,
+            std::string doc);
 /// A number whose default is derived from other keys (`derived` says how).
-KeyDef real_derived(std::string key, double lo, double hi, bool lo_open, bool hi_open, std::string unit, std::string doc,
-                    std::string derived);
+KeyDef real_derived(std::string key, double lo, double hi, bool lo_open, bool hi_open, std::string unit,
+                    std::string doc, std::string derived);
 KeyDef integer(std::string key, std::int64_t def, double lo, double hi, std::string unit, std::string doc);
 KeyDef boolean(std::string key, bool def, std::string doc);
 /// A string, one of `choices` (empty: any).

@@ -83,7 +83,8 @@ std::vector<KeyDef> base_keys() {
   std::vector<KeyDef> r;
   // [scenario]
   r.push_back(string("scenario.type", "", {}, "what to simulate"));
-  r.push_back(integer("scenario.seed", 1, 0, 9.2e18, "", "random seed: diameters, initial velocities (a run is reproducible from it)"));
+  r.push_back(integer("scenario.seed", 1, 0, 9.2e18, "",
+                      "random seed: diameters, initial velocities (a run is reproducible from it)"));
   // [material]
   r.push_back(real("material.kn", 4000.0, 0.0, 1e9, true, false, "m̄g/d̄",
                    "normal spring constant in the paper's units; sets τc, hence g and σ in simulation units "
@@ -105,18 +106,21 @@ std::vector<KeyDef> base_keys() {
   r.push_back(string("material.friction_normal", "contact", {"contact", "net"},
                      "normal force of the Coulomb cap μ|F_n|: the contact force (the paper's appendix) or the net "
                      "normal force, contact minus capillary attraction; docs/model.md §2.3"));
-  r.push_back(string("material.mass_scaling", "d2", {"d2", "d3"}, "particle mass ∝ d² (disks) or ∝ d³ (spheres); m(d̄) = 1"));
+  r.push_back(
+      string("material.mass_scaling", "d2", {"d2", "d3"}, "particle mass ∝ d² (disks) or ∝ d³ (spheres); m(d̄) = 1"));
   // [time]
   r.push_back(real("time.dt", 0.02, 0.0, 0.2, true, false, "τc", "time step (paper 0.02 = 1/50 of a collision)"));
   r.push_back(real("time.t_end", 0.0, 0.0, inf, false, false, "τc",
                    "end time (particles scenario: required; shear_cell: 0 = the protocol decides, > 0 a hard limit)"));
   // [physics]
-  r.push_back(boolean("physics.gravity", false, "gravity along −y, g = π²/(2 kn) in simulation units (paper: unspecified)"));
+  r.push_back(
+      boolean("physics.gravity", false, "gravity along −y, g = π²/(2 kn) in simulation units (paper: unspecified)"));
   // [capillary]
   r.push_back(boolean("capillary.enabled", true, "capillary bridges (wet) or not (dry)"));
   r.push_back(real("capillary.volume", 7.4e-3, 0.0, 1.0, true, true, "d̄³", "liquid volume of every bridge"));
   r.push_back(real("capillary.contact_angle_deg", 12.0, 0.0, 90.0, false, true, "degree", "contact angle θ"));
-  r.push_back(real("capillary.surface_tension", 0.072, 0.0, 10.0, true, false, "N/m", "surface tension σ̄ (water 0.072)"));
+  r.push_back(
+      real("capillary.surface_tension", 0.072, 0.0, 10.0, true, false, "N/m", "surface tension σ̄ (water 0.072)"));
   r.push_back(string("capillary.rupture", "willett", {"willett", "paper_printed", "paper_corrected", "lian"},
                      "rupture distance S_max formula (docs/model.md)"));
   r.push_back(boolean("capillary.wall_bridges", true, "bridges between system and wall particles"));
@@ -124,7 +128,8 @@ std::vector<KeyDef> base_keys() {
                      "a bridge forms when two disks touch and lives until S > S_max (contact: the paper, with "
                      "hysteresis) or exists whenever S ≤ S_max (distance: no hysteresis); docs/model.md §3.3"));
   // [physical]
-  r.push_back(real("physical.diameter", 5e-4, 0.0, 1.0, true, false, "m", "physical mean diameter d̄ (sets σ in simulation units)"));
+  r.push_back(real("physical.diameter", 5e-4, 0.0, 1.0, true, false, "m",
+                   "physical mean diameter d̄ (sets σ in simulation units)"));
   r.push_back(real("physical.density", 2500.0, 0.0, 1e5, true, false, "kg/m³", "particle density (glass 2500)"));
   r.push_back(real("physical.g", 9.81, 0.0, 1e3, true, false, "m/s²", "gravitational acceleration (enters τc)"));
   // [analysis]
@@ -136,32 +141,43 @@ std::vector<KeyDef> base_keys() {
   // [output]
   r.push_back(integer("output.every", 1000, 1, 9.2e18, "steps", "steps between timeseries.csv rows"));
   r.push_back(integer("output.snapshot_every", 0, 0, 9.2e18, "steps", "steps between snapshots (0 = none)"));
-  r.push_back(boolean("output.final_snapshot", true, "write a snapshot of the last step even when snapshot_every = 0 (for wetdem render)"));
-  r.push_back(string("output.snapshot_format", "vtp", {"vtp", "lammps", "both"}, "snapshot format: VTK PolyData, LAMMPS dump, or both"));
+  r.push_back(boolean("output.final_snapshot", true,
+                      "write a snapshot of the last step even when snapshot_every = 0 (for wetdem render)"));
+  r.push_back(string("output.snapshot_format", "vtp", {"vtp", "lammps", "both"},
+                     "snapshot format: VTK PolyData, LAMMPS dump, or both"));
   r.push_back(boolean("output.h5md", false,
-                      "also write every snapshot's particles (position, velocity, force, spin) to OUT/trajectory.h5 in the H5MD 1.1 layout (needs a build with libhdf5-dev)"));
+                      "also write every snapshot's particles (position, velocity, force, spin) to OUT/trajectory.h5 in "
+                      "the H5MD 1.1 layout (needs a build with libhdf5-dev)"));
   r.push_back(boolean("output.gsd", false,
-                      "also write every snapshot (positions, velocities, diameters, a type per group, the ledger and stored energies as log data) to OUT/trajectory.gsd in HOOMD's GSD format (OVITO, freud, gsd)"));
+                      "also write every snapshot (positions, velocities, diameters, a type per group, the ledger and "
+                      "stored energies as log data) to OUT/trajectory.gsd in HOOMD's GSD format (OVITO, freud, gsd)"));
   r.push_back(string("output.vtk_encoding", "ascii", {"ascii", "base64"},
-                     "data encoding of the .vtp snapshots: ascii text (default), or base64 (VTK inline binary: exact bits, about 25% smaller and much faster to read for large packs)"));
+                     "data encoding of the .vtp snapshots: ascii text (default), or base64 (VTK inline binary: exact "
+                     "bits, about 25% smaller and much faster to read for large packs)"));
   r.push_back(boolean("output.progress", true, "progress lines on the terminal (also --quiet)"));
   // [neighbor]
-  r.push_back(real("neighbor.skin", 0.3, 0.0, 10.0, true, false, "d̄", "Verlet skin: rebuild after a particle moved skin/2"));
+  r.push_back(
+      real("neighbor.skin", 0.3, 0.0, 10.0, true, false, "d̄", "Verlet skin: rebuild after a particle moved skin/2"));
   r.push_back(boolean("neighbor.sort", true, "sort particles by cell at rebuilds (memory locality)"));
   // [checkpoint]
-  r.push_back(integer("checkpoint.every", 500000, 0, 9.2e18, "steps", "steps between checkpoints (0 = only at the end and on signals)"));
+  r.push_back(integer("checkpoint.every", 500000, 0, 9.2e18, "steps",
+                      "steps between checkpoints (0 = only at the end and on signals)"));
   // [health]
   r.push_back(integer("health.check_every", 100, 1, 1e9, "steps", "steps between numerical health checks"));
-  r.push_back(real("health.max_overlap", 0.4, 0.0, 1.0, true, false, "d",
-                   "stop if an overlap exceeds this fraction of the smaller diameter (wet packs at P_init = 0.4 reach 0.35)"));
+  r.push_back(
+      real("health.max_overlap", 0.4, 0.0, 1.0, true, false, "d",
+           "stop if an overlap exceeds this fraction of the smaller diameter (wet packs at P_init = 0.4 reach 0.35)"));
   return r;
 }
 
-std::string section_of(const std::string& key) { return key.substr(0, key.find('.')); }
+std::string section_of(const std::string& key) {
+  return key.substr(0, key.find('.'));
+}
 
 }  // namespace
 
-Registry::Registry(const std::vector<TypeChoice>& scenario_types, const std::vector<KeyBlock>& blocks) : keys_(base_keys()) {
+Registry::Registry(const std::vector<TypeChoice>& scenario_types, const std::vector<KeyBlock>& blocks)
+    : keys_(base_keys()) {
   for (KeyDef& k : keys_) {
     if (k.key != "scenario.type") continue;
     // "what to simulate: A, B, or C"
@@ -173,18 +189,22 @@ Registry::Registry(const std::vector<TypeChoice>& scenario_types, const std::vec
     k.def = scenario_types.empty() ? std::string() : scenario_types.front().name;
   }
   for (const KeyBlock& b : blocks) {
-    const auto at = std::find_if(keys_.begin(), keys_.end(), [&](const KeyDef& k) { return section_of(k.key) == b.before; });
+    const auto at =
+        std::find_if(keys_.begin(), keys_.end(), [&](const KeyDef& k) { return section_of(k.key) == b.before; });
     if (at == keys_.end())
       throw RuntimeError(fmt::format("config keys: a block of keys goes before [{}], which is no section", b.before));
     for (const KeyDef& k : b.keys)
-      if (std::any_of(keys_.begin(), keys_.end(), [&](const KeyDef& o) { return section_of(o.key) == section_of(k.key); }))
-        throw RuntimeError(fmt::format("config keys: '{}' is added to [{}], a section that exists already", k.key, section_of(k.key)));
+      if (std::any_of(keys_.begin(), keys_.end(),
+                      [&](const KeyDef& o) { return section_of(o.key) == section_of(k.key); }))
+        throw RuntimeError(
+            fmt::format("config keys: '{}' is added to [{}], a section that exists already", k.key, section_of(k.key)));
     keys_.insert(at, b.keys.begin(), b.keys.end());
   }
   for (std::size_t i = 0; i < keys_.size(); ++i) {
     const std::string& key = keys_[i].key;
     if (key.find('.') == std::string::npos || !index_.emplace(key, i).second)
-      throw RuntimeError(fmt::format("config keys: '{}' is {}", key, key.find('.') == std::string::npos ? "not section.name" : "defined twice"));
+      throw RuntimeError(fmt::format("config keys: '{}' is {}", key,
+                                     key.find('.') == std::string::npos ? "not section.name" : "defined twice"));
     const std::string sec = section_of(key);
     if (sections_.empty() || sections_.back() != sec) {
       if (is_section(sec)) throw RuntimeError(fmt::format("config keys: the keys of [{}] are not together", sec));
@@ -198,7 +218,9 @@ const KeyDef* Registry::find(const std::string& key) const {
   return it == index_.end() ? nullptr : &keys_[it->second];
 }
 
-bool Registry::is_section(const std::string& s) const { return std::find(sections_.begin(), sections_.end(), s) != sections_.end(); }
+bool Registry::is_section(const std::string& s) const {
+  return std::find(sections_.begin(), sections_.end(), s) != sections_.end();
+}
 
 const Registry& Tree::registry() const {
   if (!keys_) throw RuntimeError("internal: a config tree made without its keys (make it with wetdem::config_tree())");
@@ -207,10 +229,14 @@ const Registry& Tree::registry() const {
 
 std::string type_name(Type t) {
   switch (t) {
-    case Type::boolean: return "a boolean (true/false)";
-    case Type::integer: return "a whole number";
-    case Type::real: return "a number";
-    case Type::string: return "a string";
+    case Type::boolean:
+      return "a boolean (true/false)";
+    case Type::integer:
+      return "a whole number";
+    case Type::real:
+      return "a number";
+    case Type::string:
+      return "a string";
   }
   return "?";
 }
@@ -224,7 +250,9 @@ std::string allowed(const KeyDef& k) {
     return s;
   }
   if (!k.has_lo && !k.has_hi) return "any finite number";
-  auto num = [&](double v) { return k.type == Type::integer ? fmt::format("{}", static_cast<std::int64_t>(v)) : fmt::format("{}", v); };
+  auto num = [&](double v) {
+    return k.type == Type::integer ? fmt::format("{}", static_cast<std::int64_t>(v)) : fmt::format("{}", v);
+  };
   std::string lo = k.has_lo ? (k.lo_open ? "(" : "[") + num(k.lo) : "(-inf";
   std::string hi = k.has_hi ? num(k.hi) + (k.hi_open ? ")" : "]") : "inf)";
   return lo + ", " + hi;

@@ -93,9 +93,14 @@ std::string reference_markdown(const Registry& keys) {
       out += "\n### [" + sec + "]\n\n| key | type | default | unit | allowed | meaning |\n|---|---|---|---|---|---|\n";
       section = sec;
     }
-    const std::string def = std::holds_alternative<std::monostate>(k.def) ? "derived: " + k.derived : value_to_string(k.def);
-    std::string type = k.type == Type::boolean ? "bool" : k.type == Type::integer ? "integer" : k.type == Type::real ? "number" : "string";
-    out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.key, type, esc(def), esc(k.unit), esc(allowed(k)), esc(k.doc));
+    const std::string def =
+        std::holds_alternative<std::monostate>(k.def) ? "derived: " + k.derived : value_to_string(k.def);
+    std::string type = k.type == Type::boolean   ? "bool"
+                       : k.type == Type::integer ? "integer"
+                       : k.type == Type::real    ? "number"
+                                                 : "string";
+    out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.key, type, esc(def), esc(k.unit), esc(allowed(k)),
+                       esc(k.doc));
   }
   return out;
 }

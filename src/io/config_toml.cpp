@@ -96,7 +96,7 @@ std::size_t invalid_utf8_at(const std::string& t) {
     if (ok && len >= 3) {
       const auto b1 = static_cast<unsigned char>(t[k + 1]);
       ok = !(b == 0xE0 && b1 < 0xA0) && !(b == 0xED && b1 > 0x9F) &&  // overlong, surrogates
-           !(b == 0xF0 && b1 < 0x90) && !(b == 0xF4 && b1 > 0x8F);   // overlong, beyond U+10FFFF
+           !(b == 0xF0 && b1 < 0x90) && !(b == 0xF4 && b1 > 0x8F);    // overlong, beyond U+10FFFF
     }
     if (!ok) return k;
     k += len;
@@ -112,13 +112,16 @@ std::size_t invalid_utf8_at(const std::string& t) {
 /// (which finds every syntax error, at the same line and column), then checked for
 /// non-ASCII outside strings and comments, and only then parsed as it is.
 toml::table safe_parse(const std::string& text, const std::string& source_name) {
-  const bool ascii = std::none_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) >= 0x80; });
+  const bool ascii =
+      std::none_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) >= 0x80; });
   if (!ascii) {
     // invalid UTF-8 first (where toml++ would say so too, had it got that far)
     if (const std::size_t bad = invalid_utf8_at(text); bad != std::string::npos) {
-      const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n'));
-      throw InputError(fmt::format("{}:{}:{}: malformed TOML: invalid UTF-8 (byte 0x{:02X}); is this a text file in UTF-8?",
-                                   source_name, line, bad - line_offset(text, line) + 1, static_cast<unsigned char>(text[bad])));
+      const std::size_t line =
+          1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n'));
+      throw InputError(
+          fmt::format("{}:{}:{}: malformed TOML: invalid UTF-8 (byte 0x{:02X}); is this a text file in UTF-8?",
+                      source_name, line, bad - line_offset(text, line) + 1, static_cast<unsigned char>(text[bad])));
     }
     std::string masked = text;
     for (char& c : masked)
@@ -136,9 +139,10 @@ toml::table safe_parse(const std::string& text, const std::string& source_name) 
     }
     std::size_t column = 0;
     if (const std::size_t nl = non_ascii_outside_strings(text, column))
-      throw InputError(fmt::format("{}:{}:{}: malformed TOML: a non-ASCII character (byte 0x{:02X}) outside a \"string\" or "
-                                   "a # comment (TOML allows them nowhere else; is this a text file in UTF-8?)", source_name,
-                                   nl, column, static_cast<unsigned char>(text[line_offset(text, nl) + column - 1])));
+      throw InputError(
+          fmt::format("{}:{}:{}: malformed TOML: a non-ASCII character (byte 0x{:02X}) outside a \"string\" or "
+                      "a # comment (TOML allows them nowhere else; is this a text file in UTF-8?)",
+                      source_name, nl, column, static_cast<unsigned char>(text[line_offset(text, nl) + column - 1])));
   }
   return toml::parse(text, source_name);
 }
@@ -171,9 +175,11 @@ Value from_node(const toml::node& n, const KeyDef& k, const std::string& origin)
       if (auto v = n.value_exact<std::int64_t>()) return *v;
       if (auto v = n.value_exact<double>()) {
         // 9.2e18 is a whole number too (exactly 9200000000000000000): only beyond int64 is it refused as such
-        if (std::isfinite(*v) && *v == std::floor(*v) && std::fabs(*v) < 9.2233720368547e18) return static_cast<std::int64_t>(*v);
+        if (std::isfinite(*v) && *v == std::floor(*v) && std::fabs(*v) < 9.2233720368547e18)
+          return static_cast<std::int64_t>(*v);
         if (std::isfinite(*v) && *v == std::floor(*v))
-          throw InputError(fmt::format("{}: key '{}' = {} is out of range: allowed {}", origin, k.key, fmt_real(*v), allowed(k)));
+          throw InputError(
+              fmt::format("{}: key '{}' = {} is out of range: allowed {}", origin, k.key, fmt_real(*v), allowed(k)));
         throw InputError(fmt::format("{}: key '{}' must be a whole number (allowed: {}), got {}", origin, k.key,
                                      allowed(k), fmt_real(*v)));
       }
@@ -207,11 +213,12 @@ void parse_toml(const std::string& text, const std::string& source_name, Tree& t
     if (!sn.is_table()) {
       const std::string s = suggest(tree.registry(), sec);
       if (sn.is_array_of_tables())
-        throw InputError(fmt::format("{}: [[{}]] is an array of tables; wetdem sections are plain tables: write [{}]", org, sec, sec));
+        throw InputError(fmt::format("{}: [[{}]] is an array of tables; wetdem sections are plain tables: write [{}]",
+                                     org, sec, sec));
       throw InputError(fmt::format("{}: key '{}' is outside any [section]; every key belongs to a section{}", org, sec,
                                    s.empty() ? " such as [time] or [material]"
-                                             : fmt::format(" (did you mean '{}', i.e. [{}] {} = ...?)", s, s.substr(0, s.find('.')),
-                                                           s.substr(s.find('.') + 1))));
+                                             : fmt::format(" (did you mean '{}', i.e. [{}] {} = ...?)", s,
+                                                           s.substr(0, s.find('.')), s.substr(s.find('.') + 1))));
     }
     if (!tree.registry().is_section(sec)) {
       const std::string s = suggest_section(tree.registry(), sec);
@@ -244,13 +251,16 @@ void parse_file(const std::string& path, Tree& tree) {
 void apply_override(const std::string& assignment, Tree& tree) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError(fmt::format("--set '{}': expected key=value, e.g. --set material.mu=0.3", io::shortened(assignment)));
+    throw InputError(
+        fmt::format("--set '{}': expected key=value, e.g. --set material.mu=0.3", io::shortened(assignment)));
   std::string key = assignment.substr(0, eq);
   std::string val = assignment.substr(eq + 1);
   // one key, one line: a line break would smuggle more TOML (a [section], other keys) in
   if (assignment.find_first_of("\n\r") != std::string::npos)
-    throw InputError(fmt::format("--set '{}': the assignment holds a line break; a --set is one line, one key=value (give "
-                                 "each key its own --set, or write them in a TOML file)", io::shortened(assignment)));
+    throw InputError(
+        fmt::format("--set '{}': the assignment holds a line break; a --set is one line, one key=value (give "
+                    "each key its own --set, or write them in a TOML file)",
+                    io::shortened(assignment)));
   auto trim = [](std::string& s) {
     s.erase(0, s.find_first_not_of(" \t"));
     s.erase(s.find_last_not_of(" \t") + 1);
@@ -278,7 +288,8 @@ void apply_override(const std::string& assignment, Tree& tree) {
       tree.set(key, val, origin);
       return;
     }
-    throw InputError(fmt::format("{}: value '{}' is not {} (allowed: {})", origin, io::shortened(val), type_name(k->type), allowed(*k)));
+    throw InputError(fmt::format("{}: value '{}' is not {} (allowed: {})", origin, io::shortened(val),
+                                 type_name(k->type), allowed(*k)));
   }
   tree.set(key, from_node(*t.get("v"), *k, origin), origin);
 }

@@ -62,12 +62,14 @@ InputError unknown_key(const Registry& keys, const std::string& origin, const st
   const auto dot = key.find('.');
   const std::string sec = dot == std::string::npos ? key : key.substr(0, dot);
   if (dot == std::string::npos || !keys.is_section(sec))
-    return InputError(fmt::format("{}: unknown key '{}'; keys are section.name, the sections are {}", origin, key, section_list(keys)));
+    return InputError(fmt::format("{}: unknown key '{}'; keys are section.name, the sections are {}", origin, key,
+                                  section_list(keys)));
   std::string names;
   for (const auto& k : keys.keys())
-    if (k.key.compare(0, sec.size() + 1, sec + ".") == 0) names += (names.empty() ? "" : ", ") + k.key.substr(sec.size() + 1);
-  return InputError(fmt::format("{}: unknown key '{}'; the keys of [{}] are {} (`wetdem config` lists every key)", origin, key, sec,
-                                names));
+    if (k.key.compare(0, sec.size() + 1, sec + ".") == 0)
+      names += (names.empty() ? "" : ", ") + k.key.substr(sec.size() + 1);
+  return InputError(fmt::format("{}: unknown key '{}'; the keys of [{}] are {} (`wetdem config` lists every key)",
+                                origin, key, sec, names));
 }
 
 }  // namespace detail
@@ -88,7 +90,8 @@ void Tree::set(const std::string& key, Value v, const std::string& origin) {
   if (k->type == Type::string && !k->choices.empty()) {
     const auto& s = std::get<std::string>(v);
     if (std::find(k->choices.begin(), k->choices.end(), s) == k->choices.end())
-      throw InputError(fmt::format("{}: key '{}' = \"{}\" is not allowed: {}", origin, key, io::shortened(s), allowed(*k)));
+      throw InputError(
+          fmt::format("{}: key '{}' = \"{}\" is not allowed: {}", origin, key, io::shortened(s), allowed(*k)));
   }
   values_[key] = {std::move(v), origin};
 }
@@ -101,14 +104,21 @@ Value Tree::get(const std::string& key) const {
   return k->def;
 }
 
-bool Tree::get_bool(const std::string& key) const { return std::get<bool>(get(key)); }
-std::int64_t Tree::get_int(const std::string& key) const { return std::get<std::int64_t>(get(key)); }
+bool Tree::get_bool(const std::string& key) const {
+  return std::get<bool>(get(key));
+}
+std::int64_t Tree::get_int(const std::string& key) const {
+  return std::get<std::int64_t>(get(key));
+}
 double Tree::get_real(const std::string& key) const {
   Value v = get(key);
-  if (std::holds_alternative<std::monostate>(v)) throw InputError("internal: derived key '" + key + "' read before resolution");
+  if (std::holds_alternative<std::monostate>(v))
+    throw InputError("internal: derived key '" + key + "' read before resolution");
   return std::get<double>(v);
 }
-std::string Tree::get_string(const std::string& key) const { return std::get<std::string>(get(key)); }
+std::string Tree::get_string(const std::string& key) const {
+  return std::get<std::string>(get(key));
+}
 std::string Tree::origin(const std::string& key) const {
   auto it = values_.find(key);
   return it == values_.end() ? "default" : it->second.origin;

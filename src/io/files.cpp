@@ -35,7 +35,8 @@ void sync_parent_dir(const std::string& path) {
 void write_atomic(const std::string& path, const std::string& content, bool sync_dir) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw RuntimeError(fmt::format("cannot write '{}': cannot create '{}': {}", path, tmp, std::strerror(errno)));
+  if (fd < 0)
+    throw RuntimeError(fmt::format("cannot write '{}': cannot create '{}': {}", path, tmp, std::strerror(errno)));
   const char* p = content.data();
   std::size_t left = content.size();
   while (left > 0) {
@@ -103,11 +104,13 @@ void make_dirs(const std::string& path) {
   if (ec) {
     std::error_code ec2;
     if (!first_new.empty()) fs::remove_all(first_new, ec2);
-    throw InputError(fmt::format("output directory '{}' cannot be created: {}; choose another --out", path, ec.message()));
+    throw InputError(
+        fmt::format("output directory '{}' cannot be created: {}; choose another --out", path, ec.message()));
   }
   if (::access(path.c_str(), W_OK) != 0) {
     const int e = errno;
-    throw InputError(fmt::format("output directory '{}' is not writable: {}; choose another --out", path, std::strerror(e)));
+    throw InputError(
+        fmt::format("output directory '{}' is not writable: {}; choose another --out", path, std::strerror(e)));
   }
 }
 
@@ -166,8 +169,9 @@ void StreamFile::open(const std::string& path, std::uint64_t offset) {
     ec.clear();
     const auto size = fs::file_size(part, ec);
     if (ec || size < offset)
-      throw RuntimeError(fmt::format("cannot resume '{}': it is missing or shorter ({} bytes) than the checkpoint says ({})",
-                                     part, ec ? 0 : size, offset));
+      throw RuntimeError(
+          fmt::format("cannot resume '{}': it is missing or shorter ({} bytes) than the checkpoint says ({})", part,
+                      ec ? 0 : size, offset));
     fs::resize_file(part, offset, ec);
     if (ec) throw RuntimeError(fmt::format("cannot truncate '{}': {}", part, ec.message()));
     f_ = std::fopen(part.c_str(), "ab");
@@ -185,7 +189,8 @@ void StreamFile::write(const std::string& s) {
 
 void StreamFile::flush() {
   if (!f_) return;
-  if (std::fflush(f_) != 0) throw RuntimeError(fmt::format("cannot write '{}.partial': {}", path_, std::strerror(errno)));
+  if (std::fflush(f_) != 0)
+    throw RuntimeError(fmt::format("cannot write '{}.partial': {}", path_, std::strerror(errno)));
   if (::fsync(::fileno(f_)) != 0 && errno != EINVAL && errno != EROFS)
     throw RuntimeError(fmt::format("cannot write '{}.partial' (fsync): {}", path_, std::strerror(errno)));
 }

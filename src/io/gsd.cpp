@@ -26,18 +26,31 @@ static_assert(std::endian::native == std::endian::little, "the GSD writer stores
 namespace {
 
 constexpr std::uint64_t kMagic = 0x65DF65DF65DF65DFULL;
-constexpr std::uint32_t version(unsigned major, unsigned minor) { return (major << 16) | minor; }
+constexpr std::uint32_t version(unsigned major, unsigned minor) {
+  return (major << 16) | minor;
+}
 constexpr std::size_t kHeader = 256, kEntry = 32, kNameBlock = 64;
 constexpr std::uint64_t kInitialIndex = 4096;
 
 enum Type : std::uint8_t { u8 = 1, u32 = 3, u64 = 4, i8 = 5, f32 = 9, f64 = 10 };
 std::size_t type_size(std::uint8_t t) {
   switch (t) {
-    case 1: case 5: return 1;
-    case 2: case 6: return 2;
-    case 3: case 7: case 9: return 4;
-    case 4: case 8: case 10: return 8;
-    default: return 0;
+    case 1:
+    case 5:
+      return 1;
+    case 2:
+    case 6:
+      return 2;
+    case 3:
+    case 7:
+    case 9:
+      return 4;
+    case 4:
+    case 8:
+    case 10:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -56,7 +69,9 @@ Chunk chunk(std::string name, std::uint8_t type, std::uint64_t n, std::uint32_t 
   return c;
 }
 
-void put(char* at, const void* v, std::size_t n) { std::memcpy(at, v, n); }
+void put(char* at, const void* v, std::size_t n) {
+  std::memcpy(at, v, n);
+}
 
 std::string encode_entry(const GsdWriter::Entry& e) {
   std::string s(kEntry, '\0');
@@ -89,7 +104,9 @@ std::string read_at(int fd, std::size_t n, std::uint64_t at, const std::string& 
     const ssize_t r = ::pread(fd, s.data() + got, n - got, static_cast<off_t>(at + got));
     if (r < 0 && errno == EINTR) continue;
     if (r <= 0)
-      throw RuntimeError(fmt::format("cannot reopen {} to continue it: it ends early (a damaged GSD file?); remove it or set output.gsd = false", path));
+      throw RuntimeError(fmt::format(
+          "cannot reopen {} to continue it: it ends early (a damaged GSD file?); remove it or set output.gsd = false",
+          path));
     got += static_cast<std::size_t>(r);
   }
   return s;
@@ -105,7 +122,9 @@ std::vector<Chunk> frame_chunks(const SnapshotFrame& f, const std::string& path)
   std::vector<std::uint32_t> typeid_(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto r = static_cast<std::size_t>(p.id[k]);
-    if (r >= n) throw RuntimeError(fmt::format("cannot write {}: particle id {} is not below the particle count {}", path, p.id[k], n));
+    if (r >= n)
+      throw RuntimeError(
+          fmt::format("cannot write {}: particle id {} is not below the particle count {}", path, p.id[k], n));
     pos[3 * r] = static_cast<float>(p.x[k] - cx);
     pos[3 * r + 1] = static_cast<float>(p.y[k] - cy);
     vel[3 * r] = static_cast<float>(p.vx[k]);
@@ -118,13 +137,15 @@ std::vector<Chunk> frame_chunks(const SnapshotFrame& f, const std::string& path)
   std::size_t width = 1;
   for (const auto& t : types) width = std::max(width, t.size() + 1);
   std::vector<char> type_bytes(types.size() * width, '\0');
-  for (std::size_t k = 0; k < types.size(); ++k) std::copy(types[k].begin(), types[k].end(), type_bytes.begin() + static_cast<std::ptrdiff_t>(k * width));
+  for (std::size_t k = 0; k < types.size(); ++k)
+    std::copy(types[k].begin(), types[k].end(), type_bytes.begin() + static_cast<std::ptrdiff_t>(k * width));
 
   std::vector<Chunk> c;
   c.push_back(chunk("configuration/step", u64, 1, 1, std::vector<std::uint64_t>{static_cast<std::uint64_t>(f.step)}));
   c.push_back(chunk("configuration/dimensions", u8, 1, 1, std::vector<std::uint8_t>{2}));
   c.push_back(chunk("configuration/box", f32, 6, 1,
-                    std::vector<float>{static_cast<float>(b.xhi - b.xlo), static_cast<float>(b.yhi - b.ylo), 0.0f, 0.0f, 0.0f, 0.0f}));
+                    std::vector<float>{static_cast<float>(b.xhi - b.xlo), static_cast<float>(b.yhi - b.ylo), 0.0f, 0.0f,
+                                       0.0f, 0.0f}));
   c.push_back(chunk("particles/N", u32, 1, 1, std::vector<std::uint32_t>{static_cast<std::uint32_t>(n)}));
   c.push_back(chunk("particles/types", i8, types.size(), static_cast<std::uint32_t>(width), type_bytes));
   c.push_back(chunk("particles/typeid", u32, n, 1, typeid_));
@@ -134,7 +155,8 @@ std::vector<Chunk> frame_chunks(const SnapshotFrame& f, const std::string& path)
   c.push_back(chunk("particles/velocity", f32, n, 3, vel));
   c.push_back(chunk("log/wetdem/t", f64, 1, 1, std::vector<double>{f.time}));
   c.push_back(chunk("log/wetdem/box_origin", f64, 2, 1, std::vector<double>{cx, cy}));
-  for (const auto& o : f.observables) c.push_back(chunk("log/wetdem/" + o.name, f64, 1, 1, std::vector<double>{o.value}));
+  for (const auto& o : f.observables)
+    c.push_back(chunk("log/wetdem/" + o.name, f64, 1, 1, std::vector<double>{o.value}));
   return c;
 }
 
@@ -182,7 +204,8 @@ void GsdWriter::open(const std::string& path, bool resume, std::int64_t frames) 
   frames_ = 0;
   const bool reopen = resume && frames > 0 && std::filesystem::exists(path);
   fd_ = ::open(path.c_str(), reopen ? O_RDWR | O_CLOEXEC : O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw RuntimeError(fmt::format("cannot {} {}: {}", reopen ? "reopen" : "create", path, std::strerror(errno)));
+  if (fd_ < 0)
+    throw RuntimeError(fmt::format("cannot {} {}: {}", reopen ? "reopen" : "create", path, std::strerror(errno)));
   if (!reopen) {
     end_ = 0;  // the layout is made at the first frame, when the names are known
     return;
@@ -198,7 +221,9 @@ void GsdWriter::open(const std::string& path, bool resume, std::int64_t frames) 
   std::memcpy(&namelist_blocks_, h.data() + 32, 8);
   std::memcpy(&gsd_version, h.data() + 44, 4);
   if (magic != kMagic || gsd_version >> 16 != 2 || std::string(h.data() + 112) != "hoomd" || index_capacity_ == 0)
-    throw RuntimeError(fmt::format("{}: not the GSD trajectory of this run (not a GSD 2 file of schema hoomd); remove it to start it again", path));
+    throw RuntimeError(fmt::format(
+        "{}: not the GSD trajectory of this run (not a GSD 2 file of schema hoomd); remove it to start it again",
+        path));
   const std::string nl = read_at(fd_, namelist_blocks_ * kNameBlock, namelist_location_, path);
   for (std::size_t a = 0; a < nl.size() && nl[a] != '\0';) {
     const std::size_t b = nl.find('\0', a);
@@ -214,16 +239,19 @@ void GsdWriter::open(const std::string& path, bool resume, std::int64_t frames) 
   }
   const std::uint64_t in_file = index_.empty() ? 0 : index_.back().frame + 1;
   if (in_file < static_cast<std::uint64_t>(frames))
-    throw RuntimeError(fmt::format("cannot continue {}: it has {} complete frames, the checkpoint counts {}; remove it (a resumed run "
-                                   "then starts a new one) or set output.gsd = false",
-                                   path, in_file, frames));
+    throw RuntimeError(
+        fmt::format("cannot continue {}: it has {} complete frames, the checkpoint counts {}; remove it (a resumed run "
+                    "then starts a new one) or set output.gsd = false",
+                    path, in_file, frames));
   const std::size_t dropped = used - index_.size();
   if (dropped > 0) {
     const std::string zeros(dropped * kEntry, '\0');
     pwrite_all(zeros.data(), zeros.size(), index_location_ + index_.size() * kEntry, "the index");
   }
-  end_ = std::max<std::uint64_t>({kHeader, namelist_location_ + namelist_blocks_ * kNameBlock, index_location_ + index_capacity_ * kEntry});
-  for (const Entry& e : index_) end_ = std::max<std::uint64_t>(end_, static_cast<std::uint64_t>(e.location) + e.n * e.m * type_size(e.type));
+  end_ = std::max<std::uint64_t>(
+      {kHeader, namelist_location_ + namelist_blocks_ * kNameBlock, index_location_ + index_capacity_ * kEntry});
+  for (const Entry& e : index_)
+    end_ = std::max<std::uint64_t>(end_, static_cast<std::uint64_t>(e.location) + e.n * e.m * type_size(e.type));
   if (::ftruncate(fd_, static_cast<off_t>(end_)) != 0)
     throw RuntimeError(fmt::format("cannot cut {} back to frame {}: {}", path, frames, std::strerror(errno)));
   frames_ = static_cast<std::uint64_t>(frames);
@@ -250,15 +278,18 @@ void GsdWriter::write(const SnapshotFrame& f) {
   const std::vector<Chunk> chunks = frame_chunks(f, path_);
   std::vector<std::string> names;
   for (const auto& c : chunks) names.push_back(c.name);
-  if (end_ == 0) create(names);
+  if (end_ == 0)
+    create(names);
   else if (names != names_)
-    throw RuntimeError(fmt::format("{}: not the GSD trajectory of this run (its chunk names differ); remove it to start it again", path_));
+    throw RuntimeError(fmt::format(
+        "{}: not the GSD trajectory of this run (its chunk names differ); remove it to start it again", path_));
   // the data first, then the index entries that make the frame visible
   std::string data;
   std::vector<Entry> add;
   for (std::size_t k = 0; k < chunks.size(); ++k) {
     const Chunk& c = chunks[k];
-    add.push_back(Entry{frames_, c.n, static_cast<std::int64_t>(end_ + data.size()), c.m, static_cast<std::uint16_t>(k), c.type, 0});
+    add.push_back(Entry{frames_, c.n, static_cast<std::int64_t>(end_ + data.size()), c.m, static_cast<std::uint16_t>(k),
+                        c.type, 0});
     data += c.bytes;
   }
   pwrite_all(data.data(), data.size(), end_, "a frame");
@@ -285,7 +316,8 @@ void GsdWriter::write(const SnapshotFrame& f) {
 }
 
 void GsdWriter::flush() {
-  if (fd_ >= 0 && ::fsync(fd_) != 0) throw RuntimeError(fmt::format("cannot write {} (flush): {}", path_, std::strerror(errno)));
+  if (fd_ >= 0 && ::fsync(fd_) != 0)
+    throw RuntimeError(fmt::format("cannot write {} (flush): {}", path_, std::strerror(errno)));
 }
 
 void GsdWriter::close() {

@@ -66,7 +66,7 @@ class GsdWriter {
   std::vector<std::string> names_;  ///< the name list (an entry's id is its position)
   std::vector<Entry> index_;        ///< the entries written so far
   std::uint64_t index_location_ = 0, index_capacity_ = 0, namelist_location_ = 0, namelist_blocks_ = 0;
-  std::uint64_t end_ = 0;           ///< where the next data goes (the file's end)
+  std::uint64_t end_ = 0;  ///< where the next data goes (the file's end)
   std::uint64_t frames_ = 0;
 };
 

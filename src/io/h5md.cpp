@@ -21,7 +21,9 @@ namespace wetdem {
 
 #ifdef WETDEM_HAVE_HDF5
 
-bool h5md_available() { return true; }
+bool h5md_available() {
+  return true;
+}
 
 namespace {
 
@@ -65,7 +67,8 @@ void attr_strings(hid_t obj, const char* name, const std::vector<std::string>& v
   std::size_t len = 1;
   for (const auto& s : v) len = std::max(len, s.size() + 1);
   std::vector<char> buf(len * v.size(), '\0');
-  for (std::size_t k = 0; k < v.size(); ++k) std::copy(v[k].begin(), v[k].end(), buf.begin() + static_cast<std::ptrdiff_t>(k * len));
+  for (std::size_t k = 0; k < v.size(); ++k)
+    std::copy(v[k].begin(), v[k].end(), buf.begin() + static_cast<std::ptrdiff_t>(k * len));
   const hid_t t = H5Tcopy(H5T_C_S1);
   H5Tset_size(t, len);
   const hsize_t n = v.size();
@@ -177,8 +180,10 @@ struct H5mdWriter::Impl {
   void check_in_place() const {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0 || st.st_dev != dev || st.st_ino != ino)
-      throw RuntimeError(fmt::format("cannot write {}: the file was removed or replaced while the run wrote it (the frames "
-                                     "since went with the removed file)", path));
+      throw RuntimeError(
+          fmt::format("cannot write {}: the file was removed or replaced while the run wrote it (the frames "
+                      "since went with the removed file)",
+                      path));
   }
 
   void open_series() {
@@ -191,7 +196,8 @@ struct H5mdWriter::Impl {
     edges = H5Dopen2(file, "/particles/all/box/edges/value", H5P_DEFAULT);
     offset = H5Dopen2(file, "/particles/all/box/offset/value", H5P_DEFAULT);
     if (step < 0 || time < 0 || pos < 0 || vel < 0 || force < 0 || spin < 0 || edges < 0 || offset < 0)
-      throw RuntimeError(fmt::format("{}: not the H5MD trajectory of this run (a dataset is missing); remove it to start it again", path));
+      throw RuntimeError(fmt::format(
+          "{}: not the H5MD trajectory of this run (a dataset is missing); remove it to start it again", path));
   }
 
   void create_layout(const SnapshotFrame& f) {
@@ -273,7 +279,9 @@ struct H5mdWriter::Impl {
     for (const auto& o : f.observables) {
       const hid_t d = H5Dopen2(file, ("/observables/" + o.name + "/value").c_str(), H5P_DEFAULT);
       if (d < 0)
-        throw RuntimeError(fmt::format("{}: not the H5MD trajectory of this run (observable {} is missing); remove it to start it again", path, o.name));
+        throw RuntimeError(fmt::format(
+            "{}: not the H5MD trajectory of this run (observable {} is missing); remove it to start it again", path,
+            o.name));
       cut(d, frames);
       obs.push_back(d);
       obs_names.push_back(o.name);
@@ -300,7 +308,9 @@ H5mdWriter::~H5mdWriter() {
   }
 }
 
-bool H5mdWriter::is_open() const { return impl_->file >= 0; }
+bool H5mdWriter::is_open() const {
+  return impl_->file >= 0;
+}
 
 void H5mdWriter::open(const std::string& path, bool resume, std::int64_t frames) {
   Impl& m = *impl_;
@@ -315,7 +325,8 @@ void H5mdWriter::open(const std::string& path, bool resume, std::int64_t frames)
   if (resume && frames > 0 && std::filesystem::exists(path)) {
     m.file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     if (m.file < 0)
-      throw RuntimeError(fmt::format("cannot reopen {} to continue it (a damaged HDF5 file?); remove it or set output.h5md = false", path));
+      throw RuntimeError(fmt::format(
+          "cannot reopen {} to continue it (a damaged HDF5 file?); remove it or set output.h5md = false", path));
     m.open_series();
     for (hid_t d : {m.step, m.time, m.pos, m.vel, m.force, m.spin, m.edges, m.offset}) cut(d, frames);
     m.created = true;
@@ -339,7 +350,9 @@ void H5mdWriter::write(const SnapshotFrame& f) {
   std::vector<double> pos(2 * n), vel(2 * n), force(2 * n), spin(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto r = static_cast<std::size_t>(p.id[k]);
-    if (r >= n) throw RuntimeError(fmt::format("cannot write {}: particle id {} is not below the particle count {}", m.path, p.id[k], n));
+    if (r >= n)
+      throw RuntimeError(
+          fmt::format("cannot write {}: particle id {} is not below the particle count {}", m.path, p.id[k], n));
     pos[2 * r] = p.x[k];
     pos[2 * r + 1] = p.y[k];
     vel[2 * r] = p.vx[k];
@@ -362,7 +375,8 @@ void H5mdWriter::write(const SnapshotFrame& f) {
   append(m.offset, H5T_NATIVE_DOUBLE, m.frames, offset, m.path);
   for (std::size_t k = 0; k < m.obs.size(); ++k) {
     if (f.observables[k].name != m.obs_names[k])
-      throw RuntimeError(fmt::format("cannot write {}: the frame's observable {} is not the file's {}", m.path, f.observables[k].name, m.obs_names[k]));
+      throw RuntimeError(fmt::format("cannot write {}: the frame's observable {} is not the file's {}", m.path,
+                                     f.observables[k].name, m.obs_names[k]));
     append(m.obs[k], H5T_NATIVE_DOUBLE, m.frames, &f.observables[k].value, m.path);
   }
   ++m.frames;
@@ -386,11 +400,15 @@ void H5mdWriter::close() {
 
 #else  // no HDF5
 
-bool h5md_available() { return false; }
+bool h5md_available() {
+  return false;
+}
 struct H5mdWriter::Impl {};
 H5mdWriter::H5mdWriter() = default;
 H5mdWriter::~H5mdWriter() = default;
-bool H5mdWriter::is_open() const { return false; }
+bool H5mdWriter::is_open() const {
+  return false;
+}
 void H5mdWriter::open(const std::string& path, bool, std::int64_t) {
   throw RuntimeError("cannot write " + path + ": this wetdem was built without HDF5 (install libhdf5-dev and rebuild)");
 }

@@ -36,9 +36,15 @@ void put(const JsonDoc& j, int depth, std::string& out) {
       out += !std::isfinite(v) ? "null" : (v == 0 && std::signbit(v)) ? "-0.0" : num(v);
       return;
     }
-    case JsonDoc::value_t::number_integer: out += std::to_string(j.get<std::int64_t>()); return;
-    case JsonDoc::value_t::number_unsigned: out += std::to_string(j.get<std::uint64_t>()); return;
-    default: out += j.dump(-1, ' ', false, JsonDoc::error_handler_t::replace); return;  // strings, booleans, null
+    case JsonDoc::value_t::number_integer:
+      out += std::to_string(j.get<std::int64_t>());
+      return;
+    case JsonDoc::value_t::number_unsigned:
+      out += std::to_string(j.get<std::uint64_t>());
+      return;
+    default:
+      out += j.dump(-1, ' ', false, JsonDoc::error_handler_t::replace);
+      return;  // strings, booleans, null
   }
 }
 

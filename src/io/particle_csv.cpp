@@ -67,24 +67,27 @@ std::vector<ParticleSpec> parse_particles_csv(const std::string& text, const std
         }
         auto it = std::find_if(cols.begin(), cols.end(), [&](const char* c) { return f[k] == c; });
         if (it == cols.end())
-          throw InputError(fmt::format("{}:{}: unknown column '{}' in the header; expected the columns x,y,vx,vy,omega,d,group "
-                                       "(in any order; an 'id' column is ignored)",
-                                       name, lineno, f[k]));
+          throw InputError(
+              fmt::format("{}:{}: unknown column '{}' in the header; expected the columns x,y,vx,vy,omega,d,group "
+                          "(in any order; an 'id' column is ignored)",
+                          name, lineno, f[k]));
         const auto idx = static_cast<std::size_t>(it - cols.begin());
-        if (at[idx] >= 0) throw InputError(fmt::format("{}:{}: column '{}' appears twice in the header", name, lineno, f[k]));
+        if (at[idx] >= 0)
+          throw InputError(fmt::format("{}:{}: column '{}' appears twice in the header", name, lineno, f[k]));
         at[idx] = static_cast<int>(k);
       }
       for (std::size_t c = 0; c < cols.size(); ++c)
         if (at[c] < 0)
-          throw InputError(fmt::format("{}:{}: the header lacks column '{}'; expected the columns x,y,vx,vy,omega,d,group",
-                                       name, lineno, cols[c]));
+          throw InputError(
+              fmt::format("{}:{}: the header lacks column '{}'; expected the columns x,y,vx,vy,omega,d,group", name,
+                          lineno, cols[c]));
       header = true;
       header_line = lineno;
       continue;
     }
     if (f.size() != ncols)
-      throw InputError(fmt::format("{}:{}: {} fields, the header (line {}) has {} columns", name, lineno, f.size(), header_line,
-                                   ncols));
+      throw InputError(fmt::format("{}:{}: {} fields, the header (line {}) has {} columns", name, lineno, f.size(),
+                                   header_line, ncols));
     ParticleSpec p;
     double v[6];
     for (std::size_t c = 0; c < 6; ++c) {
@@ -94,7 +97,8 @@ std::vector<ParticleSpec> parse_particles_csv(const std::string& text, const std
       const std::size_t skip = s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+' ? 1 : 0;
       const auto r = std::from_chars(s.data() + skip, s.data() + s.size(), x);
       if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(x))
-        throw InputError(fmt::format("{}:{}: column '{}' = '{}' is not a finite number", name, lineno, cols[c], shortened(s)));
+        throw InputError(
+            fmt::format("{}:{}: column '{}' = '{}' is not a finite number", name, lineno, cols[c], shortened(s)));
       v[c] = x;
     }
     p.x = v[0];
@@ -105,24 +109,34 @@ std::vector<ParticleSpec> parse_particles_csv(const std::string& text, const std
     p.d = v[5];
     if (!(p.d > 0.0)) throw InputError(fmt::format("{}:{}: column 'd' = {} must be > 0", name, lineno, p.d));
     if (!(p.d >= kMinDiameter && p.d <= kMaxDiameter))
-      throw InputError(fmt::format("{}:{}: column 'd' = {}: diameters are in units of the mean diameter d̄ (about 1), "
-                                   "allowed {:g} ≤ d ≤ {:g} (a disk's mass ∝ d² and inertia ∝ d⁴ must be representable); "
-                                   "check the file's units", name, lineno, p.d, kMinDiameter, kMaxDiameter));
+      throw InputError(
+          fmt::format("{}:{}: column 'd' = {}: diameters are in units of the mean diameter d̄ (about 1), "
+                      "allowed {:g} ≤ d ≤ {:g} (a disk's mass ∝ d² and inertia ∝ d⁴ must be representable); "
+                      "check the file's units",
+                      name, lineno, p.d, kMinDiameter, kMaxDiameter));
     const std::string& g = f[static_cast<std::size_t>(at[6])];
-    if (g == "system") p.group = Group::system;
-    else if (g == "fixed") p.group = Group::fixed;
-    else if (g == "driven") p.group = Group::driven;
+    if (g == "system")
+      p.group = Group::system;
+    else if (g == "fixed")
+      p.group = Group::fixed;
+    else if (g == "driven")
+      p.group = Group::driven;
     else
-      throw InputError(fmt::format("{}:{}: column 'group' = '{}' is not one of system, fixed, driven", name, lineno, g));
+      throw InputError(
+          fmt::format("{}:{}: column 'group' = '{}' is not one of system, fixed, driven", name, lineno, g));
     if (p.group == Group::fixed) p.vx = p.vy = p.omega = 0.0;
     out.push_back(p);
   }
   if (!header)
-    throw InputError(fmt::format("{}: empty file (no header, no rows): expected a header x,y,vx,vy,omega,d,group and one row "
-                                 "per particle", name));
+    throw InputError(
+        fmt::format("{}: empty file (no header, no rows): expected a header x,y,vx,vy,omega,d,group and one row "
+                    "per particle",
+                    name));
   if (out.empty())
-    throw InputError(fmt::format("{}: the header (line {}) is followed by no particle rows: nothing to simulate", name, header_line));
-  const bool any_system = std::any_of(out.begin(), out.end(), [](const ParticleSpec& s) { return s.group == Group::system; });
+    throw InputError(fmt::format("{}: the header (line {}) is followed by no particle rows: nothing to simulate", name,
+                                 header_line));
+  const bool any_system =
+      std::any_of(out.begin(), out.end(), [](const ParticleSpec& s) { return s.group == Group::system; });
   if (!any_system) throw InputError(fmt::format("{}: no particle has group 'system': nothing to simulate", name));
   return out;
 }
@@ -140,7 +154,13 @@ std::string final_state_csv(const Particles& p) {
   std::string s = csv_header({"id", "x", "y", "vx", "vy", "omega", "d", "group"});
   for (std::size_t k : order) {
     CsvRow r;
-    r.add(static_cast<std::int64_t>(p.id[k])).add(p.x[k]).add(p.y[k]).add(p.vx[k]).add(p.vy[k]).add(p.omega[k]).add(p.d[k]);
+    r.add(static_cast<std::int64_t>(p.id[k]))
+        .add(p.x[k])
+        .add(p.y[k])
+        .add(p.vx[k])
+        .add(p.vy[k])
+        .add(p.omega[k])
+        .add(p.d[k]);
     r.add(std::string(group_name(p.group[k])));
     s += r.str();
   }

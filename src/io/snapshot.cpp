@@ -14,7 +14,8 @@
 
 namespace wetdem {
 
-SnapshotData snapshot_data(const Particles& p, std::vector<SnapshotData::Edge> edges, const std::vector<double>& d2min) {
+SnapshotData snapshot_data(const Particles& p, std::vector<SnapshotData::Edge> edges,
+                           const std::vector<double>& d2min) {
   const std::size_t n = p.size();
   SnapshotData d;
   d.fn_total.assign(n, 0.0);
@@ -52,7 +53,8 @@ namespace {
 // base64: VTK's inline binary, the little-endian values preceded by their byte count as
 // UInt32 (header_type of the VTKFile element), all encoded as one base64 stream.
 template <class T>
-void data_array(std::string& s, const char* type, const char* name, int ncomp, const std::vector<T>& v, bool b64, int group = 0) {
+void data_array(std::string& s, const char* type, const char* name, int ncomp, const std::vector<T>& v, bool b64,
+                int group = 0) {
   // `group`: values per text item (default: one tuple); the lines' connectivity writes a
   // pair "i j" per item in a one-component array
   if (group == 0) group = ncomp;
@@ -62,13 +64,14 @@ void data_array(std::string& s, const char* type, const char* name, int ncomp, c
     const auto nbytes = static_cast<std::uint32_t>(v.size() * sizeof(T));
     bytes.append(reinterpret_cast<const char*>(&nbytes), sizeof nbytes);
     bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-    s += fmt::format("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"binary\">\n          {}\n"
-                     "        </DataArray>\n",
-                     type, name, ncomp, base64(bytes));
+    s += fmt::format(
+        "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"binary\">\n          {}\n"
+        "        </DataArray>\n",
+        type, name, ncomp, base64(bytes));
     return;
   }
-  s += fmt::format("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n          ", type,
-                   name, ncomp);
+  s += fmt::format("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n          ",
+                   type, name, ncomp);
   for (std::size_t k = 0; k < n; ++k) {
     for (int c = 0; c < group; ++c) {
       if (c) s += ' ';
@@ -87,14 +90,19 @@ std::vector<T> per(std::size_t n, int ncomp, F&& get) {
   return v;
 }
 
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : (std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf")); }
+std::string num(double v) {
+  return std::isfinite(v) ? fmt::format("{}", v) : (std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf"));
+}
 
 std::string vtk_open(bool b64) {
-  return std::string("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\"") +
+  return std::string(
+             "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\"") +
          (b64 ? " header_type=\"UInt32\"" : "") + ">\n  <PolyData>\n";
 }
 
-bool is_b64(const std::string& encoding) { return encoding == "base64"; }
+bool is_b64(const std::string& encoding) {
+  return encoding == "base64";
+}
 
 }  // namespace
 
@@ -130,21 +138,41 @@ std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding) {
   using I32 = std::int32_t;
   using I64 = std::int64_t;
   std::string s = vtk_open(b);
-  s += fmt::format("    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n"
-                   "      <DataArray type=\"Float64\" Name=\"alpha_deg\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n"
-                   "      <DataArray type=\"Int64\" Name=\"cycle\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n"
-                   "      <DataArray type=\"Int64\" Name=\"step\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n"
-                   "    </FieldData>\n",
-                   f.time, f.alpha * 180.0 / std::numbers::pi, f.cycle, f.step);
-  s += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n", n, n);
+  s += fmt::format(
+      "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
+      "format=\"ascii\">{}</DataArray>\n"
+      "      <DataArray type=\"Float64\" Name=\"alpha_deg\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n"
+      "      <DataArray type=\"Int64\" Name=\"cycle\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n"
+      "      <DataArray type=\"Int64\" Name=\"step\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n"
+      "    </FieldData>\n",
+      f.time, f.alpha * 180.0 / std::numbers::pi, f.cycle, f.step);
+  s += fmt::format(
+      "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
+      "NumberOfPolys=\"0\">\n",
+      n, n);
   s += "      <Points>\n";
-  data_array(s, "Float64", "Points", 3, per<double>(n, 3, [&](std::size_t k, auto& v) { v.insert(v.end(), {p.x[k], p.y[k], 0.0}); }), b);
+  data_array(s, "Float64", "Points", 3,
+             per<double>(n, 3,
+                         [&](std::size_t k, auto& v) {
+                           v.insert(v.end(), {p.x[k], p.y[k], 0.0});
+                         }),
+             b);
   s += "      </Points>\n      <PointData Scalars=\"fn_norm\" Vectors=\"velocity\">\n";
-  const auto scalar = [&](const std::vector<double>& a) { return per<double>(n, 1, [&](std::size_t k, auto& v) { v.push_back(a[k]); }); };
-  const auto iscalar = [&](auto&& get) { return per<I32>(n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I32>(get(k))); }); };
+  const auto scalar = [&](const std::vector<double>& a) {
+    return per<double>(n, 1, [&](std::size_t k, auto& v) { v.push_back(a[k]); });
+  };
+  const auto iscalar = [&](auto&& get) {
+    return per<I32>(n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I32>(get(k))); });
+  };
   data_array(s, "Int32", "id", 1, iscalar([&](std::size_t k) { return p.id[k]; }), b);
-  data_array(s, "Float64", "radius", 1, per<double>(n, 1, [&](std::size_t k, auto& v) { v.push_back(0.5 * p.d[k]); }), b);
-  data_array(s, "Float64", "velocity", 3, per<double>(n, 3, [&](std::size_t k, auto& v) { v.insert(v.end(), {p.vx[k], p.vy[k], 0.0}); }), b);
+  data_array(s, "Float64", "radius", 1, per<double>(n, 1, [&](std::size_t k, auto& v) { v.push_back(0.5 * p.d[k]); }),
+             b);
+  data_array(s, "Float64", "velocity", 3,
+             per<double>(n, 3,
+                         [&](std::size_t k, auto& v) {
+                           v.insert(v.end(), {p.vx[k], p.vy[k], 0.0});
+                         }),
+             b);
   data_array(s, "Float64", "omega", 1, scalar(p.omega), b);
   data_array(s, "Int32", "group", 1, iscalar([&](std::size_t k) { return static_cast<int>(p.group[k]); }), b);
   data_array(s, "Int32", "wall", 1, iscalar([&](std::size_t k) { return p.wall[k]; }), b);
@@ -154,11 +182,18 @@ std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding) {
   data_array(s, "Int32", "n_bridges", 1, iscalar([&](std::size_t k) { return d.n_bridges[k]; }), b);
   data_array(s, "Float64", "d2min", 1, scalar(d.d2min), b);
   // the force and torque of the last force pass (walls: the force of the system on them)
-  data_array(s, "Float64", "force", 3, per<double>(n, 3, [&](std::size_t k, auto& v) { v.insert(v.end(), {p.fx[k], p.fy[k], 0.0}); }), b);
+  data_array(s, "Float64", "force", 3,
+             per<double>(n, 3,
+                         [&](std::size_t k, auto& v) {
+                           v.insert(v.end(), {p.fx[k], p.fy[k], 0.0});
+                         }),
+             b);
   data_array(s, "Float64", "torque", 1, scalar(p.tq), b);
   s += "      </PointData>\n      <Verts>\n";
-  data_array(s, "Int64", "connectivity", 1, per<I64>(n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(k)); }), b);
-  data_array(s, "Int64", "offsets", 1, per<I64>(n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(k + 1)); }), b);
+  data_array(s, "Int64", "connectivity", 1,
+             per<I64>(n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(k)); }), b);
+  data_array(s, "Int64", "offsets", 1,
+             per<I64>(n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(k + 1)); }), b);
   s += "      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
   return s;
 }
@@ -185,14 +220,28 @@ std::string contacts_vtp(const SnapshotFrame& f, const std::string& encoding) {
   }
   const std::size_t m = e.size();
   std::string s = vtk_open(b);
-  s += fmt::format("    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n    </FieldData>\n",
-                   f.time);
-  s += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n", n, m);
+  s += fmt::format(
+      "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
+      "format=\"ascii\">{}</DataArray>\n    </FieldData>\n",
+      f.time);
+  s += fmt::format(
+      "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "
+      "NumberOfPolys=\"0\">\n",
+      n, m);
   s += "      <Points>\n";
-  data_array(s, "Float64", "Points", 3, per<double>(n, 3, [&](std::size_t k, auto& v) { v.insert(v.end(), {p.x[k], p.y[k], 0.0}); }), b);
+  data_array(s, "Float64", "Points", 3,
+             per<double>(n, 3,
+                         [&](std::size_t k, auto& v) {
+                           v.insert(v.end(), {p.x[k], p.y[k], 0.0});
+                         }),
+             b);
   s += "      </Points>\n      <CellData Scalars=\"fn\">\n";
-  const auto edge = [&](auto&& get) { return per<double>(m, 1, [&](std::size_t k, auto& v) { v.push_back(get(*e[k])); }); };
-  const auto iedge = [&](auto&& get) { return per<I32>(m, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I32>(get(*e[k]))); }); };
+  const auto edge = [&](auto&& get) {
+    return per<double>(m, 1, [&](std::size_t k, auto& v) { v.push_back(get(*e[k])); });
+  };
+  const auto iedge = [&](auto&& get) {
+    return per<I32>(m, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I32>(get(*e[k]))); });
+  };
   data_array(s, "Float64", "fn", 1, edge([](const auto& x) { return x.fn; }), b);
   data_array(s, "Float64", "ft", 1, edge([](const auto& x) { return x.ft; }), b);
   data_array(s, "Float64", "fcap", 1, edge([](const auto& x) { return x.fcap; }), b);
@@ -202,8 +251,13 @@ std::string contacts_vtp(const SnapshotFrame& f, const std::string& encoding) {
   data_array(s, "Int32", "id_j", 1, iedge([&](const auto& x) { return p.id[static_cast<std::size_t>(x.j)]; }), b);
   s += "      </CellData>\n      <Lines>\n";
   data_array(s, "Int64", "connectivity", 1,
-             per<I64>(m, 2, [&](std::size_t k, auto& v) { v.insert(v.end(), {static_cast<I64>(e[k]->i), static_cast<I64>(e[k]->j)}); }), b, 2);
-  data_array(s, "Int64", "offsets", 1, per<I64>(m, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(2 * (k + 1))); }), b);
+             per<I64>(m, 2,
+                      [&](std::size_t k, auto& v) {
+                        v.insert(v.end(), {static_cast<I64>(e[k]->i), static_cast<I64>(e[k]->j)});
+                      }),
+             b, 2);
+  data_array(s, "Int64", "offsets", 1,
+             per<I64>(m, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(2 * (k + 1))); }), b);
   s += "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
   return s;
 }
@@ -236,10 +290,16 @@ std::string lammps_box(const Particles& p, const Domain& dom) {
     ylo = std::min(ylo, p.y[k] - 0.5 * p.d[k]);
     yhi = std::max(yhi, p.y[k] + 0.5 * p.d[k]);
   }
-  if (dom.periodic_x) { xlo = dom.xlo; xhi = dom.xhi; }
-  if (dom.periodic_y) { ylo = dom.ylo; yhi = dom.yhi; }
-  return fmt::format("ITEM: BOX BOUNDS {} {} pp\n{} {}\n{} {}\n-0.5 0.5\n", dom.periodic_x ? "pp" : "ff", dom.periodic_y ? "pp" : "ff",
-                     xlo, xhi, ylo, yhi);
+  if (dom.periodic_x) {
+    xlo = dom.xlo;
+    xhi = dom.xhi;
+  }
+  if (dom.periodic_y) {
+    ylo = dom.ylo;
+    yhi = dom.yhi;
+  }
+  return fmt::format("ITEM: BOX BOUNDS {} {} pp\n{} {}\n{} {}\n-0.5 0.5\n", dom.periodic_x ? "pp" : "ff",
+                     dom.periodic_y ? "pp" : "ff", xlo, xhi, ylo, yhi);
 }
 
 }  // namespace
@@ -255,8 +315,8 @@ std::string contacts_csv(const SnapshotFrame& f) {
     const double fnet = e.fn - e.fcap;
     const double fx = fnet * g.nx - e.ft * g.ny, fy = fnet * g.ny + e.ft * g.nx;
     s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", f.p.id[static_cast<std::size_t>(e.i)],
-                     f.p.id[static_cast<std::size_t>(e.j)], g.x, g.y, g.nx, g.ny, e.fn, e.ft, e.fcap, fx, fy, e.overlap, -e.overlap,
-                     e.contact ? 1 : 0, e.bridge ? 1 : 0);
+                     f.p.id[static_cast<std::size_t>(e.j)], g.x, g.y, g.nx, g.ny, e.fn, e.ft, e.fcap, fx, fy, e.overlap,
+                     -e.overlap, e.contact ? 1 : 0, e.bridge ? 1 : 0);
   }
   return s;
 }
@@ -269,8 +329,8 @@ std::string contacts_dump_local(const SnapshotFrame& f) {
   for (const auto& e : f.data.edges) {
     const ContactGeom g = contact_geom(f.p, e);
     s += fmt::format("{} {} {} {} {} {} {} {} {} {} {} {}\n", f.p.id[static_cast<std::size_t>(e.i)] + 1,
-                     f.p.id[static_cast<std::size_t>(e.j)] + 1, e.contact ? 1 : 2, e.fn, e.ft, e.fcap, e.overlap, -e.overlap,
-                     e.contact ? 1 : 0, e.bridge ? 1 : 0, g.x, g.y);
+                     f.p.id[static_cast<std::size_t>(e.j)] + 1, e.contact ? 1 : 2, e.fn, e.ft, e.fcap, e.overlap,
+                     -e.overlap, e.contact ? 1 : 0, e.bridge ? 1 : 0, g.x, g.y);
   }
   return s;
 }
@@ -278,12 +338,14 @@ std::string contacts_dump_local(const SnapshotFrame& f) {
 std::string lammps_dump(const SnapshotFrame& f) {
   const Particles& p = f.p;
   const SnapshotData& d = f.data;
-  std::string s = fmt::format("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", f.step, p.size()) + lammps_box(p, f.dom);
+  std::string s =
+      fmt::format("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", f.step, p.size()) + lammps_box(p, f.dom);
   s += "ITEM: ATOMS id type x y z vx vy vz radius omegaz fn_total fn_norm n_contacts n_bridges d2min fx fy fz tqz\n";
   for (std::size_t k = 0; k < p.size(); ++k)
-    s += fmt::format("{} {} {} {} 0 {} {} 0 {} {} {} {} {} {} {} {} {} 0 {}\n", p.id[k] + 1, static_cast<int>(p.group[k]) + 1, p.x[k],
-                     p.y[k], p.vx[k], p.vy[k], 0.5 * p.d[k], p.omega[k], d.fn_total[k], d.fn_norm[k], d.n_contacts[k],
-                     d.n_bridges[k], num(d.d2min[k]), p.fx[k], p.fy[k], p.tq[k]);
+    s += fmt::format("{} {} {} {} 0 {} {} 0 {} {} {} {} {} {} {} {} {} 0 {}\n", p.id[k] + 1,
+                     static_cast<int>(p.group[k]) + 1, p.x[k], p.y[k], p.vx[k], p.vy[k], 0.5 * p.d[k], p.omega[k],
+                     d.fn_total[k], d.fn_norm[k], d.n_contacts[k], d.n_bridges[k], num(d.d2min[k]), p.fx[k], p.fy[k],
+                     p.tq[k]);
   return s;
 }
 
@@ -307,7 +369,8 @@ void SnapshotWriter::open(bool resume, std::int64_t count, std::uint64_t off_ind
   if (!resume) index_.write("step,t,particles,contacts\n");
   entries_.clear();
   if (resume && off_index > 0) {
-    std::istringstream in(io::read_file(out_ + "/snapshots/index.csv.partial").substr(0, static_cast<std::size_t>(off_index)));
+    std::istringstream in(
+        io::read_file(out_ + "/snapshots/index.csv.partial").substr(0, static_cast<std::size_t>(off_index)));
     std::string line;
     std::getline(in, line);
     while (std::getline(in, line)) {

@@ -79,8 +79,13 @@ FrameBox frame_box(const Particles& p, const Domain& dom);
 
 class SnapshotWriter {
  public:
-  SnapshotWriter(std::string out_dir, std::string format, std::string vtk_encoding = "ascii", bool h5md = false, bool gsd = false)
-      : out_(std::move(out_dir)), format_(std::move(format)), encoding_(std::move(vtk_encoding)), h5md_(h5md), gsd_(gsd) {}
+  SnapshotWriter(std::string out_dir, std::string format, std::string vtk_encoding = "ascii", bool h5md = false,
+                 bool gsd = false)
+      : out_(std::move(out_dir)),
+        format_(std::move(format)),
+        encoding_(std::move(vtk_encoding)),
+        h5md_(h5md),
+        gsd_(gsd) {}
   void open(bool resume, std::int64_t count, std::uint64_t off_index, std::uint64_t off_dump);
   void write(const SnapshotFrame& f);
   void flush();

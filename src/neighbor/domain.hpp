@@ -19,10 +19,10 @@ namespace wetdem {
 struct Domain {
   bool periodic_x = false, periodic_y = false;
   double xlo = 0, xhi = 0, ylo = 0, yhi = 0;  ///< box (only periodic directions use it)
-  bool lees_edwards = false;                    ///< sliding images across y (periodic_x and periodic_y set)
-  double le_shift = 0;                          ///< x offset of the image above, in [0, lx)
-  double le_vx = 0, le_vy = 0;                  ///< velocity of the image above relative to the box
-  double le_travel = 0;                         ///< Σ |Δ le_shift| + |Δ ly| so far (the neighbour rebuild test)
+  bool lees_edwards = false;                  ///< sliding images across y (periodic_x and periodic_y set)
+  double le_shift = 0;                        ///< x offset of the image above, in [0, lx)
+  double le_vx = 0, le_vy = 0;                ///< velocity of the image above relative to the box
+  double le_travel = 0;                       ///< Σ |Δ le_shift| + |Δ ly| so far (the neighbour rebuild test)
 
   double lx() const { return xhi - xlo; }
   double ly() const { return yhi - ylo; }

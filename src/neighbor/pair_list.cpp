@@ -143,9 +143,10 @@ struct CellGrid {
 };
 
 [[noreturn]] void escaped(double xmin, double xmax, double ymin, double ymax) {
-  throw RuntimeError(fmt::format("neighbour build: particles spread over [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}], "
-                                 "far larger than the pack: a particle has escaped (see the health checks)",
-                                 xmin, xmax, ymin, ymax));
+  throw RuntimeError(
+      fmt::format("neighbour build: particles spread over [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}], "
+                  "far larger than the pack: a particle has escaped (see the health checks)",
+                  xmin, xmax, ymin, ymax));
 }
 
 CellGrid make_grid(const Particles& p, const Domain& dom, double extra) {
@@ -162,15 +163,23 @@ CellGrid make_grid(const Particles& p, const Domain& dom, double extra) {
   // std::min/max skip NaN: test every position (a NaN would otherwise pass unnoticed)
   for (std::size_t k = 0; k < n; ++k)
     if (!std::isfinite(p.x[k]) || !std::isfinite(p.y[k]))
-      throw RuntimeError(fmt::format("neighbour build: particle id {} has a non-finite position ({}, {}): the "
-                                     "integration blew up; reduce time.dt", p.id[k], p.x[k], p.y[k]));
+      throw RuntimeError(
+          fmt::format("neighbour build: particle id {} has a non-finite position ({}, {}): the "
+                      "integration blew up; reduce time.dt",
+                      p.id[k], p.x[k], p.y[k]));
   const double cell = dmax + extra;  // ≥ the largest list cutoff (di+dj)/2 + reach + skin
   CellGrid g;
   g.x0 = xmin;
   g.y0 = ymin;
   double lx = xmax - xmin, ly = ymax - ymin;
-  if (dom.periodic_x) { g.x0 = dom.xlo; lx = dom.lx(); }
-  if (dom.periodic_y) { g.y0 = dom.ylo; ly = dom.ly(); }
+  if (dom.periodic_x) {
+    g.x0 = dom.xlo;
+    lx = dom.lx();
+  }
+  if (dom.periodic_y) {
+    g.y0 = dom.ylo;
+    ly = dom.ly();
+  }
   // bound the extent before any cast to an integer (a runaway particle could be at 1e300)
   const double cells_x = std::floor(lx / cell), cells_y = std::floor(ly / cell);
   if (!(cells_x * cells_y <= 64.0 * static_cast<double>(n) + 1e6)) escaped(xmin, xmax, ymin, ymax);
@@ -194,7 +203,8 @@ void list_rows(const Particles& p, const Domain& dom, const CellGrid& g, const s
   for (std::size_t c = 0; c < ncell; ++c) cstart[c + 1] += cstart[c];
   {
     std::vector<std::int32_t> fill(cstart.begin(), cstart.end() - 1);
-    for (std::size_t k = 0; k < n; ++k) citems[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_id[k])]++)] = static_cast<std::int32_t>(k);
+    for (std::size_t k = 0; k < n; ++k)
+      citems[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_id[k])]++)] = static_cast<std::int32_t>(k);
   }
   nl.i.reserve(ns * 4);
   nl.j.reserve(ns * 4);
@@ -246,7 +256,8 @@ void set_pair_constants(const Particles& p, PairList& nl) {
   const std::size_t np = nl.i.size();
   nl.dsum_half.resize(np);
   nl.m_red.resize(np);
-  for (auto* v : {&nl.cap_d, &nl.cap_f0, &nl.cap_k, &nl.s_max, &nl.ec_smax, &nl.xi, &nl.fdn, &nl.fdt}) v->assign(np, 0.0);
+  for (auto* v : {&nl.cap_d, &nl.cap_f0, &nl.cap_k, &nl.s_max, &nl.ec_smax, &nl.xi, &nl.fdn, &nl.fdt})
+    v->assign(np, 0.0);
   nl.flags.assign(np, 0);
   for (std::size_t q = 0; q < np; ++q) {
     const std::int32_t a = nl.i[q], b = nl.j[q];

@@ -10,15 +10,15 @@
 //
 // A pair is listed if r < (di+dj)/2 + reach + skin, where reach is the largest
 // interaction distance beyond contact (the largest bridge rupture distance when wet, 0
-// when dry; the contact layer computes it, src/contact/bridge_setup.hpp). The list is rebuilt when some particle moved more than
-// skin/2 since the last build, so no contact can form and no bridge can rupture between
-// rebuilds without its pair being listed.
+// when dry; the contact layer computes it, src/contact/bridge_setup.hpp). The list is rebuilt when some particle moved
+// more than skin/2 since the last build, so no contact can form and no bridge can rupture between rebuilds without its
+// pair being listed.
 //
 // Deterministic threading. Rows (the i of a pair) are cut into the fixed blocks of
-// core/parallel.hpp (block_rows particles, a function of N only). Within a block, forces are scattered directly; a contribution to
-// a j outside the block goes to a spill slot and is added afterwards, in pair order.
-// The sum seen by every particle therefore has one fixed order, whatever the number of
-// threads: 1 and N threads give bit-identical trajectories.
+// core/parallel.hpp (block_rows particles, a function of N only). Within a block, forces are scattered directly; a
+// contribution to a j outside the block goes to a spill slot and is added afterwards, in pair order. The sum seen by
+// every particle therefore has one fixed order, whatever the number of threads: 1 and N threads give bit-identical
+// trajectories.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -40,11 +40,11 @@ struct PairList {
   std::vector<double> m_red;      ///< reduced mass (non-system particles count with m = 1)
   // per-pair constants of the capillary law: set after each build by
   // contact::setup_bridges (src/contact/bridge_setup.hpp), zero for a pair without a bridge
-  std::vector<double> cap_d;      ///< reduced diameter 2 di dj / (di + dj)
-  std::vector<double> cap_f0;     ///< π d σ cosθ (force at contact), 0 if no bridge allowed
-  std::vector<double> cap_k;      ///< sqrt(d / 2V)
-  std::vector<double> s_max;      ///< rupture distance
-  std::vector<double> ec_smax;    ///< E_c(S_max): the energy a rupture dissipates
+  std::vector<double> cap_d;    ///< reduced diameter 2 di dj / (di + dj)
+  std::vector<double> cap_f0;   ///< π d σ cosθ (force at contact), 0 if no bridge allowed
+  std::vector<double> cap_k;    ///< sqrt(d / 2V)
+  std::vector<double> s_max;    ///< rupture distance
+  std::vector<double> ec_smax;  ///< E_c(S_max): the energy a rupture dissipates
   // history
   std::vector<double> xi;   ///< tangential spring
   std::vector<double> fdn;  ///< normal dashpot force of the last step
@@ -52,12 +52,12 @@ struct PairList {
   std::vector<std::uint8_t> flags;
 
   // deterministic block scatter
-  std::vector<std::int32_t> block_pair_begin;  ///< size n_blocks + 1
-  std::vector<std::int32_t> spill_slot;        ///< per pair: slot for the j contribution, or -1
-  std::vector<std::int32_t> spill_order;       ///< slots sorted by (target particle, slot)
-  std::vector<std::int32_t> spill_target;      ///< target particle of each slot
-  std::vector<std::int32_t> spill_pair;        ///< pair of each slot
-  std::vector<std::int32_t> spill_block_begin; ///< into spill_order, per target block (n_blocks_all + 1)
+  std::vector<std::int32_t> block_pair_begin;   ///< size n_blocks + 1
+  std::vector<std::int32_t> spill_slot;         ///< per pair: slot for the j contribution, or -1
+  std::vector<std::int32_t> spill_order;        ///< slots sorted by (target particle, slot)
+  std::vector<std::int32_t> spill_target;       ///< target particle of each slot
+  std::vector<std::int32_t> spill_pair;         ///< pair of each slot
+  std::vector<std::int32_t> spill_block_begin;  ///< into spill_order, per target block (n_blocks_all + 1)
   std::int32_t n_spill = 0;
 
   std::size_t size() const { return i.size(); }

@@ -8,14 +8,14 @@
 #include "diag/cycle_stats.hpp"
 #include "diag/energy.hpp"
 #include "diag/phase.hpp"
-#include "scenario/shear_protocol.hpp"
 #include "run/schema.hpp"
+#include "scenario/shear_protocol.hpp"
 #include "state/particles.hpp"
 
 namespace wetdem {
 class Simulation;
 struct ShearBoxState;
-}
+}  // namespace wetdem
 
 namespace wetdem::run {
 
@@ -23,9 +23,9 @@ namespace wetdem::run {
 struct TimeseriesRow {
   const Simulation& sim;
   const Sample& sample;
-  Stored stored;               ///< stored energies now
-  double e_l_balance = 0;      ///< e_w + e_bf − Δ(stored) − e_bb
-  const WallState* top = nullptr;     ///< null without walls (the columns are nan)
+  Stored stored;                   ///< stored energies now
+  double e_l_balance = 0;          ///< e_w + e_bf − Δ(stored) − e_bb
+  const WallState* top = nullptr;  ///< null without walls (the columns are nan)
   const WallState* bottom = nullptr;
   TimeseriesRow(const Simulation& s, const Sample& smp);
 };

@@ -34,7 +34,8 @@ StartDecision decide_start(const config::Tree& given, const std::string& out, bo
   }
   std::error_code ec;
   if (!fs::is_directory(out, ec))
-    throw InputError(fmt::format("--resume '{}': no such run directory (give the --out directory of the run to continue)", out));
+    throw InputError(
+        fmt::format("--resume '{}': no such run directory (give the --out directory of the run to continue)", out));
   // Resuming a finished run changes nothing: its outputs are final.
   const std::string status = summary_field(out, "status");
   if (!changing && status == "complete" && io::file_exists(out + "/timeseries.csv") &&
@@ -43,9 +44,11 @@ StartDecision decide_start(const config::Tree& given, const std::string& out, bo
     return d;
   }
   if (status == "failed" && summary_field(out, "failure") == "health")
-    throw InputError(fmt::format("--resume '{}': this run stopped on a failed numerical health check (see \"message\" in "
-                                 "{}/summary.json); resuming would repeat the failure: start a new run with the change "
-                                 "that message suggests", out, out));
+    throw InputError(
+        fmt::format("--resume '{}': this run stopped on a failed numerical health check (see \"message\" in "
+                    "{}/summary.json); resuming would repeat the failure: start a new run with the change "
+                    "that message suggests",
+                    out, out));
   const std::string ck = checkpoint_path(out);
   std::error_code ec2;
   if (!fs::exists(ck, ec2) && !fs::exists(previous_checkpoint_path(out), ec2)) {
@@ -78,17 +81,20 @@ bool ends_with(const std::string& s, const char* suf) {
 }  // namespace
 
 bool is_run_file(const std::string& n) {
-  static const char* const names[] = {"checkpoint.bin", "checkpoint.prev.bin", "checkpoint.new.bin", "summary.json", "final_state.csv", "config.toml",
-                                      "particles.pvd", "contacts.pvd", "trajectory.h5", "timeseries.csv", "cycles.csv", "alpha_bins.csv",
-                                      "timeseries.csv.partial", "cycles.csv.partial", "alpha_bins.csv.partial", kRunMark};
+  static const char* const names[] = {
+      "checkpoint.bin", "checkpoint.prev.bin", "checkpoint.new.bin",     "summary.json",       "final_state.csv",
+      "config.toml",    "particles.pvd",       "contacts.pvd",           "trajectory.h5",      "timeseries.csv",
+      "cycles.csv",     "alpha_bins.csv",      "timeseries.csv.partial", "cycles.csv.partial", "alpha_bins.csv.partial",
+      kRunMark};
   for (const char* k : names)
     if (n == k) return true;
   return false;
 }
 
 bool is_snapshot_file(const std::string& n) {
-  const bool vtp = (n.rfind("particles_", 0) == 0 && ends_with(n, ".vtp")) ||
-                   (n.rfind("contacts_", 0) == 0 && (ends_with(n, ".vtp") || ends_with(n, ".csv") || ends_with(n, ".dump")));
+  const bool vtp =
+      (n.rfind("particles_", 0) == 0 && ends_with(n, ".vtp")) ||
+      (n.rfind("contacts_", 0) == 0 && (ends_with(n, ".vtp") || ends_with(n, ".csv") || ends_with(n, ".dump")));
   return vtp || n == "index.csv" || n == "index.csv.partial" || n == "dump.lammpstrj" || n == "dump.lammpstrj.partial";
 }
 
@@ -109,7 +115,8 @@ RunMark read_run_mark(const std::string& out) {
   while (std::getline(in, line)) {
     if (line.rfind("run_id = ", 0) == 0) m.run_id = line.substr(9);
     if (line.rfind("config_fnv1a = ", 0) == 0) m.config_hash = std::strtoull(line.c_str() + 15, nullptr, 16);
-    if (line.rfind("previous_config_fnv1a = ", 0) == 0) m.previous_config_hash = std::strtoull(line.c_str() + 24, nullptr, 16);
+    if (line.rfind("previous_config_fnv1a = ", 0) == 0)
+      m.previous_config_hash = std::strtoull(line.c_str() + 24, nullptr, 16);
   }
   m.valid = m.run_id.size() == 32 && m.config_hash != 0;
   return m;
@@ -117,7 +124,8 @@ RunMark read_run_mark(const std::string& out) {
 
 std::string new_run_id() {
   std::random_device rd;
-  std::uint64_t a = (static_cast<std::uint64_t>(rd()) << 32) ^ rd(), b = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  std::uint64_t a = (static_cast<std::uint64_t>(rd()) << 32) ^ rd(),
+                b = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
   a ^= static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
   b ^= static_cast<std::uint64_t>(::getpid()) << 17;
   return fmt::format("{:016x}{:016x}", a, b);
@@ -125,10 +133,11 @@ std::string new_run_id() {
 
 void write_run_mark(const std::string& out, const std::string& run_id, const std::string& config_text,
                     std::uint64_t previous_config_hash) {
-  std::string text = fmt::format("# written by wetdem {}: this directory holds a wetdem run; wetdem replaces or removes only\n"
-                                 "# its own files here (never one it did not write). Do not edit.\n"
-                                 "run_id = {}\nconfig_fnv1a = {:016x}\n",
-                                 WETDEM_VERSION, run_id, text_hash(config_text));
+  std::string text = fmt::format(
+      "# written by wetdem {}: this directory holds a wetdem run; wetdem replaces or removes only\n"
+      "# its own files here (never one it did not write). Do not edit.\n"
+      "run_id = {}\nconfig_fnv1a = {:016x}\n",
+      WETDEM_VERSION, run_id, text_hash(config_text));
   if (previous_config_hash != 0) text += fmt::format("previous_config_fnv1a = {:016x}\n", previous_config_hash);
   io::write_atomic(out + "/" + kRunMark, text);
 }
@@ -142,50 +151,66 @@ void check_fresh_dir(const std::string& out, bool force) {
   const std::string snap = out + "/snapshots";
   if (fs::is_directory(snap, ec))
     for (fs::directory_iterator it(snap, ec), end; !ec && it != end; it.increment(ec))
-      if (is_snapshot_file(it->path().filename().string())) ours.push_back("snapshots/" + it->path().filename().string());
+      if (is_snapshot_file(it->path().filename().string()))
+        ours.push_back("snapshots/" + it->path().filename().string());
   std::sort(ours.begin(), ours.end());
   const RunMark m = read_run_mark(out);
   if (!m.valid) {
     if (ours.empty()) return;
     // config.toml first: the commonest case is `wetdem run config.toml --out .`
-    const std::string name = std::find(ours.begin(), ours.end(), "config.toml") != ours.end() ? "config.toml" : ours.front();
-    throw InputError(fmt::format("--out '{}': '{}/{}' exists and was not written by wetdem ({}/{} {}, which marks the "
-                                 "files of a wetdem run); a fresh run would overwrite it: move it away or choose another --out",
-                                 out, out, name, out, kRunMark, m.present ? "is damaged" : "is missing"));
+    const std::string name =
+        std::find(ours.begin(), ours.end(), "config.toml") != ours.end() ? "config.toml" : ours.front();
+    throw InputError(
+        fmt::format("--out '{}': '{}/{}' exists and was not written by wetdem ({}/{} {}, which marks the "
+                    "files of a wetdem run); a fresh run would overwrite it: move it away or choose another --out",
+                    out, out, name, out, kRunMark, m.present ? "is damaged" : "is missing"));
   }
   const std::string cfg = out + "/config.toml";
   const auto h = fs::exists(cfg, ec) ? text_hash(io::read_file(cfg)) : m.config_hash;
   if (h != m.config_hash && (m.previous_config_hash == 0 || h != m.previous_config_hash))
-    throw InputError(fmt::format("--out '{}': '{}' is not the config wetdem wrote there (it was edited or replaced); a fresh "
-                                 "run would overwrite it: move it away or choose another --out", out, cfg));
+    throw InputError(
+        fmt::format("--out '{}': '{}' is not the config wetdem wrote there (it was edited or replaced); a fresh "
+                    "run would overwrite it: move it away or choose another --out",
+                    out, cfg));
   if (!force && summary_field(out, "status") == "complete")
-    throw InputError(fmt::format("--out '{}' holds a complete earlier run (summary.json: \"status\": \"complete\"); a fresh run "
-                                 "would delete it: choose another --out, or give --force to replace it (only the files wetdem "
-                                 "wrote there are removed)", out));
+    throw InputError(
+        fmt::format("--out '{}' holds a complete earlier run (summary.json: \"status\": \"complete\"); a fresh run "
+                    "would delete it: choose another --out, or give --force to replace it (only the files wetdem "
+                    "wrote there are removed)",
+                    out));
 }
 
 void check_resume_binding(const std::string& out, const RunnerState& rs) {
   const RunMark m = read_run_mark(out);
   if (!m.valid)
-    throw InputError(fmt::format("--resume '{}': {}/{} {}: this is not the directory of a wetdem run, or its mark was deleted; "
-                                 "refusing to resume into it", out, out, kRunMark, m.present ? "is damaged" : "is missing"));
+    throw InputError(
+        fmt::format("--resume '{}': {}/{} {}: this is not the directory of a wetdem run, or its mark was deleted; "
+                    "refusing to resume into it",
+                    out, out, kRunMark, m.present ? "is damaged" : "is missing"));
   if (m.run_id != rs.run_id)
-    throw InputError(fmt::format("--resume '{}': {} belongs to another run (run id {}) than this directory (run id {}, in {}/{}): "
-                                 "it was copied here from another run; refusing to mix two runs",
-                                 out, checkpoint_path(out), rs.run_id, m.run_id, out, kRunMark));
+    throw InputError(
+        fmt::format("--resume '{}': {} belongs to another run (run id {}) than this directory (run id {}, in {}/{}): "
+                    "it was copied here from another run; refusing to mix two runs",
+                    out, checkpoint_path(out), rs.run_id, m.run_id, out, kRunMark));
   // an extension changes the run's config: until its new checkpoint is written the old one
   // (the mark's previous config) is still the run's
-  const auto ours = [&](std::uint64_t h) { return h == m.config_hash || (m.previous_config_hash != 0 && h == m.previous_config_hash); };
+  const auto ours = [&](std::uint64_t h) {
+    return h == m.config_hash || (m.previous_config_hash != 0 && h == m.previous_config_hash);
+  };
   if (!ours(text_hash(rs.config_text)))
-    throw InputError(fmt::format("--resume '{}': the checkpoint's config is not the one this directory's run started with "
-                                 "({}/{}); refusing to mix two runs", out, out, kRunMark));
+    throw InputError(
+        fmt::format("--resume '{}': the checkpoint's config is not the one this directory's run started with "
+                    "({}/{}); refusing to mix two runs",
+                    out, out, kRunMark));
   const std::string cfg = out + "/config.toml";
   std::error_code ec;
   std::string cfg_text;
   if (fs::exists(cfg, ec) && (cfg_text = io::read_file(cfg)) != rs.config_text && !ours(text_hash(cfg_text)))
-    throw InputError(fmt::format("--resume '{}': '{}' differs from the config the run started with (kept in its checkpoint): "
-                                 "it was edited, but a run continues with the config it started with; move the edited file "
-                                 "away (the resume writes the run's config again) or start a new run with it", out, cfg));
+    throw InputError(
+        fmt::format("--resume '{}': '{}' differs from the config the run started with (kept in its checkpoint): "
+                    "it was edited, but a run continues with the config it started with; move the edited file "
+                    "away (the resume writes the run's config again) or start a new run with it",
+                    out, cfg));
 }
 
 // ---------------------------------------------------------------- the run lock
@@ -209,8 +234,10 @@ RunLock::RunLock(const std::string& out) {
     const bool known = ::fcntl(fd_, F_GETLK, &q) == 0 && q.l_type != F_UNLCK;
     ::close(fd_);
     fd_ = -1;
-    throw InputError(fmt::format("'{}' is in use by another wetdem (pid {}, holding a lock on {}): wait for it to end or stop "
-                                 "it, or choose another --out", out, known ? std::to_string(q.l_pid) : std::string("?"), path));
+    throw InputError(
+        fmt::format("'{}' is in use by another wetdem (pid {}, holding a lock on {}): wait for it to end or stop "
+                    "it, or choose another --out",
+                    out, known ? std::to_string(q.l_pid) : std::string("?"), path));
   }
 }
 
@@ -243,9 +270,11 @@ void make_out_dirs(const std::string& out, bool snapshots_on) {
   // OUT/snapshots as a link to another directory (a user's): never written or cleared through
   const std::string snap = out + "/snapshots";
   if (fs::is_symlink(snap, ec))
-    throw InputError(fmt::format("--out '{}': '{}' is a symbolic link (to '{}'), not a directory of this run; wetdem never "
-                                 "writes or removes files through a linked directory: remove the link (or make it a real "
-                                 "directory) or choose another --out", out, snap, fs::read_symlink(snap, ec).string()));
+    throw InputError(
+        fmt::format("--out '{}': '{}' is a symbolic link (to '{}'), not a directory of this run; wetdem never "
+                    "writes or removes files through a linked directory: remove the link (or make it a real "
+                    "directory) or choose another --out",
+                    out, snap, fs::read_symlink(snap, ec).string()));
   const bool existed = fs::exists(out, ec);
   io::make_dirs(out);
   if (!snapshots_on) return;
@@ -312,10 +341,11 @@ void check_resume_sets(const std::vector<std::string>& sets) {
     if (std::find(ok.begin(), ok.end(), key) == ok.end()) {
       std::string list;
       for (const auto& k : ok) list += (list.empty() ? "" : ", ") + k;
-      throw InputError(fmt::format("--resume --set {}: {} cannot change when a run continues (it would change the run up to its "
-                                   "old end, or the particles); --resume may change only: {} (docs/extend.md). For another "
-                                   "change start a new run from this one's last state: wetdem run CONFIG --from DIR --out NEW",
-                                   s, key.empty() ? "(no key)" : key, list));
+      throw InputError(
+          fmt::format("--resume --set {}: {} cannot change when a run continues (it would change the run up to its "
+                      "old end, or the particles); --resume may change only: {} (docs/extend.md). For another "
+                      "change start a new run from this one's last state: wetdem run CONFIG --from DIR --out NEW",
+                      s, key.empty() ? "(no key)" : key, list));
     }
   }
 }
@@ -337,7 +367,6 @@ std::vector<std::string> apply_resume_sets(config::Tree& t, const std::vector<st
   return changes;
 }
 
-
 RunnerState read_newest_checkpoint_header(const std::string& out, const char* doing, std::string& path) {
   path = checkpoint_path(out);
   try {
@@ -354,7 +383,8 @@ RunnerState read_newest_checkpoint_header(const std::string& out, const char* do
       throw e;
     }
     path = prev;
-    std::fprintf(stderr, "wetdem: warning: %s; %s from the older checkpoint '%s' instead\n", e.what(), doing, prev.c_str());
+    std::fprintf(stderr, "wetdem: warning: %s; %s from the older checkpoint '%s' instead\n", e.what(), doing,
+                 prev.c_str());
     return rs;
   }
 }

@@ -21,7 +21,8 @@ struct StartDecision {
   /// checkpoint): it starts again from step 0 with its config.toml and run id
   bool from_start = false;
   std::string run_id, config_file_text;
-  std::string checkpoint;  ///< the checkpoint resumed from: checkpoint.bin, or checkpoint.prev.bin where that one is damaged
+  std::string
+      checkpoint;  ///< the checkpoint resumed from: checkpoint.bin, or checkpoint.prev.bin where that one is damaged
 };
 
 /// Decide how to start in `out`. Throws InputError for a directory that cannot be resumed.
@@ -106,11 +107,15 @@ class RunLock {
 /// only (a new run --from a directory must not read a checkpoint being replaced).
 long run_lock_holder(const std::string& out);
 
-inline std::string checkpoint_path(const std::string& out) { return out + "/checkpoint.bin"; }
+inline std::string checkpoint_path(const std::string& out) {
+  return out + "/checkpoint.bin";
+}
 /// The older of the two alternating checkpoints: before a checkpoint is written the
 /// previous one is renamed to this name, so a damaged (or half-replaced) newest one falls
 /// back to it.
-inline std::string previous_checkpoint_path(const std::string& out) { return out + "/checkpoint.prev.bin"; }
+inline std::string previous_checkpoint_path(const std::string& out) {
+  return out + "/checkpoint.prev.bin";
+}
 
 /// The runner part of the newest checkpoint of run directory `out`, the whole file verified
 /// (magic, version, length, checksum); when that one is damaged or missing, of the older one,

@@ -13,7 +13,10 @@
 namespace wetdem::run {
 
 RunFiles::RunFiles(const std::string& out, const SimConfig& cfg, bool cycles)
-    : cycles_(cycles), snapshots_on_(cfg.snapshot_every > 0 || cfg.final_snapshot), trajectory_(cfg.h5md || cfg.gsd), out_(out),
+    : cycles_(cycles),
+      snapshots_on_(cfg.snapshot_every > 0 || cfg.final_snapshot),
+      trajectory_(cfg.h5md || cfg.gsd),
+      out_(out),
       snaps_(out, cfg.snapshot_format, cfg.vtk_encoding, cfg.h5md, cfg.gsd) {}
 
 void check_stream_lengths(const std::string& out, const RunnerState& rs) {
@@ -29,10 +32,11 @@ void check_stream_lengths(const std::string& out, const RunnerState& rs) {
     const std::string& which = std::filesystem::exists(part, ec) ? part : f;
     const auto size = std::filesystem::file_size(which, ec);
     if (ec || size < offset)
-      throw InputError(fmt::format("--resume '{}': its checkpoint continues '{}' at byte {}, but the file {}: it was cut, "
-                                   "replaced or removed since, and this checkpoint cannot be used with it (nothing was "
-                                   "changed); start the run again, or restore the file",
-                                   out, which, offset, ec ? "is missing" : fmt::format("has only {} bytes", size)));
+      throw InputError(
+          fmt::format("--resume '{}': its checkpoint continues '{}' at byte {}, but the file {}: it was cut, "
+                      "replaced or removed since, and this checkpoint cannot be used with it (nothing was "
+                      "changed); start the run again, or restore the file",
+                      out, which, offset, ec ? "is missing" : fmt::format("has only {} bytes", size)));
   }
 }
 
@@ -82,7 +86,9 @@ void RunFiles::snapshot(const Simulation& sim) {
   snaps_.write(f);
 }
 
-void RunFiles::timeseries(const Simulation& sim, const Sample& s) { ts_.write(ts_schema_.row(TimeseriesRow(sim, s))); }
+void RunFiles::timeseries(const Simulation& sim, const Sample& s) {
+  ts_.write(ts_schema_.row(TimeseriesRow(sim, s)));
+}
 
 void RunFiles::cycle(const StepEvents& ev) {
   cyc_.write(cyc_schema_.row(ev.cycle_row));

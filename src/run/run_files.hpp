@@ -6,10 +6,10 @@
 
 #include "io/files.hpp"
 #include "io/snapshot.hpp"
-#include "sim/snapshot_frame.hpp"
+#include "run/output_schemas.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/simulation.hpp"
-#include "run/output_schemas.hpp"
+#include "sim/snapshot_frame.hpp"
 
 namespace wetdem::run {
 

@@ -11,9 +11,9 @@
 #include <filesystem>
 #include <memory>
 #include <new>
-#include <stdexcept>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "io/files.hpp"
@@ -22,8 +22,8 @@
 #include "run/run_files.hpp"
 #include "run/scenario.hpp"
 #include "run/signals.hpp"
-#include "run/summary.hpp"
 #include "run/step_loop.hpp"
+#include "run/summary.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/simulation.hpp"
 #include "wetdem_version.hpp"
@@ -45,7 +45,8 @@ void check_initial(const Simulation& sim, const SimConfig& cfg, bool fresh);
 /// The simulation of the run, checked before anything is written: whatever fails here is
 /// the input's fault (InputError). On resume the particles come from the checkpoint where
 /// the scenario takes them (ScenarioType::with_particles): its input file is not needed again.
-std::unique_ptr<Simulation> build_simulation(const SimConfig& cfg, const RunOptions& opt, const std::string& checkpoint = "") {
+std::unique_ptr<Simulation> build_simulation(const SimConfig& cfg, const RunOptions& opt,
+                                             const std::string& checkpoint = "") {
   std::unique_ptr<Simulation> sim;
   try {
     if (opt.resume && run::takes_checkpoint_particles(cfg))
@@ -55,11 +56,14 @@ std::unique_ptr<Simulation> build_simulation(const SimConfig& cfg, const RunOpti
   } catch (const RuntimeError& e) {
     throw InputError(fmt::format("the initial configuration cannot be set up: {}", e.what()));
   } catch (const std::bad_alloc&) {
-    throw InputError("the initial configuration does not fit in this machine's memory (std::bad_alloc while building it): "
-                     "reduce the number of particles (or the box) or the particle file");
+    throw InputError(
+        "the initial configuration does not fit in this machine's memory (std::bad_alloc while building it): "
+        "reduce the number of particles (or the box) or the particle file");
   } catch (const std::length_error& e) {
-    throw InputError(fmt::format("the initial configuration is too large to hold ({}): reduce the number of particles (or "
-                                 "the box) or the particle file", e.what()));
+    throw InputError(
+        fmt::format("the initial configuration is too large to hold ({}): reduce the number of particles (or "
+                    "the box) or the particle file",
+                    e.what()));
   }
   sim->set_threads(opt.threads);
   check_initial(*sim, cfg, !opt.resume);
@@ -79,16 +83,19 @@ void check_initial(const Simulation& sim_ref, const SimConfig& cfg, bool fresh) 
       const std::string why = e.what();
       const bool placement = why.find("overlap") != std::string::npos || why.find("left the cell") != std::string::npos;
       throw InputError(fmt::format("the initial configuration fails a health check, before any step: {}{}", why,
-                                   placement ? ". In an input file this means particles overlap too much or lie outside the "
-                                               "cell: move them apart, or raise health.max_overlap"
-                                             : ""));
+                                   placement
+                                       ? ". In an input file this means particles overlap too much or lie outside the "
+                                         "cell: move them apart, or raise health.max_overlap"
+                                       : ""));
     }
   }
 }
 
 /// The first line of OUT/config.toml: the program that wrote it (a TOML comment, so the
 /// file still reads back as the config).
-std::string config_toml_header() { return "# written by wetdem " WETDEM_VERSION_FULL "\n"; }
+std::string config_toml_header() {
+  return "# written by wetdem " WETDEM_VERSION_FULL "\n";
+}
 
 /// Fault injection for the tests of the extension's switch: WETDEM_TEST_KILL_SWITCH_AT=k
 /// kills the process (SIGKILL, as a power cut) right after step k (1–6) of the switch
@@ -112,8 +119,9 @@ int execute(run::RunContext& run) {
       run.write_summary("failed", e.what(), "health");
     } catch (...) {
     }
-    std::fprintf(stderr, "\nwetdem: run stopped: %s\n(outputs so far are in %s as *.partial, checkpoint.bin holds the state "
-                         "at the failure, final_state.csv the particles)\n",
+    std::fprintf(stderr,
+                 "\nwetdem: run stopped: %s\n(outputs so far are in %s as *.partial, checkpoint.bin holds the state "
+                 "at the failure, final_state.csv the particles)\n",
                  e.what(), out.c_str());
     return 1;
   } catch (const RuntimeError& e) {
@@ -124,10 +132,14 @@ int execute(run::RunContext& run) {
     } catch (...) {
     }
     if (!io::file_exists(run::checkpoint_path(out)) && !io::file_exists(run::previous_checkpoint_path(out)))
-      throw RuntimeError(fmt::format("{} (run stopped at step {}, before its first checkpoint; free space or fix the output "
-                                     "directory, then start the run again)", e.what(), run.sim.step_count()));
-    throw RuntimeError(fmt::format("{} (run stopped at step {}; once that is fixed, continue from the last checkpoint with: "
-                                   "wetdem run --resume {})", e.what(), run.sim.step_count(), out));
+      throw RuntimeError(
+          fmt::format("{} (run stopped at step {}, before its first checkpoint; free space or fix the output "
+                      "directory, then start the run again)",
+                      e.what(), run.sim.step_count()));
+    throw RuntimeError(
+        fmt::format("{} (run stopped at step {}; once that is fixed, continue from the last checkpoint with: "
+                    "wetdem run --resume {})",
+                    e.what(), run.sim.step_count(), out));
   }
   run.files.finish();
   switch_point(7);
@@ -154,27 +166,35 @@ FromSource read_from_source(const std::string& dir, config::Tree& t, const std::
   src.tree = config::Tree(t.keys());
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
-    throw InputError(fmt::format("--from '{}': no such run directory (give the --out directory of the run to start from)", dir));
+    throw InputError(
+        fmt::format("--from '{}': no such run directory (give the --out directory of the run to start from)", dir));
   src.dir = fs::absolute(dir).lexically_normal().string();
   while (src.dir.size() > 1 && src.dir.back() == '/') src.dir.pop_back();
   if (src.dir.find_first_of("\"\n\r\\") != std::string::npos)
-    throw InputError(fmt::format("--from '{}': the path holds a quote, backslash or line break, which the new run's config.toml "
-                                 "cannot record; rename the directory", dir));
+    throw InputError(
+        fmt::format("--from '{}': the path holds a quote, backslash or line break, which the new run's config.toml "
+                    "cannot record; rename the directory",
+                    dir));
   if (fs::exists(out, ec) && fs::equivalent(out, dir, ec))
-    throw InputError(fmt::format("--from '{}' --out '{}': the new run needs a directory of its own (never two runs in one); "
-                                 "to continue the run in '{}' use --resume", dir, out, dir));
+    throw InputError(
+        fmt::format("--from '{}' --out '{}': the new run needs a directory of its own (never two runs in one); "
+                    "to continue the run in '{}' use --resume",
+                    dir, out, dir));
   const run::RunMark m = run::read_run_mark(dir);
   if (!m.valid)
-    throw InputError(fmt::format("--from '{}': {}/{} {}: this is not the directory of a wetdem run", dir, dir, run::kRunMark,
-                                 m.present ? "is damaged" : "is missing"));
+    throw InputError(fmt::format("--from '{}': {}/{} {}: this is not the directory of a wetdem run", dir, dir,
+                                 run::kRunMark, m.present ? "is damaged" : "is missing"));
   if (const long pid = run::run_lock_holder(dir))
-    throw InputError(fmt::format("--from '{}': the run there is still going (pid {} holds {}/{}), and its checkpoint may be "
-                                 "replaced while it is read: wait for it to end or stop it (SIGINT writes a checkpoint)",
-                                 dir, pid, dir, run::kRunLock));
+    throw InputError(
+        fmt::format("--from '{}': the run there is still going (pid {} holds {}/{}), and its checkpoint may be "
+                    "replaced while it is read: wait for it to end or stop it (SIGINT writes a checkpoint)",
+                    dir, pid, dir, run::kRunLock));
   src.rs = run::read_newest_checkpoint_header(src.dir, "starting", src.checkpoint);
   if (src.rs.run_id != m.run_id)
-    throw InputError(fmt::format("--from '{}': {} belongs to another run (run id {}) than the directory's (run id {}): it was "
-                                 "copied there; refusing to start from it", dir, src.checkpoint, src.rs.run_id, m.run_id));
+    throw InputError(
+        fmt::format("--from '{}': {} belongs to another run (run id {}) than the directory's (run id {}): it was "
+                    "copied there; refusing to start from it",
+                    dir, src.checkpoint, src.rs.run_id, m.run_id));
   src.run_id = src.rs.run_id;
   config::parse_toml(src.rs.config_text, src.checkpoint + " (config)", src.tree);
   if (!config_file_given) {
@@ -189,7 +209,9 @@ FromSource read_from_source(const std::string& dir, config::Tree& t, const std::
     const std::string a = config::value_to_string(src.tree.get(k));
     if (t.is_set(k)) {
       const std::string b = config::value_to_string(t.get(k));
-      if (a != b) changed += fmt::format("{}{} = {} ({}; the source run has {})", changed.empty() ? "" : ", ", k, b, t.origin(k), a);
+      if (a != b)
+        changed +=
+            fmt::format("{}{} = {} ({}; the source run has {})", changed.empty() ? "" : ", ", k, b, t.origin(k), a);
     } else if (src.tree.is_set(k)) {
       t.set(k, src.tree.get(k), fmt::format("--from {}", src.dir));
     }
@@ -197,9 +219,11 @@ FromSource read_from_source(const std::string& dir, config::Tree& t, const std::
   if (!changed.empty()) {
     std::string list;
     for (const auto& k : run::from_fixed_keys()) list += (list.empty() ? "" : ", ") + k;
-    throw InputError(fmt::format("--from '{}': the new config changes what makes the particles or the scenario: {}. A run from "
-                                 "another's state keeps its particles: leave these keys out (they are taken from the source) "
-                                 "or give the source's values: {}", dir, changed, list));
+    throw InputError(
+        fmt::format("--from '{}': the new config changes what makes the particles or the scenario: {}. A run from "
+                    "another's state keeps its particles: leave these keys out (they are taken from the source) "
+                    "or give the source's values: {}",
+                    dir, changed, list));
   }
   return src;
 }
@@ -209,7 +233,8 @@ FromSource read_from_source(const std::string& dir, config::Tree& t, const std::
 /// Its restart must start from that source's state again, never from the config alone:
 /// the source must still hold the checkpoint it started from (the same run id and step),
 /// else the resume is refused (InputError). `t`: the run's config (from its config.toml).
-std::optional<FromSource> branch_source_for_restart(const std::string& out, const std::string& config_text, config::Tree& t) {
+std::optional<FromSource> branch_source_for_restart(const std::string& out, const std::string& config_text,
+                                                    config::Tree& t) {
   std::string from, run_id;
   long long step = -1;
   std::istringstream in(config_text);
@@ -217,28 +242,32 @@ std::optional<FromSource> branch_source_for_restart(const std::string& out, cons
     if (line.empty() || line[0] != '#') break;
     const auto quoted = [&](const char* key, std::string& v) {
       const std::string k = std::string("# provenance.") + key + " = \"";
-      if (line.rfind(k, 0) == 0 && line.size() > k.size() && line.back() == '"') v = line.substr(k.size(), line.size() - k.size() - 1);
+      if (line.rfind(k, 0) == 0 && line.size() > k.size() && line.back() == '"')
+        v = line.substr(k.size(), line.size() - k.size() - 1);
     };
     quoted("from", from);
     quoted("run_id", run_id);
     if (line.rfind("# provenance.step = ", 0) == 0) step = std::atoll(line.c_str() + 20);
   }
   if (from.empty()) return std::nullopt;
-  const std::string why = fmt::format("--resume '{}': this run was started with --from '{}' and stopped before its first "
-                                      "checkpoint, so it can only start again from that run's state (step {}, run id {})",
-                                      out, from, step, run_id);
+  const std::string why = fmt::format(
+      "--resume '{}': this run was started with --from '{}' and stopped before its first "
+      "checkpoint, so it can only start again from that run's state (step {}, run id {})",
+      out, from, step, run_id);
   FromSource src;
   try {
     src = read_from_source(from, t, out, true);
   } catch (const InputError& e) {
-    throw InputError(fmt::format("{}, which cannot be read now: {}; start a new run instead (wetdem run --from SOURCE --out NEW)",
-                                 why, e.what()));
+    throw InputError(
+        fmt::format("{}, which cannot be read now: {}; start a new run instead (wetdem run --from SOURCE --out NEW)",
+                    why, e.what()));
   }
   const std::int64_t now = read_checkpoint_step(src.checkpoint);
   if (src.run_id != run_id || now != step)
-    throw InputError(fmt::format("{}, but '{}' now holds another state (run id {}, step {}): it was continued or replaced "
-                                 "since; start a new run instead (wetdem run --from SOURCE --out NEW)",
-                                 why, from, src.run_id, now));
+    throw InputError(
+        fmt::format("{}, but '{}' now holds another state (run id {}, step {}): it was continued or replaced "
+                    "since; start a new run instead (wetdem run --from SOURCE --out NEW)",
+                    why, from, src.run_id, now));
   return src;
 }
 
@@ -248,7 +277,8 @@ std::unique_ptr<Simulation> build_from(const SimConfig& cfg, const FromSource& s
   std::unique_ptr<Simulation> sim;
   try {
     const std::vector<ParticleSpec> specs = read_checkpoint_particles(src.checkpoint);
-    sim = run::takes_checkpoint_particles(cfg) ? std::make_unique<Simulation>(cfg, specs) : std::make_unique<Simulation>(cfg);
+    sim = run::takes_checkpoint_particles(cfg) ? std::make_unique<Simulation>(cfg, specs)
+                                               : std::make_unique<Simulation>(cfg);
     load_checkpoint_as_new_run(src.checkpoint, *sim);
     const std::string why = sim->start_as_new_run();
     if (!why.empty()) throw InputError(fmt::format("--from '{}': {}", src.dir, why));
@@ -278,8 +308,10 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
                             const std::string& new_config_text, bool& extended) {
   const std::int64_t step = sim.step_count();
   if (sim.end_step() >= 0 && (sim.end_step() < step || (!rs.at_end && sim.end_step() == step)))
-    throw InputError(fmt::format("--resume --set time.t_end = {}: the run has already reached t = {} (step {}); allowed "
-                                 "time.t_end > {} (or 0 for a shear cell: no limit)", cfg.t_end, sim.time(), step, sim.time()));
+    throw InputError(
+        fmt::format("--resume --set time.t_end = {}: the run has already reached t = {} (step {}); allowed "
+                    "time.t_end > {} (or 0 for a shear cell: no limit)",
+                    cfg.t_end, sim.time(), step, sim.time()));
   ScenarioExtension* ext = sim.scenario().extension();
   if (sim.clock() && ext && ext->extend_key()) {
     // the scenario's end condition (its measure cycles)
@@ -288,26 +320,29 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
     const std::int64_t done = ext->measure_cycles_done();
     const bool ended = sim.scenario().phase() == Phase::done;
     if (done > 0 && (want < done || (!ended && want == done)))
-      throw InputError(fmt::format("--resume --set {} = {}: the run has done {} measure cycles; allowed {} ≥ {}", key, want,
-                                   done, key, ended ? done : done + 1));
+      throw InputError(fmt::format("--resume --set {} = {}: the run has done {} measure cycles; allowed {} ≥ {}", key,
+                                   want, done, key, ended ? done : done + 1));
     if (ended && want > done && !sim.reopen())
       throw InputError(fmt::format("--resume --set {}: this run's protocol cannot be continued", key));
     // a run cut by time.t_end took its last sample off the sampling grid, into its statistics
     if (rs.at_end && !ended && step % cfg.sample_every != 0 && step % cfg.output_every != 0)
-      throw InputError(fmt::format("--resume --set: this run stopped at time.t_end = {} (step {}), off the sampling grid "
-                                   "(analysis.sample_every = {}): its last cycle statistics took a sample a longer run would "
-                                   "not have taken, so it cannot be extended exactly; start a new run from it with --from",
-                                   sim.time(), step, cfg.sample_every));
+      throw InputError(
+          fmt::format("--resume --set: this run stopped at time.t_end = {} (step {}), off the sampling grid "
+                      "(analysis.sample_every = {}): its last cycle statistics took a sample a longer run would "
+                      "not have taken, so it cannot be extended exactly; start a new run from it with --from",
+                      sim.time(), step, cfg.sample_every));
   }
   extended = false;
   if (rs.at_end) {
     if (sim.finished())
-      throw InputError(fmt::format("--resume --set: under the changed end conditions the run still ends where it ended (step {}, "
-                                   "t = {}): nothing to continue; raise {}time.t_end",
-                                   step, sim.time(), ext && ext->extend_key() ? std::string(ext->extend_key()) + " or " : ""));
+      throw InputError(
+          fmt::format("--resume --set: under the changed end conditions the run still ends where it ended (step {}, "
+                      "t = {}): nothing to continue; raise {}time.t_end",
+                      step, sim.time(), ext && ext->extend_key() ? std::string(ext->extend_key()) + " or " : ""));
     if (cfg.h5md)
-      throw InputError("--resume --set: this run writes output.h5md (trajectory.h5), which an extension cannot take back to "
-                       "the run's grid; start a new run from it with --from");
+      throw InputError(
+          "--resume --set: this run writes output.h5md (trajectory.h5), which an extension cannot take back to "
+          "the run's grid; start a new run from it with --from");
     extended = true;
   }
   // The switch, in an order where a kill at any moment leaves a directory that --resume
@@ -319,7 +354,8 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
   // the mark without the old config. The streams are cut to those lengths when they are
   // opened.
   if (extended) {
-    for (const char* name : {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "snapshots/index.csv", "snapshots/dump.lammpstrj"}) {
+    for (const char* name :
+         {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "snapshots/index.csv", "snapshots/dump.lammpstrj"}) {
       const std::string f = out + "/" + name, part = f + ".partial";
       std::error_code ec;
       if (!std::filesystem::exists(part, ec) && std::filesystem::is_regular_file(f, ec)) {
@@ -356,7 +392,8 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
   switch_point(4);
   io::write_atomic(out + "/config.toml", rs.config_text);
   switch_point(5);
-  run::write_run_mark(out, rs.run_id, rs.config_text);  // (5) the switch is complete: the old config is no longer the run's
+  run::write_run_mark(out, rs.run_id,
+                      rs.config_text);  // (5) the switch is complete: the old config is no longer the run's
   switch_point(6);
 }
 
@@ -368,7 +405,9 @@ void check_before_first_step(const SimConfig& cfg) {
   (void)build_simulation(cfg, o);
 }
 
-std::vector<std::string> timeseries_columns() { return run::timeseries_schema().names(); }
+std::vector<std::string> timeseries_columns() {
+  return run::timeseries_schema().names();
+}
 
 int run_simulation(const config::Tree& given, const RunOptions& opt) {
   const std::string& out = opt.out_dir;
@@ -391,14 +430,16 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
   std::vector<std::string> changes;
   if (setting) {
     if (start.from_start)
-      throw InputError(fmt::format("--resume '{}' --set: the run has no checkpoint yet (it was stopped before its first one); "
-                                   "start it again with the changed config: wetdem run {}/config.toml --set ... --out NEW",
-                                   out, out));
+      throw InputError(
+          fmt::format("--resume '{}' --set: the run has no checkpoint yet (it was stopped before its first one); "
+                      "start it again with the changed config: wetdem run {}/config.toml --set ... --out NEW",
+                      out, out));
     changes = run::apply_resume_sets(start.tree, opt.resume_sets);
     // no value changed: an ordinary resume (a complete run has nothing to do)
     if (changes.empty()) {
       const std::string status = run::summary_field(out, "status");
-      if (status == "complete" && io::file_exists(out + "/timeseries.csv") && !io::file_exists(out + "/timeseries.csv.partial")) {
+      if (status == "complete" && io::file_exists(out + "/timeseries.csv") &&
+          !io::file_exists(out + "/timeseries.csv.partial")) {
         if (!opt.quiet) std::fprintf(stderr, "wetdem: the run in %s is already complete; nothing to do\n", out.c_str());
         return 0;
       }
@@ -420,7 +461,8 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
     for (const auto& c : changes) changed_text += "# changed by wetdem run --resume --set: " + c + "\n";
     changed_text += cfg_text;
   }
-  std::unique_ptr<Simulation> sim = src ? build_from(cfg, *src, opt.threads) : build_simulation(cfg, bopt, start.checkpoint);
+  std::unique_ptr<Simulation> sim =
+      src ? build_from(cfg, *src, opt.threads) : build_simulation(cfg, bopt, start.checkpoint);
   const bool snapshots_on = cfg.snapshot_every > 0 || cfg.final_snapshot;
   if (!opt.resume) run::check_fresh_dir(out, opt.force);  // reads only: a refusal writes nothing
   run::make_out_dirs(out, snapshots_on);
@@ -440,13 +482,15 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
       std::istringstream old_text(rs.config_text);
       for (std::string line; std::getline(old_text, line);) {
         if (!line.empty() && line[0] != '#') break;
-        if (line.rfind("# changed by wetdem run --resume --set: ", 0) == 0 || line.rfind("# provenance", 0) == 0) kept += line + "\n";
+        if (line.rfind("# changed by wetdem run --resume --set: ", 0) == 0 || line.rfind("# provenance", 0) == 0)
+          kept += line + "\n";
       }
       changed_text.insert(config_toml_header().size(), kept);
       prepare_changed_resume(*sim, cfg, rs, out, changed_text, extending);
       if (!opt.quiet)
         for (const auto& c : changes)
-          std::fprintf(stderr, "wetdem: %s %s\n", extending ? "extending the finished run:" : "continuing with", c.c_str());
+          std::fprintf(stderr, "wetdem: %s %s\n", extending ? "extending the finished run:" : "continuing with",
+                       c.c_str());
     }
     if (!io::file_exists(out + "/config.toml") || io::read_file(out + "/config.toml") != rs.config_text)
       io::write_atomic(out + "/config.toml", rs.config_text);
@@ -457,11 +501,12 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
     if (src && !start.from_start) {
       // where it came from: comments, so the file still reads back as the config (summary.json repeats them)
       const double t_src = static_cast<double>(read_checkpoint_step(src->checkpoint)) * resolve(src->tree).dt;
-      rs.config_text = fmt::format("{}# provenance: a new run started (wetdem run --from) from the last state of another run\n"
-                                   "# provenance.from = \"{}\"\n# provenance.run_id = \"{}\"\n# provenance.step = {}\n"
-                                   "# provenance.t = {}\n# provenance.checkpoint = \"{}\"\n{}",
-                                   config_toml_header(), src->dir, src->run_id, read_checkpoint_step(src->checkpoint), t_src,
-                                   src->checkpoint, cfg_text);
+      rs.config_text = fmt::format(
+          "{}# provenance: a new run started (wetdem run --from) from the last state of another run\n"
+          "# provenance.from = \"{}\"\n# provenance.run_id = \"{}\"\n# provenance.step = {}\n"
+          "# provenance.t = {}\n# provenance.checkpoint = \"{}\"\n{}",
+          config_toml_header(), src->dir, src->run_id, read_checkpoint_step(src->checkpoint), t_src, src->checkpoint,
+          cfg_text);
     }
     rs.run_id = start.from_start ? start.run_id : run::new_run_id();
     run::write_run_mark(out, rs.run_id, rs.config_text);
@@ -499,8 +544,10 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
         run.write_summary("failed", e.what(), "io");
       } catch (...) {
       }
-      throw RuntimeError(fmt::format("{} (run stopped at step 0, before its first checkpoint; free space or fix the output "
-                                     "directory, then start the run again)", e.what()));
+      throw RuntimeError(
+          fmt::format("{} (run stopped at step 0, before its first checkpoint; free space or fix the output "
+                      "directory, then start the run again)",
+                      e.what()));
     }
   }
   run.progress.banner(*sim, cfg, out, resume);

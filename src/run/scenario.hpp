@@ -13,7 +13,9 @@
 namespace wetdem::run {
 
 /// The run's statistics run in cycles (cycles.csv, alpha_bins.csv, phases in summary.json).
-inline bool has_cycles(const Simulation& sim) { return sim.clock() != nullptr; }
+inline bool has_cycles(const Simulation& sim) {
+  return sim.clock() != nullptr;
+}
 
 /// A wall of the run's scenario (nullptr: it has none; the wall columns are then nan).
 inline const WallState* wall(const Simulation& sim, WallId w) {

@@ -22,8 +22,12 @@ double cell_number(const Cell& c) {
   return std::nan("");
 }
 
-double parse_real(const std::string& s) { return std::strtod(s.c_str(), nullptr); }
-std::int64_t parse_int(const std::string& s) { return std::strtoll(s.c_str(), nullptr, 10); }
+double parse_real(const std::string& s) {
+  return std::strtod(s.c_str(), nullptr);
+}
+std::int64_t parse_int(const std::string& s) {
+  return std::strtoll(s.c_str(), nullptr, 10);
+}
 
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> f;
@@ -44,8 +48,8 @@ std::string markdown_table(const std::vector<ColumnDoc>& cols, const std::string
   };
   bool scoped = false;
   for (const auto& c : cols) scoped = scoped || !c.scope.empty();
-  std::string out = "| " + first + " | unit | meaning | computed as | paper |" + (scoped ? " written by |" : "") + "\n|---|---|---|---|---|" +
-                    (scoped ? "---|" : "") + "\n";
+  std::string out = "| " + first + " | unit | meaning | computed as | paper |" + (scoped ? " written by |" : "") +
+                    "\n|---|---|---|---|---|" + (scoped ? "---|" : "") + "\n";
   for (const auto& c : cols) {
     out += fmt::format("| `{}` | {} | {} | {} | {} |", c.name, esc(c.unit), esc(c.meaning), esc(c.how), esc(c.paper));
     if (scoped) out += fmt::format(" {} |", c.scope.empty() ? std::string("every run") : esc(c.scope));

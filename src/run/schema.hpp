@@ -45,20 +45,27 @@ std::int64_t parse_int(const std::string& s);
 
 /// A column computed by `get`.
 template <class Row, class F>
-Column<Row> computed(std::string name, std::string unit, std::string meaning, std::string how, F get, std::string paper = "") {
-  Column<Row> c{std::move(name), std::move(unit), std::move(meaning), std::move(how), std::move(paper), {}, {}, false, {}, 0, {}};
+Column<Row> computed(std::string name, std::string unit, std::string meaning, std::string how, F get,
+                     std::string paper = "") {
+  Column<Row> c{
+      std::move(name), std::move(unit), std::move(meaning), std::move(how), std::move(paper), {}, {}, false, {}, 0, {}};
   c.get = [get](const Row& r) -> Cell { return get(r); };
   return c;
 }
 
 /// A column that is a member of the row: written and read back.
 template <class Row, class T>
-Column<Row> member(std::string name, std::string unit, std::string meaning, std::string how, T Row::*m, std::string paper = "") {
-  Column<Row> c{std::move(name), std::move(unit), std::move(meaning), std::move(how), std::move(paper), {}, {}, false, {}, 0, {}};
+Column<Row> member(std::string name, std::string unit, std::string meaning, std::string how, T Row::*m,
+                   std::string paper = "") {
+  Column<Row> c{
+      std::move(name), std::move(unit), std::move(meaning), std::move(how), std::move(paper), {}, {}, false, {}, 0, {}};
   c.get = [m](const Row& r) -> Cell { return r.*m; };
-  if constexpr (std::is_same_v<T, double>) c.set = [m](Row& r, const std::string& s) { r.*m = parse_real(s); };
-  else if constexpr (std::is_same_v<T, std::int64_t>) c.set = [m](Row& r, const std::string& s) { r.*m = parse_int(s); };
-  else c.set = [m](Row& r, const std::string& s) { r.*m = s; };
+  if constexpr (std::is_same_v<T, double>)
+    c.set = [m](Row& r, const std::string& s) { r.*m = parse_real(s); };
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    c.set = [m](Row& r, const std::string& s) { r.*m = parse_int(s); };
+  else
+    c.set = [m](Row& r, const std::string& s) { r.*m = s; };
   return c;
 }
 

@@ -6,7 +6,9 @@ namespace wetdem::run {
 
 namespace {
 volatile std::sig_atomic_t g_signal = 0;
-extern "C" void on_signal(int sig) { g_signal = sig; }
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
+}
 }  // namespace
 
 SignalGuard::SignalGuard() {
@@ -20,6 +22,8 @@ SignalGuard::~SignalGuard() {
   std::signal(SIGTERM, old_term_ == SIG_ERR ? SIG_DFL : old_term_);
 }
 
-int pending_signal() { return static_cast<int>(g_signal); }
+int pending_signal() {
+  return static_cast<int>(g_signal);
+}
 
 }  // namespace wetdem::run

@@ -18,11 +18,20 @@
 
 namespace wetdem::run {
 
-RunContext::RunContext(Simulation& s, const SimConfig& c, std::string out_dir, int nthreads, bool quiet, RunnerState state)
-    : sim(s), cfg(c), out(std::move(out_dir)), threads(nthreads), rs(std::move(state)), files(out, c, has_cycles(s)),
-      progress(quiet, s), start_step(s.step_count()) {}
+RunContext::RunContext(Simulation& s, const SimConfig& c, std::string out_dir, int nthreads, bool quiet,
+                       RunnerState state)
+    : sim(s),
+      cfg(c),
+      out(std::move(out_dir)),
+      threads(nthreads),
+      rs(std::move(state)),
+      files(out, c, has_cycles(s)),
+      progress(quiet, s),
+      start_step(s.step_count()) {}
 
-double RunContext::elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+double RunContext::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 void RunContext::checkpoint() {
   files.flush(rs);
@@ -59,14 +68,19 @@ void RunContext::write_summary(const std::string& status, const std::string& mes
   in.wall_this_process = elapsed();
   in.threads = threads;
   in.config_text = rs.config_text;
-  if (status == "failed") in.ended_by = failure;
-  else if (status == "interrupted") in.ended_by = "signal";
-  else in.ended_by = ended_by_t_end(sim) ? "t_end" : "protocol";
+  if (status == "failed")
+    in.ended_by = failure;
+  else if (status == "interrupted")
+    in.ended_by = "signal";
+  else
+    in.ended_by = ended_by_t_end(sim) ? "t_end" : "protocol";
   last_summary = summary_doc(sim, cfg, measure, in);
   io::write_atomic(out + "/summary.json", io::json_text(last_summary));
 }
 
-bool ended_by_t_end(const Simulation& sim) { return !has_cycles(sim) || sim.phase() != Phase::done; }
+bool ended_by_t_end(const Simulation& sim) {
+  return !has_cycles(sim) || sim.phase() != Phase::done;
+}
 
 StepEvents guarded_step(Simulation& sim, const SimConfig& cfg) {
   try {
@@ -82,10 +96,11 @@ StepEvents guarded_step(Simulation& sim, const SimConfig& cfg) {
     for (std::size_t k = 0; k < p.n_system; ++k)
       if (!std::isfinite(p.x[k]) || !std::isfinite(p.y[k]) || !std::isfinite(p.vx[k]) || !std::isfinite(p.vy[k]) ||
           !std::isfinite(p.omega[k]))
-        throw HealthError(fmt::format("step {} (t = {:.6g}): particle id {} has a non-finite state (x = {}, y = {}, "
-                                      "vx = {}, vy = {}, omega = {}): the integration blew up; reduce time.dt (now {}) "
-                                      "[noticed by: {}]",
-                                      s1, t1, p.id[k], p.x[k], p.y[k], p.vx[k], p.vy[k], p.omega[k], cfg.dt, e.what()));
+        throw HealthError(
+            fmt::format("step {} (t = {:.6g}): particle id {} has a non-finite state (x = {}, y = {}, "
+                        "vx = {}, vy = {}, omega = {}): the integration blew up; reduce time.dt (now {}) "
+                        "[noticed by: {}]",
+                        s1, t1, p.id[k], p.x[k], p.y[k], p.vx[k], p.vy[k], p.omega[k], cfg.dt, e.what()));
     throw HealthError(fmt::format("step {} (t = {:.6g}): {}", s1, t1, e.what()));
   }
 }
@@ -119,20 +134,26 @@ int step_loop(RunContext& run) {
         run.rs.end_off_dump = grid.off_dump;
         run.rs.end_snapshot_count = grid.snapshot_count;
       }
-      if (s % cfg.output_every == 0 || done) run.files.timeseries(sim, ev.sampled ? ev.sample : sim.make_sample(sim.last_totals()));
-      if ((cfg.snapshot_every > 0 && s % cfg.snapshot_every == 0) || (done && run.files.snapshots_on())) run.files.snapshot(sim);
+      if (s % cfg.output_every == 0 || done)
+        run.files.timeseries(sim, ev.sampled ? ev.sample : sim.make_sample(sim.last_totals()));
+      if ((cfg.snapshot_every > 0 && s % cfg.snapshot_every == 0) || (done && run.files.snapshots_on()))
+        run.files.snapshot(sim);
     }
     if (s % cfg.health_every == 0 || done) sim.check_health();
     if (!done && cfg.checkpoint_every > 0 && s % cfg.checkpoint_every == 0) run.checkpoint();
     if (const int sig = pending_signal()) {
       run.checkpoint();
-      run.write_summary("interrupted", fmt::format("stopped by signal {} at step {}; resume with: wetdem run --resume {}", sig, s, run.out), "");
+      run.write_summary(
+          "interrupted",
+          fmt::format("stopped by signal {} at step {}; resume with: wetdem run --resume {}", sig, s, run.out), "");
       run.progress.interrupted(sig, s, run.out);
       return 128 + sig;
     }
     if (!done && run.callback && run.callback_every > 0 && s % run.callback_every == 0 && !run.callback(sim)) {
       run.checkpoint();
-      run.write_summary("interrupted", fmt::format("stopped by the callback at step {}; resume with: wetdem run --resume {}", s, run.out), "");
+      run.write_summary(
+          "interrupted",
+          fmt::format("stopped by the callback at step {}; resume with: wetdem run --resume {}", s, run.out), "");
       return kStoppedByCallback;
     }
     run.progress.tick(sim, cfg, done);

@@ -7,11 +7,11 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "wetdem_version.hpp"
 #include "io/files.hpp"
 #include "run/output_schemas.hpp"
 #include "run/scenario.hpp"
 #include "sim/simulation.hpp"
+#include "wetdem_version.hpp"
 
 namespace wetdem::run {
 
@@ -27,7 +27,10 @@ struct SummaryRow {
   Stored st;
   double e_l_balance;
   SummaryRow(const Simulation& s, const SimConfig& c, const SummaryInput& i)
-      : sim(s), cfg(c), in(i), st(s.stored()),
+      : sim(s),
+        cfg(c),
+        in(i),
+        st(s.stored()),
         e_l_balance(s.ledger().e_w + s.ledger().e_bf - (st.total() - s.stored_at_start().total()) - s.ledger().e_bb) {}
 };
 using SR = SummaryRow;
@@ -43,97 +46,128 @@ double per_step_ns(double wall, std::int64_t steps, double particles) {
 }
 
 Schema<SR> make_head() {
-  return Schema<SR>("summary.json", {
-      f("wetdem_version", "–", "version of the program that wrote the file", [](const SR&) { return std::string(WETDEM_VERSION); }),
-      f("status", "–", "`complete`, `interrupted` or `failed` (see above)", [](const SR& r) { return r.in.status; }),
-      only_if(f("failure", "–", "of a failed run: `health` or `io`", [](const SR& r) { return r.in.failure; }),
-              [](const SR& r) { return !r.in.failure.empty(); }),
-      only_if(f("message", "–", "what happened, where, and what to change", [](const SR& r) { return r.in.message; }),
+  return Schema<SR>(
+      "summary.json",
+      {
+          f("wetdem_version", "–", "version of the program that wrote the file",
+            [](const SR&) { return std::string(WETDEM_VERSION); }),
+          f("status", "–", "`complete`, `interrupted` or `failed` (see above)",
+            [](const SR& r) { return r.in.status; }),
+          only_if(f("failure", "–", "of a failed run: `health` or `io`", [](const SR& r) { return r.in.failure; }),
+                  [](const SR& r) { return !r.in.failure.empty(); }),
+          only_if(
+              f("message", "–", "what happened, where, and what to change", [](const SR& r) { return r.in.message; }),
               [](const SR& r) { return !r.in.message.empty(); }),
-      f("scenario", "–", "`scenario.type` of the run", [](const SR& r) { return r.cfg.scenario; }),
-      f("shortened", "–", "whether the protocol is shorter than the paper's", [](const SR& r) { return !shortened_note(r.sim).empty(); }),
-      only_if(f("shortened_note", "–", "how it is shortened", [](const SR& r) { return shortened_note(r.sim); }),
-              [](const SR& r) { return !shortened_note(r.sim).empty(); }),
-      f("steps", "–", "steps done", [](const SR& r) { return r.sim.step_count(); }),
-      f("t", "τc", "time reached", [](const SR& r) { return r.sim.time(); }),
-      f("dt", "τc", "time step", [](const SR& r) { return r.cfg.dt; }),
-      f("n_system", "–", "system particles", [](const SR& r) { return static_cast<std::int64_t>(r.sim.particles().n_system); }),
-      f("n_particles", "–", "all particles (system + wall)", [](const SR& r) { return static_cast<std::int64_t>(r.sim.particles().size()); }),
-      f("threads", "–", "OpenMP threads of this process", [](const SR& r) { return static_cast<std::int64_t>(r.in.threads); }),
-      f("wall_seconds", "s", "wall time of the whole run, earlier processes of a resumed run included", [](const SR& r) { return r.in.wall_seconds; }),
-      f("ns_per_particle_step", "ns", "wall time of this process over its steps × all particles", [](const SR& r) {
-        return per_step_ns(r.in.wall_this_process, r.in.steps_this_process, static_cast<double>(r.sim.particles().size()));
-      }),
-      f("ns_per_system_particle_step", "ns", "the same per system particle", [](const SR& r) {
-        return per_step_ns(r.in.wall_this_process, r.in.steps_this_process, static_cast<double>(r.sim.particles().n_system));
-      }),
-      f("state_hash", "–", "FNV-1a of positions, velocities and spins in id order (hex)",
-        [](const SR& r) { return fmt::format("{:016x}", r.sim.state_hash()); }),
-  });
+          f("scenario", "–", "`scenario.type` of the run", [](const SR& r) { return r.cfg.scenario; }),
+          f("shortened", "–", "whether the protocol is shorter than the paper's",
+            [](const SR& r) { return !shortened_note(r.sim).empty(); }),
+          only_if(f("shortened_note", "–", "how it is shortened", [](const SR& r) { return shortened_note(r.sim); }),
+                  [](const SR& r) { return !shortened_note(r.sim).empty(); }),
+          f("steps", "–", "steps done", [](const SR& r) { return r.sim.step_count(); }),
+          f("t", "τc", "time reached", [](const SR& r) { return r.sim.time(); }),
+          f("dt", "τc", "time step", [](const SR& r) { return r.cfg.dt; }),
+          f("n_system", "–", "system particles",
+            [](const SR& r) { return static_cast<std::int64_t>(r.sim.particles().n_system); }),
+          f("n_particles", "–", "all particles (system + wall)",
+            [](const SR& r) { return static_cast<std::int64_t>(r.sim.particles().size()); }),
+          f("threads", "–", "OpenMP threads of this process",
+            [](const SR& r) { return static_cast<std::int64_t>(r.in.threads); }),
+          f("wall_seconds", "s", "wall time of the whole run, earlier processes of a resumed run included",
+            [](const SR& r) { return r.in.wall_seconds; }),
+          f("ns_per_particle_step", "ns", "wall time of this process over its steps × all particles",
+            [](const SR& r) {
+              return per_step_ns(r.in.wall_this_process, r.in.steps_this_process,
+                                 static_cast<double>(r.sim.particles().size()));
+            }),
+          f("ns_per_system_particle_step", "ns", "the same per system particle",
+            [](const SR& r) {
+              return per_step_ns(r.in.wall_this_process, r.in.steps_this_process,
+                                 static_cast<double>(r.sim.particles().n_system));
+            }),
+          f("state_hash", "–", "FNV-1a of positions, velocities and spins in id order (hex)",
+            [](const SR& r) { return fmt::format("{:016x}", r.sim.state_hash()); }),
+      });
 }
 
 Schema<SR> make_derived() {
   const auto cell = [](const SR& r) { return has_cycles(r.sim); };
-  return Schema<SR>("derived", {
-      f("kn_sim", "m̄/τc²", "normal spring constant in simulation units", [](const SR& r) { return r.cfg.law.normal.kn; }),
-      f("kt_sim", "m̄/τc²", "tangential spring constant", [](const SR& r) { return r.cfg.law.tangential.kt; }),
-      f("eta_n", "1/τc", "normal damping rate ηn", [](const SR& r) { return r.cfg.law.normal.eta_n; }),
-      f("eta_t", "1/τc", "tangential damping rate ηt", [](const SR& r) { return r.cfg.law.tangential.eta_t; }),
-      f("mu", "–", "friction coefficient μ", [](const SR& r) { return r.cfg.mu; }),
-      f("sigma_sim", "m̄/τc²", "surface tension in simulation units", [](const SR& r) { return r.cfg.sigma_sim; }),
-      f("tau_c_seconds", "s", "the time unit τc", [](const SR& r) { return r.cfg.tau_c_s; }),
-      f("m_bar_kg", "kg", "the mass unit m̄", [](const SR& r) { return r.cfg.mass_kg; }),
-      f("g_sim", "d̄/τc²", "gravity in simulation units (0 when off)", [](const SR& r) { return r.cfg.g_sim; }),
-      only_if(f("steps_per_cycle", "–", "steps of a shear cycle, round(T/dt)",
-                [](const SR& r) { return static_cast<std::int64_t>(r.sim.clock()->steps_per_cycle()); }), cell),
-      only_if(f("period_effective", "τc", "the period actually used (a whole number of steps)",
-                [](const SR& r) { return r.sim.clock()->period_effective(); }), cell),
-      only_if(f("lx", "d̄", "box width between the side walls", [](const SR& r) { return r.sim.scenario().report()->cell_width(); }),
-              [](const SR& r) { return r.sim.scenario().report() && std::isfinite(r.sim.scenario().report()->cell_width()); }),
-  });
+  return Schema<SR>(
+      "derived",
+      {
+          f("kn_sim", "m̄/τc²", "normal spring constant in simulation units",
+            [](const SR& r) { return r.cfg.law.normal.kn; }),
+          f("kt_sim", "m̄/τc²", "tangential spring constant", [](const SR& r) { return r.cfg.law.tangential.kt; }),
+          f("eta_n", "1/τc", "normal damping rate ηn", [](const SR& r) { return r.cfg.law.normal.eta_n; }),
+          f("eta_t", "1/τc", "tangential damping rate ηt", [](const SR& r) { return r.cfg.law.tangential.eta_t; }),
+          f("mu", "–", "friction coefficient μ", [](const SR& r) { return r.cfg.mu; }),
+          f("sigma_sim", "m̄/τc²", "surface tension in simulation units", [](const SR& r) { return r.cfg.sigma_sim; }),
+          f("tau_c_seconds", "s", "the time unit τc", [](const SR& r) { return r.cfg.tau_c_s; }),
+          f("m_bar_kg", "kg", "the mass unit m̄", [](const SR& r) { return r.cfg.mass_kg; }),
+          f("g_sim", "d̄/τc²", "gravity in simulation units (0 when off)", [](const SR& r) { return r.cfg.g_sim; }),
+          only_if(f("steps_per_cycle", "–", "steps of a shear cycle, round(T/dt)",
+                    [](const SR& r) { return static_cast<std::int64_t>(r.sim.clock()->steps_per_cycle()); }),
+                  cell),
+          only_if(f("period_effective", "τc", "the period actually used (a whole number of steps)",
+                    [](const SR& r) { return r.sim.clock()->period_effective(); }),
+                  cell),
+          only_if(f("lx", "d̄", "box width between the side walls",
+                    [](const SR& r) { return r.sim.scenario().report()->cell_width(); }),
+                  [](const SR& r) {
+                    return r.sim.scenario().report() && std::isfinite(r.sim.scenario().report()->cell_width());
+                  }),
+      });
 }
 
 Schema<SR> make_ledger() {
   const std::string E = "energy";
-  return Schema<SR>("ledger", {
-      f("e_w", E, "final `e_w` of timeseries.csv", [](const SR& r) { return r.sim.ledger().e_w; }),
-      f("e_bb", E, "final `e_bb`", [](const SR& r) { return r.sim.ledger().e_bb; }),
-      f("e_bf", E, "final `e_bf`", [](const SR& r) { return r.sim.ledger().e_bf; }),
-      f("e_damp_n", E, "final `e_damp_n`", [](const SR& r) { return r.sim.ledger().damp_n; }),
-      f("e_damp_t", E, "final `e_damp_t`", [](const SR& r) { return r.sim.ledger().damp_t; }),
-      f("e_slip", E, "final `e_slip`", [](const SR& r) { return r.sim.ledger().slip; }),
-      f("e_l_direct", E, "final `e_l_direct`", [](const SR& r) { return r.sim.ledger().e_l_direct(); }),
-      f("e_l_balance", E, "final `e_l_balance`", [](const SR& r) { return r.e_l_balance; }),
-      f("e_l_paper", E, "final `e_l_paper`", [](const SR& r) { return r.e_l_balance - r.sim.ledger().e_bf; }),
-      f("residual", E, "final `residual`", [](const SR& r) { return r.e_l_balance - r.sim.ledger().e_l_direct(); }),
-      f("n_formed", "–", "final `n_formed`", [](const SR& r) { return r.sim.ledger().formed; }),
-      f("n_ruptured", "–", "final `n_ruptured`", [](const SR& r) { return r.sim.ledger().ruptured; }),
-  });
+  return Schema<SR>(
+      "ledger",
+      {
+          f("e_w", E, "final `e_w` of timeseries.csv", [](const SR& r) { return r.sim.ledger().e_w; }),
+          f("e_bb", E, "final `e_bb`", [](const SR& r) { return r.sim.ledger().e_bb; }),
+          f("e_bf", E, "final `e_bf`", [](const SR& r) { return r.sim.ledger().e_bf; }),
+          f("e_damp_n", E, "final `e_damp_n`", [](const SR& r) { return r.sim.ledger().damp_n; }),
+          f("e_damp_t", E, "final `e_damp_t`", [](const SR& r) { return r.sim.ledger().damp_t; }),
+          f("e_slip", E, "final `e_slip`", [](const SR& r) { return r.sim.ledger().slip; }),
+          f("e_l_direct", E, "final `e_l_direct`", [](const SR& r) { return r.sim.ledger().e_l_direct(); }),
+          f("e_l_balance", E, "final `e_l_balance`", [](const SR& r) { return r.e_l_balance; }),
+          f("e_l_paper", E, "final `e_l_paper`", [](const SR& r) { return r.e_l_balance - r.sim.ledger().e_bf; }),
+          f("residual", E, "final `residual`", [](const SR& r) { return r.e_l_balance - r.sim.ledger().e_l_direct(); }),
+          f("n_formed", "–", "final `n_formed`", [](const SR& r) { return r.sim.ledger().formed; }),
+          f("n_ruptured", "–", "final `n_ruptured`", [](const SR& r) { return r.sim.ledger().ruptured; }),
+      });
 }
 
 Schema<SR> make_stored_final() {
   const std::string E = "energy";
-  return Schema<SR>("stored_final", {
-      f("e_kin", E, "final `e_kin`", [](const SR& r) { return r.st.e_kin(); }),
-      f("e_kin_rot", E, "final `e_kin_rot`", [](const SR& r) { return r.st.e_kin_rot; }),
-      f("e_el_n", E, "final `e_el_n`", [](const SR& r) { return r.st.e_el_n; }),
-      f("e_el_t", E, "final `e_el_t`", [](const SR& r) { return r.st.e_el_t; }),
-      f("e_cap", E, "final `e_cap`", [](const SR& r) { return r.st.e_cap; }),
-      f("e_cap_overlap", E, "final `e_cap_overlap`", [](const SR& r) { return r.st.e_cap_overlap; }),
-      f("e_grav", E, "final `e_grav`", [](const SR& r) { return r.st.e_grav; }),
-      f("n_contacts", "–", "final `n_contacts`", [](const SR& r) { return r.st.n_contacts; }),
-      f("n_bridges", "–", "final `n_bridges`", [](const SR& r) { return r.st.n_bridges; }),
-  });
+  return Schema<SR>("stored_final",
+                    {
+                        f("e_kin", E, "final `e_kin`", [](const SR& r) { return r.st.e_kin(); }),
+                        f("e_kin_rot", E, "final `e_kin_rot`", [](const SR& r) { return r.st.e_kin_rot; }),
+                        f("e_el_n", E, "final `e_el_n`", [](const SR& r) { return r.st.e_el_n; }),
+                        f("e_el_t", E, "final `e_el_t`", [](const SR& r) { return r.st.e_el_t; }),
+                        f("e_cap", E, "final `e_cap`", [](const SR& r) { return r.st.e_cap; }),
+                        f("e_cap_overlap", E, "final `e_cap_overlap`", [](const SR& r) { return r.st.e_cap_overlap; }),
+                        f("e_grav", E, "final `e_grav`", [](const SR& r) { return r.st.e_grav; }),
+                        f("n_contacts", "–", "final `n_contacts`", [](const SR& r) { return r.st.n_contacts; }),
+                        f("n_bridges", "–", "final `n_bridges`", [](const SR& r) { return r.st.n_bridges; }),
+                    });
 }
 
 Schema<SR> make_tail() {
-  return Schema<SR>("summary.json", {
-      f("neighbor_builds", "–", "neighbour list builds", [](const SR& r) { return static_cast<std::int64_t>(r.sim.neighbor().stats().builds); }),
-      f("wetdem_commit", "–", "git commit the program was built from (`-dirty`: with uncommitted changes; `unknown`: built outside git)",
-        [](const SR&) { return std::string(WETDEM_GIT_COMMIT); }),
-      f("ended_by", "–", "what ended the run: `protocol` (shear cell: every phase done), `t_end` (time.t_end reached first; "
-        "for a shear cell the protocol was cut), `health`, `io` or `signal`", [](const SR& r) { return r.in.ended_by; }),
-  });
+  return Schema<SR>(
+      "summary.json",
+      {
+          f("neighbor_builds", "–", "neighbour list builds",
+            [](const SR& r) { return static_cast<std::int64_t>(r.sim.neighbor().stats().builds); }),
+          f("wetdem_commit", "–",
+            "git commit the program was built from (`-dirty`: with uncommitted changes; `unknown`: built outside git)",
+            [](const SR&) { return std::string(WETDEM_GIT_COMMIT); }),
+          f("ended_by", "–",
+            "what ended the run: `protocol` (shear cell: every phase done), `t_end` (time.t_end reached first; "
+            "for a shear cell the protocol was cut), `health`, `io` or `signal`",
+            [](const SR& r) { return r.in.ended_by; }),
+      });
 }
 
 const Schema<SR>& head() {
@@ -258,7 +292,8 @@ JsonDoc units_of_files(const Simulation& sim) {
   return u;
 }
 
-JsonDoc summary_doc(const Simulation& sim, const SimConfig& c, const std::vector<CycleRow>& measure, const SummaryInput& in) {
+JsonDoc summary_doc(const Simulation& sim, const SimConfig& c, const std::vector<CycleRow>& measure,
+                    const SummaryInput& in) {
   const SummaryRow r(sim, c, in);
   JsonDoc j = JsonDoc::object();
   put(j, head(), r);
@@ -267,7 +302,8 @@ JsonDoc summary_doc(const Simulation& sim, const SimConfig& c, const std::vector
   j["stored_final"] = object_of(stored_final(), r);
   // the scenario's own scalars (a Lees–Edwards box: its size, the nominal I and Co)
   const ScenarioReport* report = sim.scenario().report();
-  if (const auto vals = report ? report->summary_values() : std::vector<std::pair<std::string, double>>{}; !vals.empty()) {
+  if (const auto vals = report ? report->summary_values() : std::vector<std::pair<std::string, double>>{};
+      !vals.empty()) {
     JsonDoc sv = JsonDoc::object();
     for (const auto& [name, v] : vals) sv[name] = v;
     j["scenario"] = std::move(sv);
@@ -284,9 +320,12 @@ JsonDoc summary_doc(const Simulation& sim, const SimConfig& c, const std::vector
   if (const auto prov = provenance_of(in.config_text); !prov.empty()) {
     JsonDoc p = JsonDoc::object();
     for (const auto& [k, v] : prov) {
-      if (v.size() >= 2 && v.front() == '"' && v.back() == '"') p[k] = v.substr(1, v.size() - 2);
-      else if (k == "step") p[k] = static_cast<std::int64_t>(std::strtoll(v.c_str(), nullptr, 10));
-      else p[k] = std::strtod(v.c_str(), nullptr);
+      if (v.size() >= 2 && v.front() == '"' && v.back() == '"')
+        p[k] = v.substr(1, v.size() - 2);
+      else if (k == "step")
+        p[k] = static_cast<std::int64_t>(std::strtoll(v.c_str(), nullptr, 10));
+      else
+        p[k] = std::strtod(v.c_str(), nullptr);
     }
     j["provenance"] = std::move(p);
   }

@@ -17,10 +17,10 @@ class Simulation;
 namespace wetdem::run {
 
 struct SummaryInput {
-  std::string status;   ///< complete, interrupted, failed
-  std::string message;  ///< "" for none
-  std::string failure;  ///< "health" (numerical) or "io" (an output could not be written); "" for none
-  double wall_seconds = 0;            ///< the whole run, earlier processes included
+  std::string status;       ///< complete, interrupted, failed
+  std::string message;      ///< "" for none
+  std::string failure;      ///< "health" (numerical) or "io" (an output could not be written); "" for none
+  double wall_seconds = 0;  ///< the whole run, earlier processes included
   std::int64_t steps_this_process = 0;
   double wall_this_process = 0;
   int threads = 1;
@@ -34,7 +34,8 @@ struct SummaryInput {
 /// --from DIR: from, run_id, step, t, checkpoint), in order; values as written.
 std::vector<std::pair<std::string, std::string>> provenance_of(const std::string& config_text);
 
-io::JsonDoc summary_doc(const Simulation& sim, const SimConfig& c, const std::vector<CycleRow>& measure, const SummaryInput& in);
+io::JsonDoc summary_doc(const Simulation& sim, const SimConfig& c, const std::vector<CycleRow>& measure,
+                        const SummaryInput& in);
 inline std::string summary_json(const Simulation& sim, const SimConfig& c, const std::vector<CycleRow>& measure,
                                 const SummaryInput& in) {
   return io::json_text(summary_doc(sim, c, measure, in));

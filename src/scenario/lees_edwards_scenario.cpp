@@ -18,7 +18,8 @@ namespace {
 constexpr double kRho = 4.0 / std::numbers::pi;
 }  // namespace
 
-LeesEdwardsScenario::LeesEdwardsScenario(const ScenarioContext& ctx, const LeesEdwardsConfig& cfg) : ctx_(ctx), cfg_(cfg) {
+LeesEdwardsScenario::LeesEdwardsScenario(const ScenarioContext& ctx, const LeesEdwardsConfig& cfg)
+    : ctx_(ctx), cfg_(cfg) {
   const std::int64_t spc = cfg_.oscillatory ? std::llround(cfg_.period / ctx_.dt)
                                             : std::llround(cfg_.window / (std::fabs(cfg_.shear_rate) * ctx_.dt));
   clock_ = CycleClock(cfg_.oscillatory ? cfg_.amplitude : cfg_.window, std::max<std::int64_t>(1, spc), ctx_.dt);
@@ -61,8 +62,10 @@ std::vector<ParticleSpec> LeesEdwardsScenario::build(Rng& rng) {
       }
     }
     if (!placed)
-      throw InputError(fmt::format("lees_edwards.phi_init = {}: could not place disk {} of {} without overlap by random "
-                                   "addition; allowed: a smaller phi_init (≤ 0.5 is safe)", cfg_.phi_init, k + 1, n));
+      throw InputError(
+          fmt::format("lees_edwards.phi_init = {}: could not place disk {} of {} without overlap by random "
+                      "addition; allowed: a smaller phi_init (≤ 0.5 is safe)",
+                      cfg_.phi_init, k + 1, n));
   }
   box_.lx = lx;
   box_.ly = ly;
@@ -75,7 +78,9 @@ void LeesEdwardsScenario::attach(const Particles& p) {
   box_.ly = dom_.ly();
 }
 
-std::int64_t LeesEdwardsScenario::end_step() const { return ctx_.t_end > 0 ? std::llround(ctx_.t_end / ctx_.dt) : -1; }
+std::int64_t LeesEdwardsScenario::end_step() const {
+  return ctx_.t_end > 0 ? std::llround(ctx_.t_end / ctx_.dt) : -1;
+}
 
 double LeesEdwardsScenario::strain_at(std::int64_t step) const {
   if (!clock_.started() || step <= clock_.shear_start()) return 0.0;
@@ -172,13 +177,15 @@ bool LeesEdwardsScenario::on_sample(const Particles& p, std::int64_t step, doubl
   double ke = 0.0;
   for (std::size_t k = 0; k < p.n_system; ++k) ke += 0.5 * p.m[k] * (p.vx[k] * p.vx[k] + p.vy[k] * p.vy[k]);
   ke_per_particle_ = p.n_system ? ke / static_cast<double>(p.n_system) : 0.0;
-  const bool rest = ke_per_particle_ < cfg_.compress_ke_tol &&
-                    std::fabs(p_yy_ - cfg_.p_target) < cfg_.compress_p_tol * cfg_.p_target;
+  const bool rest =
+      ke_per_particle_ < cfg_.compress_ke_tol && std::fabs(p_yy_ - cfg_.p_target) < cfg_.compress_p_tol * cfg_.p_target;
   hold_time_ = rest ? hold_time_ + dt_since_last : 0.0;
   const double t = static_cast<double>(step) * ctx_.dt;
   std::string reason;
-  if (hold_time_ >= cfg_.compress_hold_time) reason = "at rest";
-  else if (t >= cfg_.compress_max_time) reason = fmt::format("compress_max_time = {} reached before rest", cfg_.compress_max_time);
+  if (hold_time_ >= cfg_.compress_hold_time)
+    reason = "at rest";
+  else if (t >= cfg_.compress_max_time)
+    reason = fmt::format("compress_max_time = {} reached before rest", cfg_.compress_max_time);
   if (reason.empty()) return false;
   start_phase(cfg_.settle_cycles > 0 ? Phase::settle : Phase::measure, step, reason);
   clock_.start(step);
@@ -199,7 +206,8 @@ bool LeesEdwardsScenario::on_cycle_end(std::int64_t step, const CycleRow& row) {
 
 bool LeesEdwardsScenario::reopen() {
   // the measure phase goes on (lees_edwards.measure_cycles extended): drop the done record
-  if (phase_ != Phase::done || history_.size() < 2 || history_[history_.size() - 2].phase != Phase::measure) return false;
+  if (phase_ != Phase::done || history_.size() < 2 || history_[history_.size() - 2].phase != Phase::measure)
+    return false;
   history_.pop_back();
   PhaseRecord& m = history_.back();
   m.end_step = -1;
@@ -240,20 +248,22 @@ std::string LeesEdwardsScenario::check_health(const Particles& p, std::int64_t s
   const double ly = dom_.ly();
   for (std::size_t k = 0; k < p.n_system; ++k)
     if (p.y[k] < dom_.ylo - ly || p.y[k] >= dom_.yhi + ly)
-      return fmt::format("step {} (t = {:.6g}): particle id {} at y = {:.4g} is more than a box height (ly = {:.4g}) "
-                         "outside the Lees–Edwards box: the integration blew up; lower time.dt or the shear rate",
-                         step, t, p.id[k], p.y[k], ly);
+      return fmt::format(
+          "step {} (t = {:.6g}): particle id {} at y = {:.4g} is more than a box height (ly = {:.4g}) "
+          "outside the Lees–Edwards box: the integration blew up; lower time.dt or the shear rate",
+          step, t, p.id[k], p.y[k], ly);
   // the box against the interaction range, at the start (a refusal, exit 2) and as the servo
   // shrinks it: the same check as any periodic box's (periodic_box.hpp)
   const InteractionRange range = interaction_range(p, ctx_.capillary, ctx_.bridge);
   for (const auto& [side, what, len] : {std::tuple{"ly", "high", ly}, std::tuple{"lx", "wide", dom_.lx()}}) {
     const std::string why = periodic_length_too_small(len, range);
     if (!why.empty())
-      return fmt::format("step {} (t = {:.6g}): the Lees–Edwards box is {} = {:.4g} {}, too small for this pack: {}. Its box holds "
-                         "lees_edwards.n_particles = {} disks at lees_edwards.aspect = {} (lx/ly{}): raise n_particles, or "
-                         "bring aspect closer to 1",
-                         step, t, side, len, what, why, cfg_.n_particles, cfg_.aspect,
-                         step > 0 ? ", then the servo to lees_edwards.p_target changed ly" : "");
+      return fmt::format(
+          "step {} (t = {:.6g}): the Lees–Edwards box is {} = {:.4g} {}, too small for this pack: {}. Its box holds "
+          "lees_edwards.n_particles = {} disks at lees_edwards.aspect = {} (lx/ly{}): raise n_particles, or "
+          "bring aspect closer to 1",
+          step, t, side, len, what, why, cfg_.n_particles, cfg_.aspect,
+          step > 0 ? ", then the servo to lees_edwards.p_target changed ly" : "");
   }
   return {};
 }
@@ -272,7 +282,8 @@ void LeesEdwardsScenario::state_fields(A& a, S& s) {
   a.field("le_travel", s.dom_.le_travel);
   a.field("phase", s.phase_);
   if constexpr (reads)
-    if (static_cast<std::int32_t>(s.phase_) < 0 || static_cast<std::int32_t>(s.phase_) > kLastPhase) a.bad("phase", "is not a phase");
+    if (static_cast<std::int32_t>(s.phase_) < 0 || static_cast<std::int32_t>(s.phase_) > kLastPhase)
+      a.bad("phase", "is not a phase");
   std::int64_t shear_start = s.clock_.shear_start();
   a.field("shear_start", shear_start);
   if constexpr (reads) s.clock_.start(shear_start);
@@ -297,7 +308,9 @@ void LeesEdwardsScenario::state_fields(A& a, S& s) {
   }
 }
 
-void LeesEdwardsScenario::save(io::FieldWriter& w) const { state_fields(w, *this); }
+void LeesEdwardsScenario::save(io::FieldWriter& w) const {
+  state_fields(w, *this);
+}
 
 void LeesEdwardsScenario::load(io::FieldReader& r) {
   LeesEdwardsScenario s = *this;  // parse into a copy: *this changes only if all of it is good
@@ -306,7 +319,8 @@ void LeesEdwardsScenario::load(io::FieldReader& r) {
 }
 
 std::vector<std::pair<std::string, double>> LeesEdwardsScenario::summary_values() const {
-  const double rate = cfg_.oscillatory ? 2.0 * std::numbers::pi * cfg_.amplitude / cfg_.period : std::fabs(cfg_.shear_rate);
+  const double rate =
+      cfg_.oscillatory ? 2.0 * std::numbers::pi * cfg_.amplitude / cfg_.period : std::fabs(cfg_.shear_rate);
   return {{"box_lx", dom_.lx()},
           {"box_ly", dom_.ly()},
           {"p_target", cfg_.p_target},
@@ -328,28 +342,38 @@ void check_lees_edwards(const config::Tree& t, const LeesEdwardsConfig& e) {
   const double dt = t.get_real("time.dt"), d2min_interval = t.get_real("analysis.d2min_interval");
   const std::int64_t sample_every = t.get_int("analysis.sample_every");
   if (t.get_bool("domain.periodic_x") || t.get_bool("domain.periodic_y"))
-    throw InputError("domain.periodic_x/periodic_y are for the particles scenario; the Lees–Edwards box is periodic by construction");
+    throw InputError(
+        "domain.periodic_x/periodic_y are for the particles scenario; the Lees–Edwards box is periodic by "
+        "construction");
   if (t.get_bool("physics.gravity"))
-    throw InputError(fmt::format("{} = true is not allowed with scenario.type = \"lees_edwards\" (a box periodic in y has no "
-                                 "floor); allowed: false", where("physics.gravity")));
+    throw InputError(
+        fmt::format("{} = true is not allowed with scenario.type = \"lees_edwards\" (a box periodic in y has no "
+                    "floor); allowed: false",
+                    where("physics.gravity")));
   if (e.d_min > e.d_max)
-    throw InputError(fmt::format("lees_edwards.d_min = {} is larger than lees_edwards.d_max = {}: need d_min ≤ d_max", e.d_min, e.d_max));
+    throw InputError(fmt::format("lees_edwards.d_min = {} is larger than lees_edwards.d_max = {}: need d_min ≤ d_max",
+                                 e.d_min, e.d_max));
   if (!e.oscillatory && e.shear_rate == 0.0)
     throw InputError(fmt::format("{} = 0 with lees_edwards.mode = \"steady\": allowed a non-zero rate in [-10, 10]",
                                  where("lees_edwards.shear_rate")));
   const double spc = e.oscillatory ? e.period / dt : e.window / (std::fabs(e.shear_rate) * dt);
   if (spc < 100.0)
-    throw InputError(fmt::format("a cycle of the Lees–Edwards shear is {:.3g} time steps ({}): allowed at least 100; "
-                                 "raise lees_edwards.{} or lower time.dt", spc,
-                                 e.oscillatory ? "period / time.dt" : "window / (|shear_rate| time.dt)",
-                                 e.oscillatory ? "period" : "window (or lower |shear_rate|)"));
+    throw InputError(
+        fmt::format("a cycle of the Lees–Edwards shear is {:.3g} time steps ({}): allowed at least 100; "
+                    "raise lees_edwards.{} or lower time.dt",
+                    spc, e.oscillatory ? "period / time.dt" : "window / (|shear_rate| time.dt)",
+                    e.oscillatory ? "period" : "window (or lower |shear_rate|)"));
   if (spc > kMaxRunSteps)
-    throw InputError(fmt::format("a cycle of the Lees–Edwards shear is {:.3g} time steps: allowed at most {:.0e}", spc, kMaxRunSteps));
+    throw InputError(fmt::format("a cycle of the Lees–Edwards shear is {:.3g} time steps: allowed at most {:.0e}", spc,
+                                 kMaxRunSteps));
   if (static_cast<double>(sample_every) > spc)
-    throw InputError(fmt::format("{} = {} steps is longer than a cycle of the shear ({:.0f} steps): allowed "
-                                 "analysis.sample_every ≤ {:.0f}", where("analysis.sample_every"), sample_every, spc, spc));
+    throw InputError(
+        fmt::format("{} = {} steps is longer than a cycle of the shear ({:.0f} steps): allowed "
+                    "analysis.sample_every ≤ {:.0f}",
+                    where("analysis.sample_every"), sample_every, spc, spc));
   if (d2min_interval * spc < 1.0)
-    throw InputError(fmt::format("analysis.d2min_interval = {} of a cycle is shorter than one time step", d2min_interval));
+    throw InputError(
+        fmt::format("analysis.d2min_interval = {} of a cycle is shorter than one time step", d2min_interval));
 }
 
 /// The [lees_edwards] keys.
@@ -384,7 +408,8 @@ std::vector<config::KeyBlock> lees_edwards_keys() {
   using namespace config::key;
   std::vector<config::KeyDef> r;
   r.push_back(integer("lees_edwards.n_particles", 400, 2, 1e8, "", "number of disks in the periodic box"));
-  r.push_back(real("lees_edwards.d_min", 0.8, 0.0, 10.0, true, false, "d̄", "smallest diameter (uniform in [d_min, d_max])"));
+  r.push_back(
+      real("lees_edwards.d_min", 0.8, 0.0, 10.0, true, false, "d̄", "smallest diameter (uniform in [d_min, d_max])"));
   r.push_back(real("lees_edwards.d_max", 1.2, 0.0, 10.0, true, false, "d̄", "largest diameter"));
   r.push_back(real("lees_edwards.phi_init", 0.45, 0.0, 0.55, true, false, "",
                    "packing fraction of the random initial placement (the box is then compressed to p_target)"));
@@ -393,22 +418,31 @@ std::vector<config::KeyBlock> lees_edwards_keys() {
   r.push_back(string("lees_edwards.mode", "steady", {"steady", "oscillatory"},
                      "steady shear at shear_rate, or oscillatory: γ(t) = amplitude sin(2πt/period)"));
   r.push_back(real("lees_edwards.shear_rate", 1e-3, -10.0, 10.0, false, false, "1/τc", "γ̇ of the steady mode (≠ 0)"));
-  r.push_back(real("lees_edwards.amplitude", 0.1, 0.0, 100.0, true, false, "", "strain amplitude γ0 of the oscillatory mode"));
-  r.push_back(real("lees_edwards.period", 2000.0, 0.0, inf, true, false, "τc", "period of the oscillatory mode (one cycle)"));
+  r.push_back(
+      real("lees_edwards.amplitude", 0.1, 0.0, 100.0, true, false, "", "strain amplitude γ0 of the oscillatory mode"));
+  r.push_back(
+      real("lees_edwards.period", 2000.0, 0.0, inf, true, false, "τc", "period of the oscillatory mode (one cycle)"));
   r.push_back(real("lees_edwards.window", 0.5, 0.0, 1e6, true, false, "",
                    "strain per cycle of the steady mode (the statistics of cycles.csv run over these windows)"));
-  r.push_back(string("lees_edwards.normal", "stress", {"stress", "volume"},
-                     "while shearing: constant normal stress (the box height servo-controlled to p_target) or constant volume"));
-  r.push_back(real("lees_edwards.p_target", 0.1, 0.0, 10.0, true, false, "m̄/τc²", "normal stress p_yy: the compression's target and, with normal = \"stress\", the shear's"));
+  r.push_back(string(
+      "lees_edwards.normal", "stress", {"stress", "volume"},
+      "while shearing: constant normal stress (the box height servo-controlled to p_target) or constant volume"));
+  r.push_back(real("lees_edwards.p_target", 0.1, 0.0, 10.0, true, false, "m̄/τc²",
+                   "normal stress p_yy: the compression's target and, with normal = \"stress\", the shear's"));
   r.push_back(real("lees_edwards.servo_damping", 1.0, 0.0, 1e9, true, false, "m̄/(d̄ τc)",
                    "box-height servo: d ly/dt = (p_yy − p_target) / servo_damping"));
-  r.push_back(real("lees_edwards.compress_max_time", 5000.0, 0.0, inf, true, false, "τc", "the compression stops here even if not at rest"));
+  r.push_back(real("lees_edwards.compress_max_time", 5000.0, 0.0, inf, true, false, "τc",
+                   "the compression stops here even if not at rest"));
   r.push_back(real("lees_edwards.compress_ke_tol", 1e-7, 0.0, inf, true, false, "m̄d̄²/τc² per particle",
                    "at rest when the kinetic energy per particle is below this ..."));
-  r.push_back(real("lees_edwards.compress_p_tol", 0.01, 0.0, 1.0, true, true, "", "... and p_yy is within this fraction of p_target ..."));
-  r.push_back(real("lees_edwards.compress_hold_time", 20.0, 0.0, inf, false, false, "τc", "... continuously for this long"));
-  r.push_back(integer("lees_edwards.settle_cycles", 1, 0, 1e6, "cycles", "cycles (steady: strain windows) sheared before measuring"));
-  r.push_back(integer("lees_edwards.measure_cycles", 4, 1, 1e6, "cycles", "measured cycles (steady: strain windows); then the run ends"));
+  r.push_back(real("lees_edwards.compress_p_tol", 0.01, 0.0, 1.0, true, true, "",
+                   "... and p_yy is within this fraction of p_target ..."));
+  r.push_back(
+      real("lees_edwards.compress_hold_time", 20.0, 0.0, inf, false, false, "τc", "... continuously for this long"));
+  r.push_back(integer("lees_edwards.settle_cycles", 1, 0, 1e6, "cycles",
+                      "cycles (steady: strain windows) sheared before measuring"));
+  r.push_back(integer("lees_edwards.measure_cycles", 4, 1, 1e6, "cycles",
+                      "measured cycles (steady: strain windows); then the run ends"));
   return {{"walls", std::move(r)}};
 }
 

@@ -22,19 +22,22 @@ struct LeesEdwardsConfig {
   // [lees_edwards]
   std::int64_t n_particles = 400;
   double d_min = 0.8, d_max = 1.2, aspect = 1.0, phi_init = 0.5;
-  bool oscillatory = false;    ///< mode = "oscillatory" (else "steady")
-  double shear_rate = 1e-3;    ///< γ̇ of the steady mode, 1/τc
-  double amplitude = 0.1;      ///< γ0 of the oscillatory mode (strain)
-  double period = 2000;        ///< T of the oscillatory mode, τc
-  double window = 0.5;         ///< strain per statistics window of the steady mode
-  bool constant_stress = true; ///< normal = "stress" (else "volume": ly fixed after compression)
-  double p_target = 0.1;       ///< normal stress p_yy: the compression's target, and the shear's with "stress"
-  double servo_damping = 1.0;  ///< d ly/dt = (p_yy − p_target) / servo_damping
+  bool oscillatory = false;     ///< mode = "oscillatory" (else "steady")
+  double shear_rate = 1e-3;     ///< γ̇ of the steady mode, 1/τc
+  double amplitude = 0.1;       ///< γ0 of the oscillatory mode (strain)
+  double period = 2000;         ///< T of the oscillatory mode, τc
+  double window = 0.5;          ///< strain per statistics window of the steady mode
+  bool constant_stress = true;  ///< normal = "stress" (else "volume": ly fixed after compression)
+  double p_target = 0.1;        ///< normal stress p_yy: the compression's target, and the shear's with "stress"
+  double servo_damping = 1.0;   ///< d ly/dt = (p_yy − p_target) / servo_damping
   double compress_max_time = 5000, compress_ke_tol = 1e-7, compress_p_tol = 0.01, compress_hold_time = 20;
   std::int64_t settle_cycles = 1, measure_cycles = 4;
 };
 
-class LeesEdwardsScenario final : public Scenario, public ScenarioCycles, public ScenarioExtension, public ScenarioReport {
+class LeesEdwardsScenario final : public Scenario,
+                                  public ScenarioCycles,
+                                  public ScenarioExtension,
+                                  public ScenarioReport {
  public:
   LeesEdwardsScenario(const ScenarioContext& ctx, const LeesEdwardsConfig& cfg);
 
@@ -101,11 +104,11 @@ class LeesEdwardsScenario final : public Scenario, public ScenarioCycles, public
   std::vector<PhaseRecord> history_;
   std::int64_t cycles_in_phase_ = 0;
   double hold_time_ = 0;
-  double gamma_ = 0;              ///< imposed strain (accumulated shift / ly)
-  double d_shift_ = 0, d_ly_ = 0; ///< the images' travel in the current step
+  double gamma_ = 0;                  ///< imposed strain (accumulated shift / ly)
+  double d_shift_ = 0, d_ly_ = 0;     ///< the images' travel in the current step
   double s_old_x_ = 0, s_old_y_ = 0;  ///< Σ k F of the last force pass (after wraps)
-  double wrap_work_ = 0;          ///< kinetic energy given by the crossings of this step
-  double p_yy_ = 0;               ///< p_yy of the last step (servo)
+  double wrap_work_ = 0;              ///< kinetic energy given by the crossings of this step
+  double p_yy_ = 0;                   ///< p_yy of the last step (servo)
   double ke_per_particle_ = 0;
 };
 

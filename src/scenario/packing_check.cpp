@@ -12,8 +12,8 @@
 
 namespace wetdem {
 
-void check_pack_crowding(const std::vector<ParticleSpec>& specs, double max_overlap, const std::string& what, double box_area,
-                         const std::string& box_what) {
+void check_pack_crowding(const std::vector<ParticleSpec>& specs, double max_overlap, const std::string& what,
+                         double box_area, const std::string& box_what) {
   std::vector<std::uint32_t> sys;
   sys.reserve(specs.size());
   double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY, dmax = 0, disk_area = 0;
@@ -46,7 +46,8 @@ void check_pack_crowding(const std::vector<ParticleSpec>& specs, double max_over
   // 2. the overlaps, on a grid of cells at least dmax wide, sorted by cell (no array sized
   // by the extent): neighbours are in the 3 × 3 cells around a disk's
   const double w = xhi - xlo, h = yhi - ylo;
-  const double cell = std::max({dmax, w / 1e9, h / 1e9, std::sqrt(std::max(0.0, w * h) / static_cast<double>(sys.size()))});
+  const double cell =
+      std::max({dmax, w / 1e9, h / 1e9, std::sqrt(std::max(0.0, w * h) / static_cast<double>(sys.size()))});
   auto cell_of = [&](const ParticleSpec& q) {
     return std::pair<std::int64_t, std::int64_t>{static_cast<std::int64_t>(std::floor((q.x - xlo) / cell)),
                                                  static_cast<std::int64_t>(std::floor((q.y - ylo) / cell))};
@@ -81,11 +82,13 @@ counted:
   const ParticleSpec &p = specs[fa], &q = specs[fb];
   throw InputError(fmt::format(
       "{}: {}{} {} of disks overlap by more than health.max_overlap = {} of the smaller diameter (the initial health "
-      "check's limit); the first: particle {} (data row {}) at ({}, {}) with d = {} and particle {} (data row {}) at ({}, "
-      "{}) with d = {}, an overlap of {:.4g} of the smaller diameter. Move them apart, check the file's units (diameters "
+      "check's limit); the first: particle {} (data row {}) at ({}, {}) with d = {} and particle {} (data row {}) at "
+      "({}, "
+      "{}) with d = {}, an overlap of {:.4g} of the smaller diameter. Move them apart, check the file's units "
+      "(diameters "
       "in d̄, about 1), or raise health.max_overlap",
-      what, count >= kOverlapCountCap ? "at least " : "", count, count == 1 ? "pair" : "pairs", max_overlap, fa, fa + 1, p.x, p.y, p.d, fb, fb + 1, q.x, q.y,
-      q.d, fov));
+      what, count >= kOverlapCountCap ? "at least " : "", count, count == 1 ? "pair" : "pairs", max_overlap, fa, fa + 1,
+      p.x, p.y, p.d, fb, fb + 1, q.x, q.y, q.d, fov));
 }
 
 }  // namespace wetdem

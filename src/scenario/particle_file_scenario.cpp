@@ -44,9 +44,13 @@ void ParticleFileScenario::attach(const Particles& p) {
   dfy_prev_.assign(p.size() - p.n_system, 0.0);
 }
 
-std::int64_t ParticleFileScenario::end_step() const { return std::llround(ctx_.t_end / ctx_.dt); }
+std::int64_t ParticleFileScenario::end_step() const {
+  return std::llround(ctx_.t_end / ctx_.dt);
+}
 
-void ParticleFileScenario::protocol(Particles& p, Domain& dom, std::int64_t step) { (void)p, (void)dom, (void)step; }
+void ParticleFileScenario::protocol(Particles& p, Domain& dom, std::int64_t step) {
+  (void)p, (void)dom, (void)step;
+}
 
 double ParticleFileScenario::ledger(Particles& p, const Domain& dom, const StepTotals& t, bool initial) {
   (void)dom, (void)t;
@@ -83,7 +87,9 @@ void ParticleFileScenario::state_fields(A& a, S& s, const ParticleFileScenario& 
       a.bad("driven_fx_prev", "has another number of non-system particles than the run's config");
 }
 
-void ParticleFileScenario::save(io::FieldWriter& w) const { state_fields(w, *this, *this); }
+void ParticleFileScenario::save(io::FieldWriter& w) const {
+  state_fields(w, *this, *this);
+}
 
 void ParticleFileScenario::load(io::FieldReader& r) {
   ParticleFileScenario s = *this;  // parse into a copy: *this changes only if all of it is good
@@ -97,10 +103,12 @@ std::string ParticleFileScenario::check_initial(const Particles& p) const {
   // (or itself): minimum-image physics would be silently wrong
   if ((!cfg_.periodic_x && !cfg_.periodic_y) || p.size() == 0) return {};
   const InteractionRange range = interaction_range(p, ctx_.capillary, ctx_.bridge);
-  for (const auto& [on, axis, lo, hi] : {std::tuple{cfg_.periodic_x, "x", cfg_.xlo, cfg_.xhi}, std::tuple{cfg_.periodic_y, "y", cfg_.ylo, cfg_.yhi}})
+  for (const auto& [on, axis, lo, hi] :
+       {std::tuple{cfg_.periodic_x, "x", cfg_.xlo, cfg_.xhi}, std::tuple{cfg_.periodic_y, "y", cfg_.ylo, cfg_.yhi}})
     if (on)
       if (const std::string why = periodic_length_too_small(hi - lo, range); !why.empty())
-        return fmt::format("domain.{0}hi − domain.{0}lo = {1} is too small for this pack: {2}; enlarge the box", axis, hi - lo, why);
+        return fmt::format("domain.{0}hi − domain.{0}lo = {1} is too small for this pack: {2}; enlarge the box", axis,
+                           hi - lo, why);
   return {};
 }
 
@@ -123,17 +131,22 @@ ParticleFileConfig resolve_particle_file(const config::Tree& t) {
   const double t_end = t.get_real("time.t_end");
   if (c.file.empty())
     throw InputError("scenario.type = \"particles\" needs particles.file (a CSV with columns x,y,vx,vy,omega,d,group)");
-  if (!(t_end > 0.0)) throw InputError(fmt::format("scenario.type = \"particles\" needs time.t_end > 0 (got {})", t_end));
+  if (!(t_end > 0.0))
+    throw InputError(fmt::format("scenario.type = \"particles\" needs time.t_end > 0 (got {})", t_end));
   if (c.periodic_x && !(c.xhi > c.xlo))
-    throw InputError(fmt::format("domain.periodic_x needs domain.xhi > domain.xlo (got xlo = {}, xhi = {})", c.xlo, c.xhi));
+    throw InputError(
+        fmt::format("domain.periodic_x needs domain.xhi > domain.xlo (got xlo = {}, xhi = {})", c.xlo, c.xhi));
   if (c.periodic_y && !(c.yhi > c.ylo))
-    throw InputError(fmt::format("domain.periodic_y needs domain.yhi > domain.ylo (got ylo = {}, yhi = {})", c.ylo, c.yhi));
+    throw InputError(
+        fmt::format("domain.periodic_y needs domain.yhi > domain.ylo (got ylo = {}, yhi = {})", c.ylo, c.yhi));
   if (c.area > 0 && c.periodic_x && c.periodic_y)
-    throw InputError(fmt::format("{} = {}: a box periodic in x and y takes the stress tensor's area from the box, "
-                                 "(xhi − xlo)(yhi − ylo) = {}; domain.area is for open or half-periodic boxes: remove it",
-                                 where("domain.area"), c.area, (c.xhi - c.xlo) * (c.yhi - c.ylo)));
+    throw InputError(
+        fmt::format("{} = {}: a box periodic in x and y takes the stress tensor's area from the box, "
+                    "(xhi − xlo)(yhi − ylo) = {}; domain.area is for open or half-periodic boxes: remove it",
+                    where("domain.area"), c.area, (c.xhi - c.xlo) * (c.yhi - c.ylo)));
   if (!t.get_string("shear_cell.packing").empty())
-    throw InputError("shear_cell.packing is for scenario.type = \"shear_cell\"; the particles scenario reads particles.file");
+    throw InputError(
+        "shear_cell.packing is for scenario.type = \"shear_cell\"; the particles scenario reads particles.file");
   return c;
 }
 
@@ -142,8 +155,9 @@ std::vector<config::KeyBlock> particle_file_keys() {
   using namespace config::key;
   std::vector<config::KeyDef> r;
   // [particles]
-  r.push_back(string("particles.file", "", {},
-                     "CSV with columns x,y,vx,vy,omega,d,group (group: system|fixed|driven); relative to the config file"));
+  r.push_back(
+      string("particles.file", "", {},
+             "CSV with columns x,y,vx,vy,omega,d,group (group: system|fixed|driven); relative to the config file"));
   // [domain]
   r.push_back(boolean("domain.periodic_x", false, "periodic in x (particles scenario only; box [xlo, xhi))"));
   r.push_back(boolean("domain.periodic_y", false, "periodic in y (particles scenario only; box [ylo, yhi))"));
@@ -170,8 +184,10 @@ ScenarioType particle_file_scenario_type() {
     return std::make_unique<ParticleFileScenario>(ctx, scenario_config_as<ParticleFileConfig>(c, "particles"));
   };
   // a resume or --from takes the particles from the checkpoint: the file is not read again
-  st.with_particles = [](const ScenarioContext& ctx, const std::any& c, std::vector<ParticleSpec> specs) -> std::unique_ptr<Scenario> {
-    return std::make_unique<ParticleFileScenario>(ctx, scenario_config_as<ParticleFileConfig>(c, "particles"), std::move(specs));
+  st.with_particles = [](const ScenarioContext& ctx, const std::any& c,
+                         std::vector<ParticleSpec> specs) -> std::unique_ptr<Scenario> {
+    return std::make_unique<ParticleFileScenario>(ctx, scenario_config_as<ParticleFileConfig>(c, "particles"),
+                                                  std::move(specs));
   };
   st.from_fixed_keys = {"particles.file", "domain.periodic_x", "domain.periodic_y", "domain.xlo",
                         "domain.xhi",     "domain.ylo",        "domain.yhi"};

@@ -62,7 +62,7 @@ class ParticleFileScenario final : public Scenario, public ScenarioExtension {
   ScenarioContext ctx_;
   ParticleFileConfig cfg_;
   std::vector<ParticleSpec> specs_;
-  bool given_ = false;  ///< specs_ given (not read from the file)
+  bool given_ = false;                       ///< specs_ given (not read from the file)
   std::vector<double> dfx_prev_, dfy_prev_;  ///< previous forces on the non-system particles
   double driven_work_ = 0;                   ///< cumulative work of the driven particles on the system
 };

@@ -17,9 +17,10 @@ InteractionRange interaction_range(const Particles& p, bool capillary, const cap
 
 std::string periodic_length_too_small(double length, const InteractionRange& r) {
   if (length > r.need()) return {};
-  return fmt::format("a periodic box must be wider than twice the interaction range, 2 × (largest diameter {} + bridge reach "
-                     "{:.4g}) = {:.4g}, or a particle would meet a neighbour and its image at once",
-                     r.dmax, r.reach, r.need());
+  return fmt::format(
+      "a periodic box must be wider than twice the interaction range, 2 × (largest diameter {} + bridge reach "
+      "{:.4g}) = {:.4g}, or a particle would meet a neighbour and its image at once",
+      r.dmax, r.reach, r.need());
 }
 
 }  // namespace wetdem

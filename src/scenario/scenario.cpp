@@ -55,7 +55,9 @@ std::shared_ptr<const config::Registry> config_registry() {
   return r;
 }
 
-config::Tree config_tree() { return config::Tree(config_registry()); }
+config::Tree config_tree() {
+  return config::Tree(config_registry());
+}
 
 const std::vector<PhaseRecord>& Scenario::history() const {
   static const std::vector<PhaseRecord> none;
@@ -69,16 +71,24 @@ double Scenario::fill_sample(Sample& s, const Domain& dom) const {
   return nan;
 }
 
-double Scenario::driven_work() const { return std::numeric_limits<double>::quiet_NaN(); }
+double Scenario::driven_work() const {
+  return std::numeric_limits<double>::quiet_NaN();
+}
 
-double ScenarioReport::cell_width() const { return std::numeric_limits<double>::quiet_NaN(); }
+double ScenarioReport::cell_width() const {
+  return std::numeric_limits<double>::quiet_NaN();
+}
 
-const std::vector<ScenarioType>& scenario_types() { return registry(); }
+const std::vector<ScenarioType>& scenario_types() {
+  return registry();
+}
 
 void register_scenario(ScenarioType type) {
-  if (type.name.empty() || !type.make) throw RuntimeError("register_scenario: a scenario type needs a name and a factory");
+  if (type.name.empty() || !type.make)
+    throw RuntimeError("register_scenario: a scenario type needs a name and a factory");
   for (const ScenarioType& t : registry())
-    if (t.name == type.name) throw RuntimeError(fmt::format("register_scenario: scenario.type \"{}\" is registered already", type.name));
+    if (t.name == type.name)
+      throw RuntimeError(fmt::format("register_scenario: scenario.type \"{}\" is registered already", type.name));
   std::vector<ScenarioType> with = registry();
   with.push_back(type);
   std::shared_ptr<const config::Registry> keys;

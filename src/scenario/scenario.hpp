@@ -277,7 +277,8 @@ config::Tree config_tree();
 
 /// The scenario named by scenario.type, from its config (ScenarioType::resolve's result).
 /// Throws InputError for an unknown type.
-std::unique_ptr<Scenario> make_scenario(const std::string& type, const ScenarioContext& ctx, const std::any& config = {});
+std::unique_ptr<Scenario> make_scenario(const std::string& type, const ScenarioContext& ctx,
+                                        const std::any& config = {});
 
 /// The config of type T in `config` (for ScenarioType::make): T{} when it is empty (a
 /// SimConfig not built by resolve()); RuntimeError when it holds another type.

@@ -18,13 +18,13 @@ inline constexpr double kMaxRunSteps = 1e15;
 
 /// What every scenario is told besides its own section.
 struct ScenarioContext {
-  double dt = 0.02;     ///< time.dt
-  double t_end = 0;     ///< time.t_end (0: none)
+  double dt = 0.02;  ///< time.dt
+  double t_end = 0;  ///< time.t_end (0: none)
   MassScaling mass_scaling = MassScaling::d2;
-  double gravity = 0;   ///< g in simulation units along −y (0: off)
-  double cohesion_force = 0;  ///< F_c(0) of a pair of average disks (0 when dry): the cohesion number's scale
-  bool capillary = false;     ///< capillary.enabled: bridges reach beyond contact (a periodic box's size check)
-  capillary::Params bridge{}; ///< the bridge law (its rupture distance)
+  double gravity = 0;          ///< g in simulation units along −y (0: off)
+  double cohesion_force = 0;   ///< F_c(0) of a pair of average disks (0 when dry): the cohesion number's scale
+  bool capillary = false;      ///< capillary.enabled: bridges reach beyond contact (a periodic box's size check)
+  capillary::Params bridge{};  ///< the bridge law (its rupture distance)
 };
 
 }  // namespace wetdem

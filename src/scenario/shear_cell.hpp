@@ -55,7 +55,9 @@ double paper_period();
 /// The four walls; the value is the particle's `wall` index (Particles::wall).
 enum class WallId : std::int32_t { bottom = 0, top = 1, left = 2, right = 3 };
 inline constexpr int kNumWalls = 4;
-inline constexpr int index(WallId w) { return static_cast<int>(w); }
+inline constexpr int index(WallId w) {
+  return static_cast<int>(w);
+}
 const char* wall_name(WallId w);
 
 struct ShearCellGeometry {
@@ -67,14 +69,15 @@ struct ShearCellGeometry {
 /// Build the particle specs of the cell (system particles first, then walls
 /// bottom, top, left, right). `packing`: the system particles to place (shear_cell.packing,
 /// already checked) instead of the generated grid; null: generate them.
-std::vector<ParticleSpec> build_shear_cell(const ShearCellConfig& c, MassScaling mass_scaling, Rng& rng, ShearCellGeometry& geo,
-                                           const std::vector<ParticleSpec>* packing = nullptr);
+std::vector<ParticleSpec> build_shear_cell(const ShearCellConfig& c, MassScaling mass_scaling, Rng& rng,
+                                           ShearCellGeometry& geo, const std::vector<ParticleSpec>* packing = nullptr);
 
 /// Check the system particles of shear_cell.packing (read from `name`) against the cell
 /// of `c`: every row of group system, diameters in (0, min(10, ly/2)], every disk inside
 /// the walls' faces (x = ±lx/2, y = ±ly/2) up to an overlap of `max_overlap` of the smaller
 /// diameter (health.max_overlap), as a contact may be. Throws InputError naming the
 /// particle (its row), where it is and the limits.
-void check_packing(const std::vector<ParticleSpec>& specs, const ShearCellConfig& c, double max_overlap, const std::string& name);
+void check_packing(const std::vector<ParticleSpec>& specs, const ShearCellConfig& c, double max_overlap,
+                   const std::string& name);
 
 }  // namespace wetdem

@@ -5,7 +5,10 @@
 
 namespace wetdem {
 
-class ShearCellScenario final : public Scenario, public ScenarioCycles, public ScenarioExtension, public ScenarioReport {
+class ShearCellScenario final : public Scenario,
+                                public ScenarioCycles,
+                                public ScenarioExtension,
+                                public ScenarioReport {
  public:
   ShearCellScenario(const ScenarioContext& ctx, const ShearCellConfig& cfg) : ctx_(ctx), cfg_(cfg) {}
   /// With these system particles as its packing (a resume, which takes them from the

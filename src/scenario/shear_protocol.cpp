@@ -107,7 +107,9 @@ void ShearProtocol::start_phase(Phase ph, std::int64_t step, const std::string& 
   }
 }
 
-double ShearProtocol::h_at_phase(double phi) const { return 0.5 * lx_ * std::tan(clock_.alpha_m() * std::sin(phi)); }
+double ShearProtocol::h_at_phase(double phi) const {
+  return 0.5 * lx_ * std::tan(clock_.alpha_m() * std::sin(phi));
+}
 
 double ShearProtocol::hdot_at_phase(double phi) const {
   const double am = clock_.alpha_m();
@@ -183,7 +185,9 @@ double ShearProtocol::after_force(Particles& p, bool initial) {
   return ew;
 }
 
-double ShearProtocol::gap() const { return wall(WallId::top).base - wall(WallId::bottom).base - wall_d_; }
+double ShearProtocol::gap() const {
+  return wall(WallId::top).base - wall(WallId::bottom).base - wall_d_;
+}
 
 bool ShearProtocol::compress_sample(std::int64_t step, double ke_per_particle, double dt_since_last) {
   if (phase_ != Phase::compress) return false;
@@ -195,8 +199,10 @@ bool ShearProtocol::compress_sample(std::int64_t step, double ke_per_particle, d
                     std::fabs(top.pressure - p_init_) < p_tol_ * p_init_;
   hold_time_ = rest ? hold_time_ + dt_since_last : 0.0;
   std::string reason;
-  if (hold_time_ >= hold_needed_) reason = "at rest";
-  else if (t >= compress_max_time_) reason = fmt::format("compress_max_time = {} reached before rest", compress_max_time_);
+  if (hold_time_ >= hold_needed_)
+    reason = "at rest";
+  else if (t >= compress_max_time_)
+    reason = fmt::format("compress_max_time = {} reached before rest", compress_max_time_);
   if (reason.empty()) return false;
   Phase next = servo_max_ > 0 ? Phase::shear_servo : (fixed_max_ > 0 ? Phase::shear_fixed : Phase::measure);
   start_phase(next, step, reason);
@@ -238,7 +244,8 @@ bool ShearProtocol::cycle_end(std::int64_t step, double gap_mean, double p_stres
 }
 
 bool ShearProtocol::reopen() {
-  if (phase_ != Phase::done || history_.size() < 2 || history_[history_.size() - 2].phase != Phase::measure) return false;
+  if (phase_ != Phase::done || history_.size() < 2 || history_[history_.size() - 2].phase != Phase::measure)
+    return false;
   history_.pop_back();  // the done record
   PhaseRecord& m = history_.back();
   m.end_step = -1;
@@ -297,7 +304,8 @@ void ShearProtocol::state_fields(A& a, S& s, const ShearProtocol& built) {
   }
   a.field("phase", s.phase_);
   if constexpr (reads)
-    if (static_cast<std::int32_t>(s.phase_) < 0 || static_cast<std::int32_t>(s.phase_) > static_cast<std::int32_t>(Phase::free))
+    if (static_cast<std::int32_t>(s.phase_) < 0 ||
+        static_cast<std::int32_t>(s.phase_) > static_cast<std::int32_t>(Phase::free))
       a.bad("phase", "is not a phase");
   std::int64_t shear_start = s.clock_.shear_start();
   a.field("shear_start", shear_start);
@@ -311,7 +319,9 @@ void ShearProtocol::state_fields(A& a, S& s, const ShearProtocol& built) {
   phase_history_fields(a, s.history_);
 }
 
-void ShearProtocol::save(io::FieldWriter& w) const { state_fields(w, *this, *this); }
+void ShearProtocol::save(io::FieldWriter& w) const {
+  state_fields(w, *this, *this);
+}
 
 void ShearProtocol::load(io::FieldReader& r) {
   ShearProtocol s = *this;  // parse into a copy: *this changes only if all of it is good

@@ -105,7 +105,7 @@ class ShearProtocol {
 
   const CycleClock& clock() const { return clock_; }
   Phase phase() const { return phase_; }
-  double gap() const;   ///< C_top − C_bot − wall_d (interior height)
+  double gap() const;  ///< C_top − C_bot − wall_d (interior height)
   double area() const { return lx_ * gap(); }
   double lx() const { return lx_; }
   double p_init() const { return p_init_; }

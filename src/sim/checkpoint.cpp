@@ -153,16 +153,20 @@ void pair_list_fields(A& a, L& l) {
   a.field("n_spill", l.n_spill);
 }
 
-void save_pair_list(io::FieldWriter& w, const PairList& l) { pair_list_fields(w, l); }
+void save_pair_list(io::FieldWriter& w, const PairList& l) {
+  pair_list_fields(w, l);
+}
 
 /// Reads and checks a pair list of a system of `n` particles.
 PairList load_pair_list(io::FieldReader& r, std::size_t n) {
   PairList l;
   pair_list_fields(r, l);
   const std::size_t np = l.i.size();
-  for (const auto* v : {&l.dsum_half, &l.m_red, &l.cap_d, &l.cap_f0, &l.cap_k, &l.s_max, &l.ec_smax, &l.xi, &l.fdn, &l.fdt})
+  for (const auto* v :
+       {&l.dsum_half, &l.m_red, &l.cap_d, &l.cap_f0, &l.cap_k, &l.s_max, &l.ec_smax, &l.xi, &l.fdn, &l.fdt})
     if (v->size() != np) throw InputError("checkpoint: inconsistent pair arrays");
-  if (l.j.size() != np || l.flags.size() != np || l.spill_slot.size() != np) throw InputError("checkpoint: inconsistent pair arrays");
+  if (l.j.size() != np || l.flags.size() != np || l.spill_slot.size() != np)
+    throw InputError("checkpoint: inconsistent pair arrays");
   for (std::size_t q = 0; q < np; ++q)
     if (l.i[q] < 0 || l.j[q] < 0 || static_cast<std::size_t>(l.i[q]) >= n || static_cast<std::size_t>(l.j[q]) >= n)
       throw InputError("checkpoint: pair list refers to particles that do not exist");
@@ -222,7 +226,8 @@ struct CheckpointIO {
     if (p.group.size() != n || p.wall.size() != n || p.id.size() != n || ns > n)
       throw InputError("checkpoint: inconsistent particle arrays (corrupted)");
     for (const Group g : p.group)
-      if (g != Group::system && g != Group::fixed && g != Group::driven) throw InputError("checkpoint: unknown particle group (corrupted)");
+      if (g != Group::system && g != Group::fixed && g != Group::driven)
+        throw InputError("checkpoint: unknown particle group (corrupted)");
     p.n_system = static_cast<std::size_t>(ns);
     return p;
   }
@@ -267,8 +272,10 @@ struct CheckpointIO {
     Particles p = read_particles(r);
     const std::size_t n = p.size();
     if (n != s.p_.size() || p.n_system != s.p_.n_system)
-      throw InputError(fmt::format("checkpoint: it holds {} particles ({} system), the run's config builds {} ({} system): "
-                                   "it belongs to another run", n, p.n_system, s.p_.size(), s.p_.n_system));
+      throw InputError(
+          fmt::format("checkpoint: it holds {} particles ({} system), the run's config builds {} ({} system): "
+                      "it belongs to another run",
+                      n, p.n_system, s.p_.size(), s.p_.n_system));
     PairList l = load_pair_list(r, n);
     std::vector<double> rx, ry;
     double travel = 0;
@@ -282,8 +289,10 @@ struct CheckpointIO {
     r.section("scenario");
     const auto type = r.get<std::string>("type");
     if (type != s.scen_->type())
-      throw InputError(fmt::format("checkpoint: it holds a \"{}\" scenario, the run's config builds \"{}\": it belongs to "
-                                   "another run", type, s.scen_->type()));
+      throw InputError(
+          fmt::format("checkpoint: it holds a \"{}\" scenario, the run's config builds \"{}\": it belongs to "
+                      "another run",
+                      type, s.scen_->type()));
     std::unique_ptr<Scenario> scen = s.scen_->clone();
     scen->load(r);
     CycleStats::State cst;
@@ -379,26 +388,31 @@ constexpr std::size_t kHead = 8 + 4 + 4 + 8;  // magic, version, reserved, paylo
 /// Read and verify the whole file; returns the payload.
 std::string read_verified(const std::string& path) {
   if (!io::file_exists(path))
-    throw InputError(fmt::format("no checkpoint at '{}': nothing to resume (a run writes one every checkpoint.every steps, "
-                                 "on SIGINT/SIGTERM and at its end)", path));
+    throw InputError(
+        fmt::format("no checkpoint at '{}': nothing to resume (a run writes one every checkpoint.every steps, "
+                    "on SIGINT/SIGTERM and at its end)",
+                    path));
   const std::string f = io::read_file(path);
   if (f.size() < 8 || std::memcmp(f.data(), kMagic, 8) != 0)
-    throw InputError(fmt::format("'{}' is not a wetdem checkpoint (it does not start with \"WETDEMCK\"); refusing to load it",
-                                 path));
+    throw InputError(fmt::format(
+        "'{}' is not a wetdem checkpoint (it does not start with \"WETDEMCK\"); refusing to load it", path));
   if (f.size() < kHead + 8)
-    throw InputError(fmt::format("checkpoint '{}' is truncated ({} bytes, shorter than its header); refusing to load it",
-                                 path, f.size()));
+    throw InputError(fmt::format(
+        "checkpoint '{}' is truncated ({} bytes, shorter than its header); refusing to load it", path, f.size()));
   std::uint32_t version;
   std::memcpy(&version, f.data() + 8, 4);
   if (version != kCheckpointVersion)
-    throw InputError(fmt::format("'{}' is a version-{} checkpoint; this wetdem ({}) reads version {} only (the supported "
-                                 "one): resume it with the wetdem that wrote it, or start the run again", path, version,
-                                 WETDEM_VERSION, kCheckpointVersion));
+    throw InputError(
+        fmt::format("'{}' is a version-{} checkpoint; this wetdem ({}) reads version {} only (the supported "
+                    "one): resume it with the wetdem that wrote it, or start the run again",
+                    path, version, WETDEM_VERSION, kCheckpointVersion));
   std::uint64_t size;
   std::memcpy(&size, f.data() + 16, 8);
   if (size != f.size() - kHead - 8)
-    throw InputError(fmt::format("checkpoint '{}' is truncated or corrupted ({} payload bytes announced, {} present); "
-                                 "refusing to load it", path, size, f.size() - kHead - 8));
+    throw InputError(
+        fmt::format("checkpoint '{}' is truncated or corrupted ({} payload bytes announced, {} present); "
+                    "refusing to load it",
+                    path, size, f.size() - kHead - 8));
   std::uint64_t sum;
   std::memcpy(&sum, f.data() + kHead + size, 8);
   Fnv1a h;

@@ -22,10 +22,11 @@ namespace wetdem {
 
 class Simulation;
 
-inline constexpr std::uint32_t kCheckpointVersion = 7;  // 2: pair rupture energies, spill pairs, header checksum; 3: block_rows;
-                                                        // 4: named, typed fields (io/binio.hpp FieldWriter); 5: run_id;
-                                                        // 6: e_bf (bridges formed apart), Lees–Edwards; 7: at_end and the stream
-                                                        // lengths before the end-only rows (extension), driven_work
+inline constexpr std::uint32_t kCheckpointVersion =
+    7;  // 2: pair rupture energies, spill pairs, header checksum; 3: block_rows;
+        // 4: named, typed fields (io/binio.hpp FieldWriter); 5: run_id;
+        // 6: e_bf (bridges formed apart), Lees–Edwards; 7: at_end and the stream
+        // lengths before the end-only rows (extension), driven_work
 
 /// What the runner stores next to the simulation state.
 struct RunnerState {

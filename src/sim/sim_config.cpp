@@ -10,8 +10,8 @@
 #include <string_view>
 #include <utility>
 
-#include "core/error.hpp"
 #include "contact/laws/capillary.hpp"
+#include "core/error.hpp"
 #include "core/units.hpp"
 #include "io/files.hpp"
 #include "io/h5md.hpp"
@@ -20,7 +20,9 @@
 
 namespace wetdem {
 
-double SimConfig::paper_period() { return wetdem::paper_period(); }
+double SimConfig::paper_period() {
+  return wetdem::paper_period();
+}
 
 namespace {
 
@@ -64,30 +66,27 @@ void resolve_laws(const config::Tree& t, SimConfig& c) {
                                             {"paper_corrected", capillary::Rupture::paper_corrected},
                                             {"lian", capillary::Rupture::lian}});
   b.formation = model_of<capillary::Formation>(
-      t, "capillary.formation", {{"contact", capillary::Formation::contact}, {"distance", capillary::Formation::distance}});
+      t, "capillary.formation",
+      {{"contact", capillary::Formation::contact}, {"distance", capillary::Formation::distance}});
 }
 
 /// Refuse (InputError) a key that only another scenario reads, set to a value other than
 /// its default: it would do nothing in this run. A key at its default passes, as every key
 /// of a config.toml that wetdem wrote is (it renders all of them).
 void refuse_other_scenarios_keys(const config::Tree& t, const std::string& scenario) {
-  // the sections each built-in scenario alone reads
-  static const std::array<std::pair<const char*, const char*>, 6> owner = {{{"shear_cell", "shear_cell"},
-                                                                           {"walls", "shear_cell"},
-                                                                           {"protocol", "shear_cell"},
-                                                                           {"particles", "particles"},
-                                                                           {"domain", "particles"},
-                                                                           {"lees_edwards", "lees_edwards"}}};
+  // the keys each registered scenario declares are read by it alone
   for (const auto& [key, v] : t.values()) {
-    const std::string section = key.substr(0, key.find('.'));
-    for (const auto& [sec, scen] : owner) {
-      if (section != sec || scenario == scen) continue;
-      const config::KeyDef* def = t.registry().find(key);
-      if (def && config::value_to_string(def->def) == config::value_to_string(v.value)) continue;
-      throw InputError(fmt::format("{} ({}) = {}: [{}] is read only by scenario.type = \"{}\", and this run's is \"{}\": the key "
-                                   "would do nothing; remove it (or leave it at its default, {})",
-                                   key, v.origin, io::shortened(config::value_to_string(v.value)), sec, scen, scenario,
-                                   def ? config::value_to_string(def->def) : "none"));
+    for (const ScenarioType& other : scenario_types()) {
+      if (other.name == scenario) continue;
+      for (const config::KeyBlock& block : other.keys)
+        for (const config::KeyDef& def : block.keys) {
+          if (def.key != key || config::value_to_string(def.def) == config::value_to_string(v.value)) continue;
+          throw InputError(
+              fmt::format("{} ({}) = {}: [{}] is read only by scenario.type = \"{}\", and this run's is \"{}\": "
+                          "the key would do nothing; remove it (or leave it at its default, {})",
+                          key, v.origin, io::shortened(config::value_to_string(v.value)), key.substr(0, key.find('.')),
+                          other.name, scenario, config::value_to_string(def.def)));
+        }
     }
   }
 }
@@ -130,9 +129,10 @@ SimConfig resolve(const config::Tree& t) {
   c.vtk_encoding = t.get_string("output.vtk_encoding");
   c.h5md = t.get_bool("output.h5md");
   if (c.h5md && !h5md_available())
-    throw InputError(fmt::format("output.h5md ({}) = true is not allowed by this build: it was built without HDF5; allowed: false. "
-                                 "Install libhdf5-dev and rebuild (CMake finds it), or leave output.h5md at false",
-                                 t.origin("output.h5md")));
+    throw InputError(
+        fmt::format("output.h5md ({}) = true is not allowed by this build: it was built without HDF5; allowed: false. "
+                    "Install libhdf5-dev and rebuild (CMake finds it), or leave output.h5md at false",
+                    t.origin("output.h5md")));
   c.gsd = t.get_bool("output.gsd");
   c.final_snapshot = t.get_bool("output.final_snapshot");
   c.progress = t.get_bool("output.progress");
@@ -146,8 +146,9 @@ SimConfig resolve(const config::Tree& t) {
 
   // ---- bounds that involve the time step ----
   if (c.t_end / c.dt > kMaxRunSteps)
-    throw InputError(fmt::format("{} = {} is {:.3g} time steps of time.dt = {}: allowed at most {:.0e} steps (time.t_end ≤ {:.6g})",
-                                 where("time.t_end"), c.t_end, c.t_end / c.dt, c.dt, kMaxRunSteps, kMaxRunSteps * c.dt));
+    throw InputError(
+        fmt::format("{} = {} is {:.3g} time steps of time.dt = {}: allowed at most {:.0e} steps (time.t_end ≤ {:.6g})",
+                    where("time.t_end"), c.t_end, c.t_end / c.dt, c.dt, kMaxRunSteps, kMaxRunSteps * c.dt));
 
   // ---- the scenario: its registry entry fills and checks its config (an unknown type is
   // refused, naming the registered ones) ----
@@ -171,7 +172,8 @@ SimConfig resolve(const config::Tree& t) {
 config::Resolved resolved_extras(const SimConfig& c) {
   config::Resolved r;
   if (c.mu_derived)
-    r.derived["material.mu"] = {c.mu, c.capillary ? "capillary.enabled = true -> μ_wet = 0.25" : "capillary.enabled = false -> μ_dry = 0.29"};
+    r.derived["material.mu"] = {
+        c.mu, c.capillary ? "capillary.enabled = true -> μ_wet = 0.25" : "capillary.enabled = false -> μ_dry = 0.29"};
   auto f = [](double v) { return fmt::format("{:.10g}", v); };
   r.info.push_back({"kn_sim (simulation units)", f(c.law.normal.kn)});
   r.info.push_back({"kt_sim", f(c.law.tangential.kt)});
@@ -183,7 +185,8 @@ config::Resolved resolved_extras(const SimConfig& c) {
   r.info.push_back({"sigma_sim (surface tension, simulation units)", f(c.sigma_sim)});
   r.info.push_back({"F_c(0) for d = 1 (simulation units)", f(capillary::force_at_contact(1.0, c.law.bridge))});
   r.info.push_back({"S_max for d = 1", f(capillary::s_max(1.0, c.law.bridge))});
-  r.info.push_back({"E_c(S_max) for d = 1", f(capillary::energy(capillary::s_max(1.0, c.law.bridge), 1.0, c.law.bridge))});
+  r.info.push_back(
+      {"E_c(S_max) for d = 1", f(capillary::energy(capillary::s_max(1.0, c.law.bridge), 1.0, c.law.bridge))});
   r.info.push_back({"g_sim (simulation units, if gravity on)", f(units::g_sim(c.kn_paper))});
   r.info.push_back({"paper period T (τc)", f(SimConfig::paper_period())});
   return r;

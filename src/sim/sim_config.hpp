@@ -9,8 +9,8 @@
 #include <string>
 
 #include "contact/force_params.hpp"
-#include "io/config.hpp"
 #include "core/error.hpp"
+#include "io/config.hpp"
 #include "scenario/scenario_config.hpp"
 #include "state/particles.hpp"
 
@@ -61,10 +61,10 @@ struct SimConfig {
   /// material.slip_rule, material.friction_normal, capillary.rupture, capillary.formation):
   /// what the force pass reads, as it is (ForceParams::law).
   contact::PairLaws law;
-  double g_sim = 0;        ///< gravity in simulation units (0 when off)
-  double sigma_sim = 0;    ///< surface tension in simulation units
-  double tau_c_s = 0;      ///< τc in seconds
-  double mass_kg = 0;      ///< m̄ in kg
+  double g_sim = 0;      ///< gravity in simulation units (0 when off)
+  double sigma_sim = 0;  ///< surface tension in simulation units
+  double tau_c_s = 0;    ///< τc in seconds
+  double mass_kg = 0;    ///< m̄ in kg
   bool mu_derived = false;
 
   /// Paper protocol values used to say whether a run is shortened.

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <numbers>
+#include <numeric>
 
 #include "contact/laws/capillary.hpp"
 #include "core/error.hpp"
@@ -20,7 +20,12 @@ namespace wetdem {
 
 namespace {
 ScenarioContext context_of(const SimConfig& c) {
-  return {c.dt, c.t_end, c.mass_scaling, c.g_sim, c.capillary ? capillary::force_at_contact(1.0, c.law.bridge) : 0.0, c.capillary,
+  return {c.dt,
+          c.t_end,
+          c.mass_scaling,
+          c.g_sim,
+          c.capillary ? capillary::force_at_contact(1.0, c.law.bridge) : 0.0,
+          c.capillary,
           c.law.bridge};
 }
 
@@ -35,7 +40,8 @@ std::string diameter_source(const SimConfig& c) {
 std::unique_ptr<Scenario> scenario_with(const SimConfig& c, const std::vector<ParticleSpec>& specs) {
   const ScenarioType& type = scenario_type(c.scenario);
   if (!type.with_particles)
-    throw RuntimeError(fmt::format("scenario.type = \"{}\" makes its own particles: it cannot be given them", c.scenario));
+    throw RuntimeError(
+        fmt::format("scenario.type = \"{}\" makes its own particles: it cannot be given them", c.scenario));
   return type.with_particles(context_of(c), c.scenario_config, specs);
 }
 }  // namespace
@@ -74,7 +80,8 @@ void Simulation::setup() {
     const double inertia = p_.m[k] * p_.d[k] * p_.d[k] / 8.0;
     if (!(std::isnormal(p_.m[k]) && std::isnormal(inertia) && std::isnormal(p_.inv_m[k]) && std::isnormal(p_.inv_I[k])))
       throw InputError(fmt::format(
-          "{}: particle id {} has d = {}, whose mass ({}, ∝ d{}) or moment of inertia ({}) is not representable as a double: "
+          "{}: particle id {} has d = {}, whose mass ({}, ∝ d{}) or moment of inertia ({}) is not representable as a "
+          "double: "
           "diameters are in units of the mean diameter d̄ (about 1); allowed {:g} ≤ d ≤ {:g} — check the units",
           diameter_source(cfg_), p_.id[k], p_.d[k], p_.m[k], cfg_.mass_scaling == MassScaling::d2 ? "²" : "³", inertia,
           kMinDiameter, kMaxDiameter));
@@ -87,16 +94,18 @@ void Simulation::setup() {
     const double mred = std::min(0.5 * msys, msys / (msys + 1.0));
     const double tmin = std::numbers::pi / std::sqrt(cfg_.law.normal.kn / mred);
     if (cfg_.dt > 0.1 * tmin)
-      throw InputError(fmt::format("time.dt = {} is too large for the stiffest pair (undamped collision time {:.4g}): "
-                                   "allowed time.dt ≤ {:.4g} (a tenth of it; the paper uses 1/50)",
-                                   cfg_.dt, tmin, 0.1 * tmin));
+      throw InputError(
+          fmt::format("time.dt = {} is too large for the stiffest pair (undamped collision time {:.4g}): "
+                      "allowed time.dt ≤ {:.4g} (a tenth of it; the paper uses 1/50)",
+                      cfg_.dt, tmin, 0.1 * tmin));
   }
 
   nb_ = NeighborBuilder(cfg_.skin, cfg_.sort);
   scen_->attach(p_);
   if (const CycleClock* clk = clock()) {
     stats_.configure(static_cast<int>(cfg_.alpha_bins), clk->amplitude());
-    d2_steps_ = std::max<std::int64_t>(1, std::llround(cfg_.d2min_interval * static_cast<double>(clk->steps_per_cycle())));
+    d2_steps_ =
+        std::max<std::int64_t>(1, std::llround(cfg_.d2min_interval * static_cast<double>(clk->steps_per_cycle())));
   }
   end_step_ = scen_->end_step();
   // system slots in id order (D²min, snapshots)
@@ -107,7 +116,8 @@ void Simulation::setup() {
   for (std::size_t k = 0; k < p_.n_system; ++k) ids.push_back(p_.id[k]);
   std::sort(ids.begin(), ids.end());
   id_of_slot_ = ids;
-  for (std::size_t s = 0; s < ids.size(); ++s) slot_of_id_[static_cast<std::size_t>(ids[s])] = static_cast<std::int32_t>(s);
+  for (std::size_t s = 0; s < ids.size(); ++s)
+    slot_of_id_[static_cast<std::size_t>(ids[s])] = static_cast<std::int32_t>(s);
 
   rebuild();
   initial_forces();
@@ -334,9 +344,10 @@ void Simulation::check_health(bool dynamics) const {
   for (std::size_t k = 0; k < p_.n_system; ++k) {
     if (!std::isfinite(p_.x[k]) || !std::isfinite(p_.y[k]) || !std::isfinite(p_.vx[k]) || !std::isfinite(p_.vy[k]) ||
         !std::isfinite(p_.omega[k]))
-      throw HealthError(fmt::format("step {} (t = {:.6g}): particle id {} has a non-finite state (x = {}, y = {}, vx = {}, "
-                                    "vy = {}, omega = {}): the integration blew up; reduce time.dt (now {})",
-                                    step_, t, p_.id[k], p_.x[k], p_.y[k], p_.vx[k], p_.vy[k], p_.omega[k], cfg_.dt));
+      throw HealthError(
+          fmt::format("step {} (t = {:.6g}): particle id {} has a non-finite state (x = {}, y = {}, vx = {}, "
+                      "vy = {}, omega = {}): the integration blew up; reduce time.dt (now {})",
+                      step_, t, p_.id[k], p_.x[k], p_.y[k], p_.vx[k], p_.vy[k], p_.omega[k], cfg_.dt));
   }
   if (dynamics) check_dynamics(t);
   for (std::size_t q = 0; q < pl_.size(); ++q) {
@@ -347,10 +358,11 @@ void Simulation::check_health(bool dynamics) const {
     const double ov = pl_.dsum_half[q] - std::sqrt(dx * dx + dy * dy);
     const double dmin = std::min(p_.d[i], p_.d[j]);
     if (ov > cfg_.max_overlap * dmin)
-      throw HealthError(fmt::format("step {} (t = {:.6g}): particles id {} and id {} at ({:.4g}, {:.4g}) overlap by {:.4g}, "
-                                    "{:.3g} of the smaller diameter (limit health.max_overlap = {}): the forces are too "
-                                    "large for the spring; lower protocol.p_init or time.dt, or raise health.max_overlap",
-                                    step_, t, p_.id[i], p_.id[j], p_.x[i], p_.y[i], ov, ov / dmin, cfg_.max_overlap));
+      throw HealthError(
+          fmt::format("step {} (t = {:.6g}): particles id {} and id {} at ({:.4g}, {:.4g}) overlap by {:.4g}, "
+                      "{:.3g} of the smaller diameter (limit health.max_overlap = {}): the forces are too "
+                      "large for the spring; lower protocol.p_init or time.dt, or raise health.max_overlap",
+                      step_, t, p_.id[i], p_.id[j], p_.x[i], p_.y[i], ov, ov / dmin, cfg_.max_overlap));
   }
   const std::string why = scen_->check_health(p_, step_, t);
   if (!why.empty()) throw HealthError(why);
@@ -373,10 +385,11 @@ void Simulation::check_dynamics(double t) const {
     }
     const double step_len = worst * cfg_.dt;
     if (!(step_len <= lim))
-      throw HealthError(fmt::format("step {} (t = {:.6g}): particle id {} moves {:.4g} per step (speed {:.4g} × time.dt {}), "
-                                    "more than half the Verlet skin (neighbor.skin / 2 = {}): it can pass through a neighbour "
-                                    "between two neighbour-list builds; lower time.dt or the speeds, or raise neighbor.skin",
-                                    step_, t, p_.id[kw], step_len, worst, cfg_.dt, lim));
+      throw HealthError(
+          fmt::format("step {} (t = {:.6g}): particle id {} moves {:.4g} per step (speed {:.4g} × time.dt {}), "
+                      "more than half the Verlet skin (neighbor.skin / 2 = {}): it can pass through a neighbour "
+                      "between two neighbour-list builds; lower time.dt or the speeds, or raise neighbor.skin",
+                      step_, t, p_.id[kw], step_len, worst, cfg_.dt, lim));
   }
   // Energies: a diameter or velocity so large that a mass or an energy is no longer a finite
   // number makes every later number meaningless.
@@ -393,18 +406,24 @@ void Simulation::check_dynamics(double t) const {
       ek += e;
     }
     if (kbad < p_.n_system)
-      throw HealthError(fmt::format("step {} (t = {:.6g}): particle id {} (d = {}, m = {}, vx = {}, vy = {}, omega = {}) has a "
-                                    "kinetic energy or mass that is not a finite number: the diameters or velocities are "
-                                    "beyond what double precision holds; check the input (particles.file, the shear cell's "
-                                    "diameters)", step_, t, p_.id[kbad], p_.d[kbad], p_.m[kbad], p_.vx[kbad], p_.vy[kbad],
-                                    p_.omega[kbad]));
-    const std::pair<const char*, double> channels[] = {
-        {"kinetic energy", ek},       {"wall work e_w", ledger_.e_w},         {"bridge rupture e_bb", ledger_.e_bb},
-        {"normal damping", ledger_.damp_n}, {"tangential damping", ledger_.damp_t}, {"Coulomb slip", ledger_.slip}};
+      throw HealthError(
+          fmt::format("step {} (t = {:.6g}): particle id {} (d = {}, m = {}, vx = {}, vy = {}, omega = {}) has a "
+                      "kinetic energy or mass that is not a finite number: the diameters or velocities are "
+                      "beyond what double precision holds; check the input (particles.file, the shear cell's "
+                      "diameters)",
+                      step_, t, p_.id[kbad], p_.d[kbad], p_.m[kbad], p_.vx[kbad], p_.vy[kbad], p_.omega[kbad]));
+    const std::pair<const char*, double> channels[] = {{"kinetic energy", ek},
+                                                       {"wall work e_w", ledger_.e_w},
+                                                       {"bridge rupture e_bb", ledger_.e_bb},
+                                                       {"normal damping", ledger_.damp_n},
+                                                       {"tangential damping", ledger_.damp_t},
+                                                       {"Coulomb slip", ledger_.slip}};
     for (const auto& [name, v] : channels)
       if (!std::isfinite(v))
-        throw HealthError(fmt::format("step {} (t = {:.6g}): the energy ledger's {} is {}: the integration blew up; reduce "
-                                      "time.dt (now {})", step_, t, name, v, cfg_.dt));
+        throw HealthError(
+            fmt::format("step {} (t = {:.6g}): the energy ledger's {} is {}: the integration blew up; reduce "
+                        "time.dt (now {})",
+                        step_, t, name, v, cfg_.dt));
   }
 }
 

@@ -34,7 +34,6 @@
 #include "neighbor/domain.hpp"
 #include "neighbor/pair_list.hpp"
 #include "scenario/scenario.hpp"
-#include "scenario/scenario.hpp"
 #include "sim/sim_config.hpp"
 #include "state/particles.hpp"
 

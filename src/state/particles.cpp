@@ -6,9 +6,12 @@ namespace wetdem {
 
 const char* group_name(Group g) {
   switch (g) {
-    case Group::system: return "system";
-    case Group::fixed: return "fixed";
-    case Group::driven: return "driven";
+    case Group::system:
+      return "system";
+    case Group::fixed:
+      return "fixed";
+    case Group::driven:
+      return "driven";
   }
   return "?";
 }

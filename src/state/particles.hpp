@@ -21,7 +21,7 @@ const char* group_name(Group g);
 struct Particles {
   // hot state
   std::vector<double> x, y, vx, vy, omega;  ///< position, velocity, spin ω (counter-clockwise)
-  std::vector<double> fx, fy, tq;       ///< force and torque (for walls: force of the system on them)
+  std::vector<double> fx, fy, tq;           ///< force and torque (for walls: force of the system on them)
   // per-particle constants
   std::vector<double> d;      ///< diameter
   std::vector<double> m;      ///< mass (non-system: the m̄ = 1 of the reduced-mass rule)

@@ -56,7 +56,7 @@ class SignalScope {
 
  private:
   static constexpr int kSigs[3] = {SIGINT, SIGTERM, SIGHUP};
-  struct sigaction old_[3] {};
+  struct sigaction old_[3]{};
 };
 
 struct Running {
@@ -159,7 +159,8 @@ std::vector<JobResult> run_jobs(const std::vector<Job>& jobs, const PoolOptions&
     // forward every new signal to the children; start nothing after one
     if (g_signal_count != forwarded) {
       forwarded = g_signal_count;
-      if (forwarded == 1) say(fmt::format("signal {}: stopping the running runs (they write a checkpoint)", static_cast<int>(g_signal)));
+      if (forwarded == 1)
+        say(fmt::format("signal {}: stopping the running runs (they write a checkpoint)", static_cast<int>(g_signal)));
       // the runner checkpoints on SIGINT/SIGTERM only: a SIGHUP (terminal closed) goes on as SIGTERM
       const int fwd = g_signal == SIGINT ? SIGINT : SIGTERM;
       for (const auto& r : running) ::kill(r.pid, fwd);
@@ -194,7 +195,8 @@ std::vector<JobResult> run_jobs(const std::vector<Job>& jobs, const PoolOptions&
       const std::string st = summary_status(r.job->dir);
       if (r.action == Action::resume && (rc == 1 || rc == 2) && st != "complete" && st != "failed" && !g_signal) {
         // a checkpoint that cannot be continued (corrupt, from another version): start over
-        say(fmt::format("{}: could not resume (exit {}; see {}/run.log): starting it clean", r.job->name, rc, r.job->dir));
+        say(fmt::format("{}: could not resume (exit {}; see {}/run.log): starting it clean", r.job->name, rc,
+                        r.job->dir));
         queue.emplace_front(r.job, Action::fresh);
         continue;
       }
@@ -206,15 +208,21 @@ std::vector<JobResult> run_jobs(const std::vector<Job>& jobs, const PoolOptions&
       res.seconds = secs;
       results.push_back(res);
       std::string verb, what;
-      if (rc == 0 && st == "complete") verb = "done", what = fmt::format("complete in {:.1f} s", secs);
+      if (rc == 0 && st == "complete")
+        verb = "done", what = fmt::format("complete in {:.1f} s", secs);
       else if (rc > 128 && rc < 160 && g_signal)
-        verb = "stop", what = fmt::format("stopped by signal {} after {:.1f} s (a later sweep resumes it)", rc - 128, secs);
+        verb = "stop",
+        what = fmt::format("stopped by signal {} after {:.1f} s (a later sweep resumes it)", rc - 128, secs);
       else if (rc > 128 && rc < 160)
-        verb = "FAIL", what = fmt::format("killed by signal {} after {:.1f} s (out of memory?); a later sweep resumes it from its "
-                                          "last checkpoint, if any", rc - 128, secs);
-      else verb = "FAIL", what = fmt::format("failed (exit {}, status '{}'; see {}/run.log)", rc, st.empty() ? "none" : st, r.job->dir);
-      say(fmt::format("[{:>{}}/{}] {:<6} {} {}  ({}/{} of this {})", r.job->index + 1, width, opt.total, verb, r.job->name, what, done,
-                      todo, opt.label.empty() ? "sweep" : "rank"));
+        verb = "FAIL", what = fmt::format(
+                           "killed by signal {} after {:.1f} s (out of memory?); a later sweep resumes it from its "
+                           "last checkpoint, if any",
+                           rc - 128, secs);
+      else
+        verb = "FAIL",
+        what = fmt::format("failed (exit {}, status '{}'; see {}/run.log)", rc, st.empty() ? "none" : st, r.job->dir);
+      say(fmt::format("[{:>{}}/{}] {:<6} {} {}  ({}/{} of this {})", r.job->index + 1, width, opt.total, verb,
+                      r.job->name, what, done, todo, opt.label.empty() ? "sweep" : "rank"));
     }
     if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }

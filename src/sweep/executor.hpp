@@ -28,17 +28,17 @@ struct Job {
 
 struct JobResult {
   std::size_t index = 0;
-  int exit_code = 0;       ///< of the last child (0 for skipped jobs)
-  std::string status;      ///< summary.json status afterwards ("" if none)
+  int exit_code = 0;   ///< of the last child (0 for skipped jobs)
+  std::string status;  ///< summary.json status afterwards ("" if none)
   double seconds = 0;
 };
 
 struct PoolOptions {
   int jobs = 1;
   bool quiet = false;
-  std::string exe;         ///< the wetdem binary
-  std::string label;       ///< prefix of progress lines ("rank 1: ")
-  std::size_t total = 0;   ///< runs in the whole sweep (for "[k/N]")
+  std::string exe;        ///< the wetdem binary
+  std::string label;      ///< prefix of progress lines ("rank 1: ")
+  std::size_t total = 0;  ///< runs in the whole sweep (for "[k/N]")
 };
 
 /// Execute the jobs that are not skip, `jobs` at a time. Returns one result per job

@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/error.hpp"
@@ -67,7 +67,8 @@ MpiSession::MpiSession() {
   if (n > 1)
     throw InputError(fmt::format(
         "started by an MPI launcher with {} ranks, but this wetdem was built without MPI, so every rank would run the "
-        "whole sweep into the same directory. Rebuild with MPI (apt install libopenmpi-dev; cmake -DWETDEM_MPI=ON) or run "
+        "whole sweep into the same directory. Rebuild with MPI (apt install libopenmpi-dev; cmake -DWETDEM_MPI=ON) or "
+        "run "
         "on one machine with `wetdem sweep SWEEP.toml --jobs N`",
         n));
 #endif

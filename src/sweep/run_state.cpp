@@ -88,9 +88,12 @@ class FlattenSax : public nlohmann::json_sax<nlohmann::json> {
 
 const char* action_name(Action a) {
   switch (a) {
-    case Action::skip: return "skip";
-    case Action::resume: return "resume";
-    case Action::fresh: return "start";
+    case Action::skip:
+      return "skip";
+    case Action::resume:
+      return "resume";
+    case Action::fresh:
+      return "start";
   }
   return "?";
 }
@@ -139,7 +142,8 @@ Decision decide(const RunDirInfo& info) {
     return {Action::skip, "failed a health check before (remove the directory to retry)"};
   const std::string was = info.summary_status == "failed" ? "an output could not be written" : info.summary_status;
   if (info.checkpoint) return {Action::resume, was.empty() ? "has a checkpoint" : was};
-  return {Action::fresh, was.empty() ? "stopped before its first checkpoint: started clean" : was + ", no checkpoint: started clean"};
+  return {Action::fresh,
+          was.empty() ? "stopped before its first checkpoint: started clean" : was + ", no checkpoint: started clean"};
 }
 
 }  // namespace wetdem::sweep

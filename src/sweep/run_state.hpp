@@ -41,6 +41,8 @@ std::map<std::string, std::string> flatten_json(const std::string& text);
 
 /// A top-level field of RUN/summary.json ("" when missing or unreadable).
 std::string summary_field(const std::string& dir, const std::string& key);
-inline std::string summary_status(const std::string& dir) { return summary_field(dir, "status"); }
+inline std::string summary_status(const std::string& dir) {
+  return summary_field(dir, "status");
+}
 
 }  // namespace wetdem::sweep

@@ -39,7 +39,8 @@ class DirLock {
     if (fd_ < 0) throw InputError(fmt::format("cannot create the lock file '{}'", path));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
-      throw InputError(fmt::format("another `wetdem sweep` is using '{}' (it holds {}); wait for it or use another --out", dir, path));
+      throw InputError(fmt::format(
+          "another `wetdem sweep` is using '{}' (it holds {}); wait for it or use another --out", dir, path));
     }
   }
   ~DirLock() {
@@ -57,8 +58,8 @@ class DirLock {
 std::string pack(std::size_t total, const std::vector<Job>& jobs) {
   std::string s = fmt::format("{}\n{}\n", total, jobs.size());
   for (const auto& j : jobs) {
-    s += fmt::format("{} {} {} {} {} {}\n", j.index, static_cast<int>(j.action), j.name.size(), j.dir.size(), j.config_text.size(),
-                     j.why.size());
+    s += fmt::format("{} {} {} {} {} {}\n", j.index, static_cast<int>(j.action), j.name.size(), j.dir.size(),
+                     j.config_text.size(), j.why.size());
     s += j.name + j.dir + j.config_text + j.why;
   }
   return s;
@@ -99,8 +100,8 @@ std::vector<Job> unpack(const std::string& s, std::size_t* total) {
 
 }  // namespace
 
-int run_sweep(const std::string& sweep_file, const std::vector<std::string>& sets, const std::string& out_dir_in, int jobs, bool quiet,
-              const char* argv0) {
+int run_sweep(const std::string& sweep_file, const std::vector<std::string>& sets, const std::string& out_dir_in,
+              int jobs, bool quiet, const char* argv0) {
   MpiSession mpi;  // InputError if several ranks but no MPI in this build
   const std::string exe = self_exe(argv0);
   const std::string out_dir = fs::absolute(out_dir_in).lexically_normal().string();
@@ -143,8 +144,9 @@ int run_sweep(const std::string& sweep_file, const std::vector<std::string>& set
         (d.action == Action::resume ? n_resume : n_fresh) += 1;
         todo.push_back(std::move(j));
       }
-      say(fmt::format("wetdem sweep: {} runs in {}: {} finished{} (skipped), {} to resume, {} to start; {} at a time{}", runs.size(),
-                      out_dir, n_skip, n_failed ? fmt::format(", {} of them failed", n_failed) : "", n_resume, n_fresh, jobs,
+      say(fmt::format("wetdem sweep: {} runs in {}: {} finished{} (skipped), {} to resume, {} to start; {} at a time{}",
+                      runs.size(), out_dir, n_skip, n_failed ? fmt::format(", {} of them failed", n_failed) : "",
+                      n_resume, n_fresh, jobs,
                       mpi.active() ? fmt::format(" on each of {} MPI ranks", mpi.size()) : ""));
       blob = pack(runs.size(), todo);
     } catch (const InputError& e) {
@@ -196,7 +198,8 @@ int run_sweep(const std::string& sweep_file, const std::vector<std::string>& set
     }
     if (rc == 0 && complete != runs.size()) rc = 1;
     say(fmt::format("wetdem sweep: {} of {} runs complete{}{}; {}/sweep.csv written{}", complete, runs.size(),
-                    failed ? fmt::format(", {} failed", failed) : "", other ? fmt::format(", {} not finished", other) : "", out_dir,
+                    failed ? fmt::format(", {} failed", failed) : "",
+                    other ? fmt::format(", {} not finished", other) : "", out_dir,
                     sig ? fmt::format("; stopped by signal {}: run the same command again to resume", sig) : ""));
   }
   return rc;

@@ -60,8 +60,9 @@ const config::KeyDef& key_def(const std::string& key, const std::string& origin)
   const config::KeyDef* k = keys->find(key);
   if (!k) {
     const std::string s = config::suggest(*keys, key);
-    throw InputError(fmt::format("{}: unknown config key '{}'{}; keys are written \"section.name\", e.g. \"protocol.p_init\"",
-                                 origin, key, s.empty() ? "" : " (did you mean '" + s + "'?)"));
+    throw InputError(
+        fmt::format("{}: unknown config key '{}'{}; keys are written \"section.name\", e.g. \"protocol.p_init\"",
+                    origin, key, s.empty() ? "" : " (did you mean '" + s + "'?)"));
   }
   return *k;
 }
@@ -70,29 +71,39 @@ const config::KeyDef& key_def(const std::string& key, const std::string& origin)
 /// validated (range, choices) on a scratch tree so the message names the sweep file line.
 Value to_value(const toml::node& n, const config::KeyDef& k, const std::string& origin) {
   auto bad = [&] {
-    return InputError(fmt::format("{}: key '{}' must be {} (allowed: {}), got {}", origin, k.key, config::type_name(k.type),
-                                  config::allowed(k), node_kind(n)));
+    return InputError(fmt::format("{}: key '{}' must be {} (allowed: {}), got {}", origin, k.key,
+                                  config::type_name(k.type), config::allowed(k), node_kind(n)));
   };
   Value v;
   switch (k.type) {
     case config::Type::boolean:
-      if (auto b = n.value_exact<bool>()) v = *b;
-      else throw bad();
+      if (auto b = n.value_exact<bool>())
+        v = *b;
+      else
+        throw bad();
       break;
     case config::Type::integer:
-      if (auto i = n.value_exact<std::int64_t>()) v = *i;
-      else if (auto d = n.value_exact<double>(); d && std::isfinite(*d) && *d == std::floor(*d) && std::fabs(*d) < 9.2e18)
+      if (auto i = n.value_exact<std::int64_t>())
+        v = *i;
+      else if (auto d = n.value_exact<double>();
+               d && std::isfinite(*d) && *d == std::floor(*d) && std::fabs(*d) < 9.2e18)
         v = static_cast<std::int64_t>(*d);
-      else throw bad();
+      else
+        throw bad();
       break;
     case config::Type::real:
-      if (auto d = n.value_exact<double>()) v = *d;
-      else if (auto i = n.value_exact<std::int64_t>()) v = static_cast<double>(*i);
-      else throw bad();
+      if (auto d = n.value_exact<double>())
+        v = *d;
+      else if (auto i = n.value_exact<std::int64_t>())
+        v = static_cast<double>(*i);
+      else
+        throw bad();
       break;
     case config::Type::string:
-      if (auto s = n.value_exact<std::string>()) v = *s;
-      else throw bad();
+      if (auto s = n.value_exact<std::string>())
+        v = *s;
+      else
+        throw bad();
       break;
   }
   config::Tree scratch = config_tree();
@@ -102,11 +113,14 @@ Value to_value(const toml::node& n, const config::KeyDef& k, const std::string& 
 
 /// Leaves of a table as dotted keys: `"protocol.p_init" = ...`, `protocol.p_init = ...`
 /// (a nested table in TOML) and `[set.protocol]` sub-tables all give "protocol.p_init".
-void flatten(const toml::table& t, const std::string& prefix, std::vector<std::pair<std::string, const toml::node*>>& out) {
+void flatten(const toml::table& t, const std::string& prefix,
+             std::vector<std::pair<std::string, const toml::node*>>& out) {
   for (auto&& [k, n] : t) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (const auto* sub = n.as_table()) flatten(*sub, key, out);
-    else out.emplace_back(key, &n);
+    if (const auto* sub = n.as_table())
+      flatten(*sub, key, out);
+    else
+      out.emplace_back(key, &n);
   }
 }
 
@@ -131,29 +145,32 @@ std::string resolve_path(const std::string& p, const std::string& dir) {
 std::string existing_base(const std::string& p, const std::string& dir, const std::string& origin) {
   const std::string abs = resolve_path(p, dir);
   if (!fs::is_regular_file(abs))
-    throw InputError(fmt::format("{}: base config '{}' does not exist (looked for {}; relative paths are relative to the sweep file)",
-                                 origin, p, abs));
+    throw InputError(fmt::format(
+        "{}: base config '{}' does not exist (looked for {}; relative paths are relative to the sweep file)", origin, p,
+        abs));
   return abs;
 }
 
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 64) return false;
   return std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.' || c == '+';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+           c == '.' || c == '+';
   });
 }
 
 std::string name_safe(const std::string& s) {
   std::string o;
   for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
-                    c == '.' || c == '+';
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                    c == '-' || c == '.' || c == '+';
     o += ok ? c : '_';
   }
   return o;
 }
 
-void set_override(config::Tree& t, const std::string& key, const Value& v, const std::string& origin, const std::string& dir) {
+void set_override(config::Tree& t, const std::string& key, const Value& v, const std::string& origin,
+                  const std::string& dir) {
   if (key == "particles.file" && std::holds_alternative<std::string>(v)) {
     const std::string& f = std::get<std::string>(v);
     t.set(key, f.empty() ? f : resolve_path(f, dir), origin);
@@ -200,12 +217,14 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source, const 
   for (auto&& [k, n] : tbl) {
     const std::string name(k.str());
     if (std::find(tables.begin(), tables.end(), name) == tables.end())
-      throw InputError(fmt::format("{}: unknown table '{}' in a sweep file{}; allowed: [sweep], [set], [grid], [[variant]] "
-                                   "(config keys go in [set] or [grid] as \"section.name\")",
-                                   where(n, source), name, did_you_mean(name, tables)));
+      throw InputError(
+          fmt::format("{}: unknown table '{}' in a sweep file{}; allowed: [sweep], [set], [grid], [[variant]] "
+                      "(config keys go in [set] or [grid] as \"section.name\")",
+                      where(n, source), name, did_you_mean(name, tables)));
     if (name == "variant" ? !n.is_array_of_tables() : !n.is_table())
-      throw InputError(fmt::format("{}: '{}' must be {}", where(n, source), name,
-                                   name == "variant" ? "an array of tables, written [[variant]]" : "a table, written [" + name + "]"));
+      throw InputError(fmt::format(
+          "{}: '{}' must be {}", where(n, source), name,
+          name == "variant" ? "an array of tables, written [[variant]]" : "a table, written [" + name + "]"));
   }
 
   if (const auto* sw = tbl["sweep"].as_table()) {
@@ -215,7 +234,9 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source, const 
       const std::string org = where(n, source);
       if (key == "base") {
         const auto s = n.value_exact<std::string>();
-        if (!s) throw InputError(fmt::format("{}: sweep.base must be a string (a config file path), got {}", org, node_kind(n)));
+        if (!s)
+          throw InputError(
+              fmt::format("{}: sweep.base must be a string (a config file path), got {}", org, node_kind(n)));
         spec.base = existing_base(*s, spec.dir, org);
       } else if (key == "description") {
         const auto s = n.value_exact<std::string>();
@@ -224,13 +245,15 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source, const 
       } else if (key == "seeds") {
         const auto* arr = n.as_array();
         if (!arr || arr->empty())
-          throw InputError(fmt::format("{}: sweep.seeds must be a non-empty list of whole numbers ≥ 0, e.g. [1, 2, 3]", org));
+          throw InputError(
+              fmt::format("{}: sweep.seeds must be a non-empty list of whole numbers ≥ 0, e.g. [1, 2, 3]", org));
         std::set<std::int64_t> uniq;
         const config::KeyDef& kd = key_def("scenario.seed", org);
         for (const auto& e : *arr) {
           const Value v = to_value(e, kd, where(e, source));
           const std::int64_t s = std::get<std::int64_t>(v);
-          if (!uniq.insert(s).second) throw InputError(fmt::format("{}: sweep.seeds lists seed {} twice", where(e, source), s));
+          if (!uniq.insert(s).second)
+            throw InputError(fmt::format("{}: sweep.seeds lists seed {} twice", where(e, source), s));
           spec.seeds.push_back(s);
         }
       } else {
@@ -245,7 +268,8 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source, const 
       const std::string org = where(*n, source);
       const config::KeyDef& kd = key_def(key, org);
       if (n->is_array())
-        throw InputError(fmt::format("{}: [set] '{}' is a list; [set] values apply to every run, lists of values go in [grid]", org, key));
+        throw InputError(fmt::format(
+            "{}: [set] '{}' is a list; [set] values apply to every run, lists of values go in [grid]", org, key));
       spec.sets.emplace_back(key, to_value(*n, kd, org));
       spec.set_origins.push_back(org);
     }
@@ -256,14 +280,18 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source, const 
       const std::string org = where(*n, source);
       const config::KeyDef& kd = key_def(key, org);
       const auto* arr = n->as_array();
-      if (!arr) throw InputError(fmt::format("{}: [grid] '{}' must be a list of values, e.g. [0.1, 0.2]; a single value goes in [set]", org, key));
-      if (arr->empty()) throw InputError(fmt::format("{}: [grid] '{}' is an empty list: it would give no runs", org, key));
+      if (!arr)
+        throw InputError(fmt::format(
+            "{}: [grid] '{}' must be a list of values, e.g. [0.1, 0.2]; a single value goes in [set]", org, key));
+      if (arr->empty())
+        throw InputError(fmt::format("{}: [grid] '{}' is an empty list: it would give no runs", org, key));
       std::vector<Value> vals;
       std::set<std::string> uniq;
       for (const auto& e : *arr) {
         const Value v = to_value(e, kd, where(e, source));
         if (!uniq.insert(config::value_to_string(v)).second)
-          throw InputError(fmt::format("{}: [grid] '{}' lists the value {} twice", where(e, source), key, config::value_to_string(v)));
+          throw InputError(fmt::format("{}: [grid] '{}' lists the value {} twice", where(e, source), key,
+                                       config::value_to_string(v)));
         vals.push_back(v);
       }
       spec.grid.emplace_back(key, std::move(vals));
@@ -282,16 +310,21 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source, const 
         if (key == "name") {
           const auto s = n->value_exact<std::string>();
           if (!s || !valid_name(*s))
-            throw InputError(fmt::format("{}: variant name must be a short string of letters, digits, _ - . + (it becomes part of "
-                                         "the run directory names), got {}", o, s ? "\"" + *s + "\"" : node_kind(*n)));
+            throw InputError(
+                fmt::format("{}: variant name must be a short string of letters, digits, _ - . + (it becomes part of "
+                            "the run directory names), got {}",
+                            o, s ? "\"" + *s + "\"" : node_kind(*n)));
           v.name = *s;
         } else if (key == "base") {
           const auto s = n->value_exact<std::string>();
-          if (!s) throw InputError(fmt::format("{}: variant base must be a string (a config file path), got {}", o, node_kind(*n)));
+          if (!s)
+            throw InputError(
+                fmt::format("{}: variant base must be a string (a config file path), got {}", o, node_kind(*n)));
           v.base = existing_base(*s, spec.dir, o);
         } else {
           const config::KeyDef& kd = key_def(key, o);
-          if (n->is_array()) throw InputError(fmt::format("{}: variant value '{}' is a list; lists of values go in [grid]", o, key));
+          if (n->is_array())
+            throw InputError(fmt::format("{}: variant value '{}' is a list; lists of values go in [grid]", o, key));
           v.sets.emplace_back(key, to_value(*n, kd, o));
           v.origins.push_back(o);
         }
@@ -307,23 +340,25 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source, const 
   for (std::size_t g = 0; g < spec.grid.size(); ++g) grid_keys[spec.grid[g].first] = spec.grid_origins[g];
   for (std::size_t s = 0; s < spec.sets.size(); ++s)
     if (grid_keys.count(spec.sets[s].first))
-      throw InputError(fmt::format("{}: '{}' is both in [set] and in [grid] ({})", spec.set_origins[s], spec.sets[s].first,
-                                   grid_keys[spec.sets[s].first]));
+      throw InputError(fmt::format("{}: '{}' is both in [set] and in [grid] ({})", spec.set_origins[s],
+                                   spec.sets[s].first, grid_keys[spec.sets[s].first]));
   for (const auto& v : spec.variants)
     for (std::size_t s = 0; s < v.sets.size(); ++s)
       if (grid_keys.count(v.sets[s].first))
-        throw InputError(fmt::format("{}: '{}' is both in variant '{}' and in [grid] ({})", v.origins[s], v.sets[s].first, v.name,
-                                     grid_keys[v.sets[s].first]));
+        throw InputError(fmt::format("{}: '{}' is both in variant '{}' and in [grid] ({})", v.origins[s],
+                                     v.sets[s].first, v.name, grid_keys[v.sets[s].first]));
   if (!spec.seeds.empty()) {
     if (grid_keys.count("scenario.seed"))
       throw InputError(fmt::format("{}: scenario.seed is in [grid] and sweep.seeds is given: use one of them", source));
     for (std::size_t s = 0; s < spec.sets.size(); ++s)
       if (spec.sets[s].first == "scenario.seed")
-        throw InputError(fmt::format("{}: scenario.seed is in [set] and sweep.seeds is given: use one of them", spec.set_origins[s]));
+        throw InputError(fmt::format("{}: scenario.seed is in [set] and sweep.seeds is given: use one of them",
+                                     spec.set_origins[s]));
     for (const auto& v : spec.variants)
       for (std::size_t s = 0; s < v.sets.size(); ++s)
         if (v.sets[s].first == "scenario.seed")
-          throw InputError(fmt::format("{}: scenario.seed is in variant '{}' and sweep.seeds is given: use one of them", v.origins[s], v.name));
+          throw InputError(fmt::format("{}: scenario.seed is in variant '{}' and sweep.seeds is given: use one of them",
+                                       v.origins[s], v.name));
   }
   return spec;
 }
@@ -338,7 +373,9 @@ void add_command_line_sets(SweepSpec& spec, const std::vector<std::string>& sets
     if (key == "particles.file" && !std::get<std::string>(sv.value).empty())
       sv.value = std::filesystem::absolute(std::get<std::string>(sv.value)).lexically_normal().string();
     for (const auto& [gk, vals] : spec.grid)
-      if (gk == key) throw InputError(fmt::format("{}: '{}' is also in the sweep's [grid]; vary it there or fix it here, not both", sv.origin, key));
+      if (gk == key)
+        throw InputError(fmt::format("{}: '{}' is also in the sweep's [grid]; vary it there or fix it here, not both",
+                                     sv.origin, key));
     if (key == "scenario.seed" && !spec.seeds.empty())
       throw InputError(fmt::format("{}: scenario.seed is set and sweep.seeds is given: use one of them", sv.origin));
     bool replaced = false;
@@ -373,7 +410,8 @@ std::vector<std::string> coord_columns(const SweepSpec& spec) {
 }
 
 const std::vector<std::string>& context_keys() {
-  static const std::vector<std::string> k = {"capillary.enabled", "protocol.p_init", "protocol.period", "material.mu", "scenario.seed"};
+  static const std::vector<std::string> k = {"capillary.enabled", "protocol.p_init", "protocol.period", "material.mu",
+                                             "scenario.seed"};
   return k;
 }
 
@@ -395,7 +433,8 @@ std::vector<RunSpec> expand(const SweepSpec& spec) {
   const std::size_t n_var = spec.variants.empty() ? 1 : spec.variants.size();
   const std::size_t n_seed = spec.seeds.empty() ? 1 : spec.seeds.size();
   const std::size_t total = n_var * n_grid * n_seed;
-  if (total > kMaxRuns) throw InputError(fmt::format("{}: the sweep has {} runs, more than {}", spec.source, total, kMaxRuns));
+  if (total > kMaxRuns)
+    throw InputError(fmt::format("{}: the sweep has {} runs, more than {}", spec.source, total, kMaxRuns));
 
   // short names of the grid keys in directory names (the full key where two would clash)
   std::map<std::string, int> short_count;
@@ -416,7 +455,8 @@ std::vector<RunSpec> expand(const SweepSpec& spec) {
       config::parse_file(base, base_tree);
       if (base_tree.is_set("particles.file")) {
         const std::string f = base_tree.get_string("particles.file");
-        if (!f.empty()) base_tree.set("particles.file", resolve_path(f, base_tree.base_dir), base_tree.origin("particles.file"));
+        if (!f.empty())
+          base_tree.set("particles.file", resolve_path(f, base_tree.base_dir), base_tree.origin("particles.file"));
       }
     }
     for (std::size_t gi = 0; gi < n_grid; ++gi) {
@@ -429,9 +469,11 @@ std::vector<RunSpec> expand(const SweepSpec& spec) {
       }
       for (std::size_t si = 0; si < n_seed; ++si, ++index) {
         config::Tree t = base_tree;
-        for (std::size_t s = 0; s < spec.sets.size(); ++s) set_override(t, spec.sets[s].first, spec.sets[s].second, spec.set_origins[s], spec.dir);
+        for (std::size_t s = 0; s < spec.sets.size(); ++s)
+          set_override(t, spec.sets[s].first, spec.sets[s].second, spec.set_origins[s], spec.dir);
         if (var)
-          for (std::size_t s = 0; s < var->sets.size(); ++s) set_override(t, var->sets[s].first, var->sets[s].second, var->origins[s], spec.dir);
+          for (std::size_t s = 0; s < var->sets.size(); ++s)
+            set_override(t, var->sets[s].first, var->sets[s].second, var->origins[s], spec.dir);
         RunSpec r;
         r.index = index;
         r.name = fmt::format("run_{:0{}}", index, width);
@@ -461,10 +503,13 @@ std::vector<RunSpec> expand(const SweepSpec& spec) {
           throw InputError(fmt::format("{}: run {} ({}): {}", spec.source, index, r.name, e.what()));
         }
         for (const auto& key : ctx_cols) {
-          if (key == "material.mu") r.context.push_back({key, config::value_to_string(Value(c.mu))});
-          else r.context.push_back({key, value_text(t.get(key))});
+          if (key == "material.mu")
+            r.context.push_back({key, config::value_to_string(Value(c.mu))});
+          else
+            r.context.push_back({key, value_text(t.get(key))});
         }
-        r.config_text = "# wetdem sweep: " + r.name + " (every value set by the base config, [set], the variant, the grid and the seed)\n" +
+        r.config_text = "# wetdem sweep: " + r.name +
+                        " (every value set by the base config, [set], the variant, the grid and the seed)\n" +
                         render_set_values(t);
         runs.push_back(std::move(r));
       }

@@ -28,10 +28,10 @@ struct Coord {
 
 struct RunSpec {
   std::size_t index = 0;
-  std::string name;                ///< directory name inside the sweep output, e.g. run_0003_p_init=0.1_enabled=false
-  std::vector<Coord> coords;       ///< the varying values, in column order
-  std::vector<Coord> context;      ///< resolved values of a few keys the plots need (see context_keys())
-  std::string config_text;         ///< flattened config TOML (RUN/sweep_config.toml)
+  std::string name;            ///< directory name inside the sweep output, e.g. run_0003_p_init=0.1_enabled=false
+  std::vector<Coord> coords;   ///< the varying values, in column order
+  std::vector<Coord> context;  ///< resolved values of a few keys the plots need (see context_keys())
+  std::string config_text;     ///< flattened config TOML (RUN/sweep_config.toml)
 };
 
 struct Variant {
@@ -42,16 +42,16 @@ struct Variant {
 };
 
 struct SweepSpec {
-  std::string source;       ///< sweep file path (for messages)
-  std::string dir;          ///< directory of the sweep file (relative paths resolve against it)
-  std::string base;         ///< absolute path of the base config ("" = built-in defaults)
+  std::string source;  ///< sweep file path (for messages)
+  std::string dir;     ///< directory of the sweep file (relative paths resolve against it)
+  std::string base;    ///< absolute path of the base config ("" = built-in defaults)
   std::string description;
   std::vector<std::pair<std::string, config::Value>> sets;  ///< [set], file order
   std::vector<std::string> set_origins;
-  std::vector<Variant> variants;                            ///< [[variant]] (empty: one unnamed)
+  std::vector<Variant> variants;                                         ///< [[variant]] (empty: one unnamed)
   std::vector<std::pair<std::string, std::vector<config::Value>>> grid;  ///< [grid], file order
   std::vector<std::string> grid_origins;
-  std::vector<std::int64_t> seeds;                          ///< [sweep] seeds (empty: none)
+  std::vector<std::int64_t> seeds;  ///< [sweep] seeds (empty: none)
 };
 
 /// Parse a sweep file's text (source names it in messages; dir resolves relative paths).

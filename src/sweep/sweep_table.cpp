@@ -94,7 +94,8 @@ std::string manifest_json(const SweepSpec& spec, const std::vector<RunSpec>& run
   }
   j["grid"] = std::move(grid);
   JsonDoc variants = JsonDoc::array();
-  for (const auto& v : spec.variants) variants.push_back(JsonDoc{{"name", v.name}, {"base", v.base}, {"set", set_table(v.sets)}});
+  for (const auto& v : spec.variants)
+    variants.push_back(JsonDoc{{"name", v.name}, {"base", v.base}, {"set", set_table(v.sets)}});
   j["variants"] = std::move(variants);
   JsonDoc seeds = JsonDoc::array();
   for (auto s : spec.seeds) seeds.push_back(std::to_string(s));

@@ -27,7 +27,8 @@ std::vector<std::string> python_dir_candidates() {
   std::vector<std::string> c;
   if (const char* e = std::getenv("WETDEM_PYTHON_DIR")) c.emplace_back(e);
   // installed: <prefix>/bin/wetdem -> <prefix>/share/wetdem/python (cmake --install, the .deb)
-  if (const auto d = exe_dir(); !d.empty()) c.push_back((d.parent_path() / WETDEM_INSTALL_PYTHON_DIR).lexically_normal().string());
+  if (const auto d = exe_dir(); !d.empty())
+    c.push_back((d.parent_path() / WETDEM_INSTALL_PYTHON_DIR).lexically_normal().string());
   // a build tree: the source tree it was built from (not with WETDEM_NO_SOURCE_TREE set:
   // scripts/ci_install.sh checks that an installed binary needs nothing from the source tree)
   if (!std::getenv("WETDEM_NO_SOURCE_TREE")) c.emplace_back(WETDEM_SOURCE_DIR "/python");
@@ -86,8 +87,8 @@ PythonChoice choose_python() {
   const std::string debian = "/usr/bin/python3";
   const std::string onpath = python3_on_path();
   std::error_code ec;
-  const bool same = !onpath.empty() && std::filesystem::exists(debian) &&
-                    std::filesystem::equivalent(onpath, debian, ec);
+  const bool same =
+      !onpath.empty() && std::filesystem::exists(debian) && std::filesystem::equivalent(onpath, debian, ec);
   if (!onpath.empty() && !same) {
     // the scripts need numpy and matplotlib, and pandas and tomllib for the readers (python/wetdem)
     if (spawn({onpath, "-c", "import numpy, matplotlib, pandas, tomllib"}, true) == 0)
@@ -97,7 +98,9 @@ PythonChoice choose_python() {
   }
   if (std::filesystem::exists(debian)) return {debian, same ? "the python3 on PATH (Debian's)" : "Debian's"};
   if (!onpath.empty()) return {onpath, "the python3 on PATH"};
-  throw RuntimeError("no python3 found (neither on PATH nor /usr/bin/python3): apt install python3-numpy python3-matplotlib python3-pandas");
+  throw RuntimeError(
+      "no python3 found (neither on PATH nor /usr/bin/python3): apt install python3-numpy python3-matplotlib "
+      "python3-pandas");
 }
 
 int run_python(const std::string& script, const std::string& dir, const std::vector<std::string>& extra, const char*) {
@@ -105,7 +108,8 @@ int run_python(const std::string& script, const std::string& dir, const std::vec
   if (!std::filesystem::exists(path)) {
     std::string where;
     for (const auto& d : python_dir_candidates()) where += (where.empty() ? "" : ", ") + d;
-    throw RuntimeError("cannot find the script '" + script + "' in " + where + " (install wetdem with cmake --install, or set WETDEM_PYTHON_DIR)");
+    throw RuntimeError("cannot find the script '" + script + "' in " + where +
+                       " (install wetdem with cmake --install, or set WETDEM_PYTHON_DIR)");
   }
   if (!std::filesystem::exists(dir)) throw InputError("directory '" + dir + "' does not exist");
   const PythonChoice py = choose_python();
@@ -122,12 +126,14 @@ int print_script_help(const std::string& script) {
     std::printf("\n(the options after DIR are those of %s, which is not installed here)\n", script.c_str());
     return 0;
   }
-  std::printf("\nOptions after DIR go to the script %s unchanged (a \"--\" before them is allowed):\n\n", script.c_str());
+  std::printf("\nOptions after DIR go to the script %s unchanged (a \"--\" before them is allowed):\n\n",
+              script.c_str());
   std::fflush(stdout);
   try {
     const PythonChoice py = choose_python();
     if (spawn({py.path, path, "--help"}, false) != 0)
-      std::printf("(%s --help failed with %s: python3-numpy, python3-matplotlib and python3-pandas are needed)\n", script.c_str(), py.path.c_str());
+      std::printf("(%s --help failed with %s: python3-numpy, python3-matplotlib and python3-pandas are needed)\n",
+                  script.c_str(), py.path.c_str());
   } catch (const RuntimeError& e) {
     std::printf("(%s)\n", e.what());
   }

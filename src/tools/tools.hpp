@@ -17,7 +17,8 @@ struct PythonChoice {
 PythonChoice choose_python();
 
 /// Run python/<script> DIR [extra...]; returns the script's exit code.
-int run_python(const std::string& script, const std::string& dir, const std::vector<std::string>& extra, const char* argv0);
+int run_python(const std::string& script, const std::string& dir, const std::vector<std::string>& extra,
+               const char* argv0);
 
 /// Print the options of python/<script> (its --help, under a heading), for `wetdem plot
 /// --help` and `wetdem render --help`; a note instead when the script or a python3 with

@@ -38,8 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   bool any_system = false;
   for (const auto& s : specs) {
-    if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.vx) || !std::isfinite(s.vy) || !std::isfinite(s.omega) ||
-        !(s.d > 0.0) || !std::isfinite(s.d))
+    if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.vx) || !std::isfinite(s.vy) ||
+        !std::isfinite(s.omega) || !(s.d > 0.0) || !std::isfinite(s.d))
       __builtin_trap();
     any_system |= s.group == wetdem::Group::system;
   }

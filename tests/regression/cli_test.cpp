@@ -41,14 +41,16 @@ TEST(Cli, AnUnknownScenarioTypeIsRefusedWithTheRegisteredTypes) {
   EXPECT_EQ(test::run_cli("run --out " + dir + "/out --set scenario.type=gas", &log), 2) << log;
   EXPECT_NE(log.find("scenario.type"), std::string::npos) << log;
   EXPECT_NE(log.find("\"gas\""), std::string::npos) << log;
-  for (const ScenarioType& t : scenario_types()) EXPECT_NE(log.find("\"" + t.name + "\""), std::string::npos) << t.name << ": " << log;
+  for (const ScenarioType& t : scenario_types())
+    EXPECT_NE(log.find("\"" + t.name + "\""), std::string::npos) << t.name << ": " << log;
   EXPECT_FALSE(fs::exists(dir + "/out"));
 }
 
 TEST(Cli, TwoDiskParticlesScenarioFromTheReadme) {
   const std::string out = test::temp_dir("two_disks");
   std::string log;
-  const int rc = test::run_cli(std::string("run ") + WETDEM_SOURCE_DIR_T + "/examples/two_disks.toml --out " + out + " -q", &log);
+  const int rc =
+      test::run_cli(std::string("run ") + WETDEM_SOURCE_DIR_T + "/examples/two_disks.toml --out " + out + " -q", &log);
   ASSERT_EQ(rc, 0) << log;
   for (const char* f : {"config.toml", "timeseries.csv", "final_state.csv", "summary.json"})
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
@@ -83,7 +85,8 @@ TEST(Cli, ConfigPrintsEveryKeyAndItsOrigin) {
   EXPECT_NE(out.find("--set material.restitution"), std::string::npos);
   EXPECT_NE(out.find("period = 2000.0"), std::string::npos);
   EXPECT_NE(out.find("sigma_sim"), std::string::npos);
-  for (const auto& k : config_registry()->keys()) EXPECT_NE(out.find(k.key.substr(k.key.find('.') + 1) + " = "), std::string::npos) << k.key;
+  for (const auto& k : config_registry()->keys())
+    EXPECT_NE(out.find(k.key.substr(k.key.find('.') + 1) + " = "), std::string::npos) << k.key;
 }
 
 TEST(Cli, ConfigReferenceDocIsUpToDate) {
@@ -104,11 +107,13 @@ TEST(Cli, OutputsReferenceDocIsUpToDate) {
   for (std::size_t a = md.find("<!-- BEGIN"); a != std::string::npos; a = md.find("<!-- BEGIN", a + 1)) {
     const std::size_t e = md.find("-->\n", md.find("<!-- END", a)) + 4;
     const std::string block = md.substr(a, e - a);
-    EXPECT_NE(doc.find(block), std::string::npos) << "docs/outputs.md is stale: run scripts/gen_outputs_doc.sh\n" << block;
+    EXPECT_NE(doc.find(block), std::string::npos) << "docs/outputs.md is stale: run scripts/gen_outputs_doc.sh\n"
+                                                  << block;
     ++blocks;
   }
   EXPECT_EQ(blocks, 5);
-  for (const char* col : {"| `e_l_balance` |", "| `d2min_mean` |", "| `branch` |", "| `omega` |", "| `derived.kn_sim` |", "| `state_hash` |"})
+  for (const char* col : {"| `e_l_balance` |", "| `d2min_mean` |", "| `branch` |", "| `omega` |",
+                          "| `derived.kn_sim` |", "| `state_hash` |"})
     EXPECT_NE(md.find(col), std::string::npos) << col;
 }
 
@@ -125,13 +130,17 @@ TEST(Cli, SetBeforeThePositionalFile) {
   EXPECT_EQ(test::run_cli("config --set time.dt=0.001 time.t_end=0.5", &out), 2);
 
   const std::string dir = test::temp_dir("set_before_file");
-  ASSERT_EQ(test::run_cli("run --set time.t_end=0.5 --set output.every=50 " + ex + " --out " + dir + "/run -q", &out), 0) << out;
+  ASSERT_EQ(test::run_cli("run --set time.t_end=0.5 --set output.every=50 " + ex + " --out " + dir + "/run -q", &out),
+            0)
+      << out;
   const std::string cfg = test::read_text(dir + "/run/config.toml");
   EXPECT_NE(cfg.find("t_end = 0.5\n"), std::string::npos);
   EXPECT_NE(cfg.find("type = \"particles\""), std::string::npos);
 
-  test::write_text(dir + "/sweep.toml", "[sweep]\nbase = \"" + ex + "\"\n[grid]\n\"material.restitution\" = [0.5, 0.6]\n");
-  ASSERT_EQ(test::run_cli("sweep --set time.t_end=0.25 " + dir + "/sweep.toml --out " + dir + "/sweep -q", &out), 0) << out;
+  test::write_text(dir + "/sweep.toml",
+                   "[sweep]\nbase = \"" + ex + "\"\n[grid]\n\"material.restitution\" = [0.5, 0.6]\n");
+  ASSERT_EQ(test::run_cli("sweep --set time.t_end=0.25 " + dir + "/sweep.toml --out " + dir + "/sweep -q", &out), 0)
+      << out;
   int runs = 0;
   for (const auto& e : fs::directory_iterator(dir + "/sweep"))
     if (e.is_directory()) {
@@ -142,7 +151,9 @@ TEST(Cli, SetBeforeThePositionalFile) {
     }
   EXPECT_EQ(runs, 2);
   // a key both on the command line and in [grid] is refused, naming both
-  EXPECT_EQ(test::run_cli("sweep --set material.restitution=0.7 " + dir + "/sweep.toml --out " + dir + "/sweep2 -q", &out), 2);
+  EXPECT_EQ(
+      test::run_cli("sweep --set material.restitution=0.7 " + dir + "/sweep.toml --out " + dir + "/sweep2 -q", &out),
+      2);
   EXPECT_NE(out.find("material.restitution"), std::string::npos) << out;
   fs::remove_all(dir);
 }
@@ -166,7 +177,8 @@ TEST(Determinism, ThreadsGiveBitIdenticalFinalState) {
   std::ostringstream csv;
   csv.precision(17);
   csv << "x,y,vx,vy,omega,d,group\n";
-  for (const auto& s : specs) csv << s.x << "," << s.y << "," << s.vx << "," << s.vy << "," << s.omega << "," << s.d << ",system\n";
+  for (const auto& s : specs)
+    csv << s.x << "," << s.y << "," << s.vx << "," << s.vy << "," << s.omega << "," << s.d << ",system\n";
   test::write_text(dir + "/gas.csv", csv.str());
   test::write_text(dir + "/gas.toml",
                    "[scenario]\ntype = \"particles\"\n[particles]\nfile = \"gas.csv\"\n[time]\nt_end = 20.0\n"
@@ -183,8 +195,10 @@ TEST(Determinism, ThreadsGiveBitIdenticalFinalState) {
 
 TEST(Determinism, ShearCellThreadsAndRepeatGiveIdenticalOutputs) {
   const std::string dir = test::temp_dir("det_cell");
-  const std::string args = " --set protocol.period=200 --set protocol.servo_max_cycles=1 --set protocol.fixed_max_cycles=0 --set protocol.fixed_min_cycles=0 "
-                           "--set protocol.measure_cycles=1 --set shear_cell.lx=120 -q";
+  const std::string args =
+      " --set protocol.period=200 --set protocol.servo_max_cycles=1 --set protocol.fixed_max_cycles=0 --set "
+      "protocol.fixed_min_cycles=0 "
+      "--set protocol.measure_cycles=1 --set shear_cell.lx=120 -q";
   std::string log;
   ASSERT_EQ(test::run_cli("run --out " + dir + "/a --threads 1" + args, &log), 0) << log;
   ASSERT_EQ(test::run_cli("run --out " + dir + "/b --threads 2" + args, &log), 0) << log;

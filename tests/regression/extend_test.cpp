@@ -14,13 +14,13 @@
 
 #include <chrono>
 #include <cmath>
-#include <thread>
 #include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "contact/contact_table.hpp"
@@ -31,8 +31,8 @@
 
 namespace fs = std::filesystem;
 using wetdem::test::read_text;
-using wetdem::test::summary_without_timing;
 using wetdem::test::run_cli;
+using wetdem::test::summary_without_timing;
 using wetdem::test::temp_dir;
 using wetdem::test::write_text;
 
@@ -56,7 +56,8 @@ void expect_same_outputs(const std::string& ref, const std::string& got, const s
     EXPECT_TRUE(a == b) << f << " differs (" << a.size() << " vs " << b.size() << " bytes)";
     EXPECT_FALSE(fs::exists(got + "/" + f + ".partial")) << f;
   }
-  EXPECT_EQ(summary_without_timing(read_text(ref + "/summary.json")), summary_without_timing(read_text(got + "/summary.json")));
+  EXPECT_EQ(summary_without_timing(read_text(ref + "/summary.json")),
+            summary_without_timing(read_text(got + "/summary.json")));
 }
 
 /// Content of every file under `dir` (to see that a refusal changed nothing).
@@ -73,8 +74,8 @@ std::string system_rows(const std::string& final_state) {
   std::string out = "x,y,vx,vy,omega,d,group\n";
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
     if (csv.str(r, "group") != "system") continue;
-    out += fmt::format("{},{},{},{},{},{},system\n", csv.str(r, "x"), csv.str(r, "y"), csv.str(r, "vx"), csv.str(r, "vy"),
-                       csv.str(r, "omega"), csv.str(r, "d"));
+    out += fmt::format("{},{},{},{},{},{},system\n", csv.str(r, "x"), csv.str(r, "y"), csv.str(r, "vx"),
+                       csv.str(r, "vy"), csv.str(r, "omega"), csv.str(r, "d"));
   }
   return out;
 }
@@ -108,11 +109,12 @@ TEST(Extend, FinishedRunResumedWithMoreMeasureCyclesEqualsAFreshRunByteForByte) 
   ASSERT_TRUE(fs::exists(a + "/checkpoint.bin"));
   std::string out;
   ASSERT_EQ(run_cli("run -q --resume " + a + " --set protocol.measure_cycles=5", &out), 0) << out;
-  expect_same_outputs(b, a,
-                      {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv", "snapshots/index.csv",
-                       "particles.pvd"});
-  EXPECT_NE(read_text(a + "/config.toml").find("# changed by wetdem run --resume --set: protocol.measure_cycles: 3 -> 5"),
-            std::string::npos);
+  expect_same_outputs(
+      b, a,
+      {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv", "snapshots/index.csv", "particles.pvd"});
+  EXPECT_NE(
+      read_text(a + "/config.toml").find("# changed by wetdem run --resume --set: protocol.measure_cycles: 3 -> 5"),
+      std::string::npos);
   // the same command again: the run is complete with those end conditions, nothing to do
   const auto before = contents(a);
   ASSERT_EQ(run_cli("run -q --resume " + a + " --set protocol.measure_cycles=5", &out), 0) << out;
@@ -137,20 +139,26 @@ TEST(Extend, ExtensionKilledAtAnyMomentIsCompletedByResumingAgain) {
     int point;     ///< a fault point of the switch (0: none)
     double after;  ///< else a SIGKILL after this many seconds
   };
-  for (const Kill k : {Kill{1, 0}, Kill{2, 0}, Kill{3, 0}, Kill{4, 0}, Kill{5, 0}, Kill{6, 0}, Kill{7, 0}, Kill{8, 0}, Kill{0, 0.6}, Kill{0, 1.5}}) {
-    SCOPED_TRACE(k.point ? fmt::format("killed at switch point {}", k.point) : fmt::format("killed after {} s", k.after));
+  for (const Kill k : {Kill{1, 0}, Kill{2, 0}, Kill{3, 0}, Kill{4, 0}, Kill{5, 0}, Kill{6, 0}, Kill{7, 0}, Kill{8, 0},
+                       Kill{0, 0.6}, Kill{0, 1.5}}) {
+    SCOPED_TRACE(k.point ? fmt::format("killed at switch point {}", k.point)
+                         : fmt::format("killed after {} s", k.after));
     const std::string c = base + fmt::format("/c{}_{}", k.point, static_cast<int>(k.after * 100));
     fs::copy(a, c, fs::copy_options::recursive);
     const std::string cmd =
-        k.point ? fmt::format("WETDEM_TEST_KILL_SWITCH_AT={} {} run -q --resume {} --set protocol.measure_cycles=5 > /dev/null 2>&1",
-                              k.point, WETDEM_BINARY, c)
-                : fmt::format("timeout -s KILL {} {} run -q --resume {} --set protocol.measure_cycles=5 > /dev/null 2>&1", k.after,
-                              WETDEM_BINARY, c);
+        k.point
+            ? fmt::format(
+                  "WETDEM_TEST_KILL_SWITCH_AT={} {} run -q --resume {} --set protocol.measure_cycles=5 > /dev/null "
+                  "2>&1",
+                  k.point, WETDEM_BINARY, c)
+            : fmt::format("timeout -s KILL {} {} run -q --resume {} --set protocol.measure_cycles=5 > /dev/null 2>&1",
+                          k.after, WETDEM_BINARY, c);
     (void)std::system(cmd.c_str());
     std::string out;
     EXPECT_EQ(run_cli("run -q --resume " + c, &out), 0) << out;
     EXPECT_EQ(run_cli("run -q --resume " + c + " --set protocol.measure_cycles=5", &out), 0) << out;
-    expect_same_outputs(b, c, {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv", "snapshots/index.csv"});
+    expect_same_outputs(b, c,
+                        {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv", "snapshots/index.csv"});
   }
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
@@ -200,14 +208,17 @@ TEST(Extend, FromStartsANewRunWithTheSpringsAndBridgesAndRecordsItsSource) {
   ASSERT_EQ(run_cli("run -q --out " + a + " " + small_cell(1)), 0);
   const auto src_before = contents(a);
   std::string out;
-  ASSERT_EQ(run_cli("run -q --from " + a + " --out " + n + " --set protocol.p_init=0.3 --set capillary.volume=0.01", &out), 0)
+  ASSERT_EQ(
+      run_cli("run -q --from " + a + " --out " + n + " --set protocol.p_init=0.3 --set capillary.volume=0.01", &out), 0)
       << out;
   // the source is untouched
   EXPECT_TRUE(src_before == contents(a));
   // provenance: config.toml comments (the file reads back) and summary.json
   const std::string cfg = read_text(n + "/config.toml");
-  const std::string run_id = read_text(a + "/.wetdem-run").substr(read_text(a + "/.wetdem-run").find("run_id = ") + 9, 32);
-  EXPECT_NE(cfg.find("# provenance.from = \"" + fs::absolute(a).lexically_normal().string() + "\""), std::string::npos) << cfg.substr(0, 600);
+  const std::string run_id =
+      read_text(a + "/.wetdem-run").substr(read_text(a + "/.wetdem-run").find("run_id = ") + 9, 32);
+  EXPECT_NE(cfg.find("# provenance.from = \"" + fs::absolute(a).lexically_normal().string() + "\""), std::string::npos)
+      << cfg.substr(0, 600);
   EXPECT_NE(cfg.find("# provenance.run_id = \"" + run_id + "\""), std::string::npos);
   const auto src_ts = wetdem::test::read_csv(a + "/timeseries.csv");
   const std::string src_step = src_ts.str(src_ts.rows.size() - 1, "step");
@@ -237,7 +248,8 @@ TEST(Extend, FromStartsANewRunWithTheSpringsAndBridgesAndRecordsItsSource) {
   {
     const std::string u = base + "/u", v = base + "/v", args = " --set scenario.seed=7 --set protocol.measure_cycles=1";
     ASSERT_EQ(run_cli("run -q --from " + a + " --out " + u + args, &out), 0) << out;
-    const std::string cmd = fmt::format("timeout -s INT 0.5 {} run -q --from {} --out {}{} > /dev/null 2>&1", WETDEM_BINARY, a, v, args);
+    const std::string cmd =
+        fmt::format("timeout -s INT 0.5 {} run -q --from {} --out {}{} > /dev/null 2>&1", WETDEM_BINARY, a, v, args);
     (void)std::system(cmd.c_str());
     EXPECT_EQ(run_cli("run -q --resume " + v, &out), 0) << out;
     expect_same_outputs(u, v, {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv"});
@@ -266,16 +278,19 @@ TEST(Extend, FromStartsANewRunWithTheSpringsAndBridgesAndRecordsItsSource) {
   // a run that is still going: its checkpoint may be replaced while it is read
   {
     const std::string r = base + "/running";
-    const std::string cmd = fmt::format("{} run -q --out {} {} --set protocol.measure_cycles=50 --set checkpoint.every=100 "
-                                        "> /dev/null 2>&1 & echo $! > {}/pid",
-                                        WETDEM_BINARY, r, small_cell(50), base);
+    const std::string cmd = fmt::format(
+        "{} run -q --out {} {} --set protocol.measure_cycles=50 --set checkpoint.every=100 "
+        "> /dev/null 2>&1 & echo $! > {}/pid",
+        WETDEM_BINARY, r, small_cell(50), base);
     ASSERT_EQ(std::system(cmd.c_str()), 0);
-    for (int k = 0; k < 200 && !fs::exists(r + "/checkpoint.bin"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (int k = 0; k < 200 && !fs::exists(r + "/checkpoint.bin"); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
     EXPECT_EQ(run_cli("run -q --from " + r + " --out " + m, &out), 2) << out;
     EXPECT_NE(out.find("the run there is still going"), std::string::npos) << out;
     const long pid = std::stol(read_text(base + "/pid"));
     ::kill(static_cast<pid_t>(pid), SIGKILL);
-    for (int k = 0; k < 100 && ::kill(static_cast<pid_t>(pid), 0) == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (int k = 0; k < 100 && ::kill(static_cast<pid_t>(pid), 0) == 0; ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_FALSE(fs::exists(m));
   EXPECT_TRUE(src_before == contents(a));
@@ -289,7 +304,9 @@ TEST(Extend, PackFromFinalStateRestartsAShearCellAndBadPacksExit2) {
   const std::string pack = system_rows(a + "/final_state.csv");
   write_text(base + "/pack.csv", pack);
   std::string out;
-  ASSERT_EQ(run_cli("run -q --out " + base + "/p " + small_cell(1) + " --set shear_cell.packing=" + base + "/pack.csv", &out), 0)
+  ASSERT_EQ(
+      run_cli("run -q --out " + base + "/p " + small_cell(1) + " --set shear_cell.packing=" + base + "/pack.csv", &out),
+      0)
       << out;
   // the system particles of the new cell are the pack's, in order, at t = 0
   const auto ts = wetdem::test::read_csv(base + "/p/timeseries.csv");
@@ -302,8 +319,10 @@ TEST(Extend, PackFromFinalStateRestartsAShearCellAndBadPacksExit2) {
   // refusals: exit 2, a message naming the particle, where it is and the limits, nothing written
   const std::string hdr = "x,y,vx,vy,omega,d,group\n";
   const std::vector<std::pair<std::string, std::string>> bad = {
-      {hdr + "0,0,0,0,0,1,system\n30,1,0,0,0,1,system\n", "particle 1 (data row 2) at (30, 1) with d = 1 is outside the walls"},
-      {hdr + "0,0,0,0,0,1,system\n0,4.95,0,0,0,1,system\n", "particle 1 (data row 2) at (0, 4.95) with d = 1 is outside the walls"},
+      {hdr + "0,0,0,0,0,1,system\n30,1,0,0,0,1,system\n",
+       "particle 1 (data row 2) at (30, 1) with d = 1 is outside the walls"},
+      {hdr + "0,0,0,0,0,1,system\n0,4.95,0,0,0,1,system\n",
+       "particle 1 (data row 2) at (0, 4.95) with d = 1 is outside the walls"},
       {hdr + "0,0,0,0,0,1,system\n3,0,0,0,0,1,fixed\n", "has group 'fixed'"},
       {hdr + "0,0,0,0,0,6,system\n", "has d = 6: allowed 0 < d ≤ 5"},
       {hdr + "0,0,0,0,0,0,system\n", "must be > 0"},
@@ -318,10 +337,14 @@ TEST(Extend, PackFromFinalStateRestartsAShearCellAndBadPacksExit2) {
     }
     EXPECT_FALSE(fs::exists(o)) << o;
   }
-  EXPECT_EQ(run_cli("run -q --out " + base + "/o " + small_cell(1) + " --set shear_cell.packing=" + base + "/nope.csv", &out), 2);
+  EXPECT_EQ(
+      run_cli("run -q --out " + base + "/o " + small_cell(1) + " --set shear_cell.packing=" + base + "/nope.csv", &out),
+      2);
   EXPECT_NE(out.find("does not exist"), std::string::npos) << out;
   EXPECT_EQ(run_cli("run -q --out " + base + "/o --set scenario.type=particles --set particles.file=" + base +
-                        "/pack.csv --set time.t_end=1 --set shear_cell.packing=" + base + "/pack.csv", &out), 2);
+                        "/pack.csv --set time.t_end=1 --set shear_cell.packing=" + base + "/pack.csv",
+                    &out),
+            2);
   EXPECT_FALSE(fs::exists(base + "/o"));
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
@@ -331,8 +354,9 @@ TEST(GroupForces, TwoWallCellForcesBalanceThePairForcesAndTheDrivenWorkIsTheWall
   write_text(base + "/cell.csv", two_wall_cell());
   using wetdem::Group;
   for (const bool with_area : {true, false}) {
-    std::vector<std::string> sets = {"scenario.type=particles", "particles.file=" + base + "/cell.csv", "time.t_end=60",
-                                     "domain.periodic_x=true", "domain.xhi=12", "output.every=50"};
+    std::vector<std::string> sets = {"scenario.type=particles", "particles.file=" + base + "/cell.csv",
+                                     "time.t_end=60",           "domain.periodic_x=true",
+                                     "domain.xhi=12",           "output.every=50"};
     if (with_area) sets.push_back("domain.area=60");
     wetdem::SimConfig c = wetdem::resolve(wetdem::test::tree(sets));
     wetdem::Simulation sim(c);
@@ -412,8 +436,11 @@ TEST(GroupForces, TwoWallCellForcesBalanceThePairForcesAndTheDrivenWorkIsTheWall
   EXPECT_NE(out.find("domain.area"), std::string::npos) << out;
   EXPECT_EQ(run_cli("run -q --out " + base + "/x --set scenario.type=particles --set particles.file=" + base +
                         "/cell.csv --set time.t_end=1 --set domain.periodic_x=true --set domain.periodic_y=true "
-                        "--set domain.xhi=12 --set domain.yhi=12 --set domain.area=10", &out), 2);
-  EXPECT_NE(out.find("a box periodic in x and y takes the stress tensor's area from the box"), std::string::npos) << out;
+                        "--set domain.xhi=12 --set domain.yhi=12 --set domain.area=10",
+                    &out),
+            2);
+  EXPECT_NE(out.find("a box periodic in x and y takes the stress tensor's area from the box"), std::string::npos)
+      << out;
   EXPECT_FALSE(fs::exists(base + "/x"));
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
@@ -423,9 +450,11 @@ TEST(Extend, LeesEdwardsRunResumedWithMoreMeasureWindowsEqualsAFreshRunByteForBy
   const std::string base = temp_dir("extend_le");
   const std::string a = base + "/a", b = base + "/b";
   auto le = [](int m) {
-    return fmt::format("--set scenario.type=lees_edwards --set lees_edwards.n_particles=120 --set lees_edwards.window=0.05 "
-                       "--set lees_edwards.shear_rate=2e-3 --set lees_edwards.compress_max_time=100 "
-                       "--set lees_edwards.measure_cycles={} --set output.every=300 --set checkpoint.every=700", m);
+    return fmt::format(
+        "--set scenario.type=lees_edwards --set lees_edwards.n_particles=120 --set lees_edwards.window=0.05 "
+        "--set lees_edwards.shear_rate=2e-3 --set lees_edwards.compress_max_time=100 "
+        "--set lees_edwards.measure_cycles={} --set output.every=300 --set checkpoint.every=700",
+        m);
   };
   ASSERT_EQ(run_cli("run -q --out " + a + " " + le(2)), 0);
   ASSERT_EQ(run_cli("run -q --out " + b + " " + le(3)), 0);

@@ -42,7 +42,7 @@ using wetdem::test::temp_dir;
 namespace {
 
 struct Proc {
-  int rc = -1;         ///< exit code, or 128 + signal
+  int rc = -1;          ///< exit code, or 128 + signal
   bool killed = false;  ///< we killed it
   std::string log;
 };
@@ -68,7 +68,9 @@ Proc run(const std::vector<std::string>& args, const std::string& dir, double ki
     }
     ::signal(SIGXFSZ, SIG_DFL);  // as in a shell: wetdem must ignore it itself
     if (fsize > 0) {
-      struct rlimit rl {fsize, fsize};
+      struct rlimit rl {
+        fsize, fsize
+      };
       ::setrlimit(RLIMIT_FSIZE, &rl);
     }
     ::execv(argv[0], argv.data());
@@ -81,7 +83,8 @@ Proc run(const std::vector<std::string>& args, const std::string& dir, double ki
     const pid_t w = ::waitpid(pid, &st, WNOHANG);
     if (w == pid) break;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if ((kill_after >= 0 && el >= kill_after) || (kill_in_checkpoint && fs::exists(dir + "/checkpoint.new.bin")) || el > 300) {
+    if ((kill_after >= 0 && el >= kill_after) || (kill_in_checkpoint && fs::exists(dir + "/checkpoint.new.bin")) ||
+        el > 300) {
       ::kill(pid, SIGKILL);
       while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
       }
@@ -116,7 +119,8 @@ void expect_same(const std::string& ref, const std::string& got, const std::stri
     if (f == "summary.json") continue;
     EXPECT_TRUE(read_text(ref + "/" + f) == read_text(got + "/" + f)) << f << " differs";
   }
-  EXPECT_EQ(summary_without_timing(read_text(ref + "/summary.json")), summary_without_timing(read_text(got + "/summary.json")));
+  EXPECT_EQ(summary_without_timing(read_text(ref + "/summary.json")),
+            summary_without_timing(read_text(got + "/summary.json")));
 }
 
 struct Case {
@@ -124,9 +128,10 @@ struct Case {
   std::vector<std::string> sets;
 };
 
-const std::vector<std::string> kCommon = {"capillary.enabled=false", "protocol.servo_max_cycles=1", "protocol.fixed_max_cycles=1",
-                                          "protocol.measure_cycles=1", "protocol.period=100", "checkpoint.every=700",
-                                          "output.every=300", "output.snapshot_every=1300", "output.snapshot_format=both"};
+const std::vector<std::string> kCommon = {
+    "capillary.enabled=false",   "protocol.servo_max_cycles=1", "protocol.fixed_max_cycles=1",
+    "protocol.measure_cycles=1", "protocol.period=100",         "checkpoint.every=700",
+    "output.every=300",          "output.snapshot_every=1300",  "output.snapshot_format=both"};
 
 Case small_case() {
   Case c{"small", kCommon};
@@ -136,8 +141,7 @@ Case small_case() {
 
 Case large_case() {  // > 2048 disks: several row blocks of the deterministic scatter
   Case c{"large", kCommon};
-  for (const char* s : {"shear_cell.lx=100", "shear_cell.ly=30", "protocol.compress_max_time=10"})
-    c.sets.push_back(s);
+  for (const char* s : {"shear_cell.lx=100", "shear_cell.ly=30", "protocol.compress_max_time=10"}) c.sets.push_back(s);
   return c;
 }
 
@@ -187,7 +191,8 @@ void kill_test(const Case& c, std::uint64_t seed, int trials) {
       for (int round = 0; round < 6 && !done; ++round) {
         const bool in_ck = u(rng) < 0.35;
         const double at = u(rng) * 0.9 * t_ref;
-        Proc p = started ? run(resume_args(out, threads), out, at, in_ck) : run(fresh_args(c, out, threads), out, at, in_ck);
+        Proc p =
+            started ? run(resume_args(out, threads), out, at, in_ck) : run(fresh_args(c, out, threads), out, at, in_ck);
         if (!started && p.rc == 2 && !p.killed) {
           ADD_FAILURE() << what << p.log;
           break;
@@ -244,6 +249,12 @@ void disk_full_test(const Case& c) {
 
 }  // namespace
 
-TEST(Fault, SmallCellKilledAtRandomMomentsOnOneAndTwoThreadsResumesByteIdentically) { kill_test(small_case(), 15001, 3); }
-TEST(Fault, LargeCellKilledAtRandomMomentsOnOneAndTwoThreadsResumesByteIdentically) { kill_test(large_case(), 15002, 1); }
-TEST(Fault, SmallCellUnderAFileSizeLimitAtManyMomentsFailsCleanlyAndResumes) { disk_full_test(small_case()); }
+TEST(Fault, SmallCellKilledAtRandomMomentsOnOneAndTwoThreadsResumesByteIdentically) {
+  kill_test(small_case(), 15001, 3);
+}
+TEST(Fault, LargeCellKilledAtRandomMomentsOnOneAndTwoThreadsResumesByteIdentically) {
+  kill_test(large_case(), 15002, 1);
+}
+TEST(Fault, SmallCellUnderAFileSizeLimitAtManyMomentsFailsCleanlyAndResumes) {
+  disk_full_test(small_case());
+}

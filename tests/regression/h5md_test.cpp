@@ -10,9 +10,9 @@
 
 #include <chrono>
 #include <csignal>
-#include <thread>
 #include <filesystem>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "support/test_support.hpp"
@@ -92,7 +92,8 @@ TEST(H5md, TrajectoryHasTheLayoutEveryFrameAndTheFinalState) {
   std::vector<hsize_t> dims;
   const auto steps = read_doubles(f, "/particles/all/position/step", &dims);
   ASSERT_EQ(dims, (std::vector<hsize_t>{frames}));
-  for (std::size_t k = 0; k < frames; ++k) EXPECT_EQ(static_cast<long long>(steps[k]), std::stoll(index[k + 1][0])) << k;
+  for (std::size_t k = 0; k < frames; ++k)
+    EXPECT_EQ(static_cast<long long>(steps[k]), std::stoll(index[k + 1][0])) << k;
   const auto pos = read_doubles(f, "/particles/all/position/value", &dims);
   ASSERT_EQ(dims, (std::vector<hsize_t>{frames, n, 2}));
   const auto vel = read_doubles(f, "/particles/all/velocity/value", &dims);
@@ -159,8 +160,9 @@ TEST(H5md, ResumedRunContinuesTheTrajectoryToTheSameFrames) {
   const hid_t fc = H5Fopen((cut + "/trajectory.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(fr, 0);
   ASSERT_GE(fc, 0);
-  for (const char* name : {"/particles/all/position/step", "/particles/all/position/time", "/particles/all/position/value",
-                           "/particles/all/velocity/value", "/particles/all/force/value", "/particles/all/spin/value"}) {
+  for (const char* name :
+       {"/particles/all/position/step", "/particles/all/position/time", "/particles/all/position/value",
+        "/particles/all/velocity/value", "/particles/all/force/value", "/particles/all/spin/value"}) {
     std::vector<hsize_t> dr, dc;
     const auto a = read_doubles(fr, name, &dr), b = read_doubles(fc, name, &dc);
     EXPECT_EQ(dr, dc) << name;

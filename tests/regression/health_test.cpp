@@ -71,7 +71,8 @@ void expect_resume_refused(const std::string& out) {
 TEST(Health, OverlapBeyondTheLimitStopsTheRunAtACheckStep) {
   const std::string dir = temp_dir("health_overlap");
   const std::string out = dir + "/out";
-  const Failed f = run_failing(fmt::format("run {} --set health.max_overlap=0.001 --set health.check_every=37", kShort), out, true);
+  const Failed f =
+      run_failing(fmt::format("run {} --set health.max_overlap=0.001 --set health.check_every=37", kShort), out, true);
   // what, where and what to change
   EXPECT_NE(f.msg.find("overlap by"), std::string::npos) << f.msg;
   EXPECT_NE(f.msg.find("particles id "), std::string::npos) << f.msg;
@@ -100,12 +101,14 @@ TEST(Health, NonFiniteStateStopsTheRun) {
   // two overlapping particles approaching at ±1e308: the relative speed overflows to
   // infinity in the dashpot, the state becomes NaN
   const std::string dir = temp_dir("health_nan");
-  write_text(dir + "/p.csv", "x,y,vx,vy,omega,d,group\n0,0,1e308,0,0,1,system\n0.9,0,-1e308,0,0,1,system\n5,5,0,0,0,1,system\n");
+  write_text(dir + "/p.csv",
+             "x,y,vx,vy,omega,d,group\n0,0,1e308,0,0,1,system\n0.9,0,-1e308,0,0,1,system\n5,5,0,0,0,1,system\n");
   const std::string out = dir + "/out";
-  const Failed f = run_failing(fmt::format("run --set scenario.type=particles --set particles.file={}/p.csv --set time.t_end=10 "
-                                           "--set health.check_every=1",
-                                           dir),
-                               out, false);
+  const Failed f =
+      run_failing(fmt::format("run --set scenario.type=particles --set particles.file={}/p.csv --set time.t_end=10 "
+                              "--set health.check_every=1",
+                              dir),
+                  out, false);
   EXPECT_NE(f.msg.find("has a non-finite state"), std::string::npos) << f.msg;
   EXPECT_NE(f.msg.find("the integration blew up; reduce time.dt"), std::string::npos) << f.msg;
   EXPECT_NE(read_text(out + "/final_state.csv").find("nan"), std::string::npos);
@@ -134,11 +137,13 @@ TEST(Health, NumericalFailureInsideAStepStopsTheRunLikeAHealthCheck) {
   const std::string dir = temp_dir("health_skin");
   write_text(dir + "/p.csv", "x,y,vx,vy,omega,d,group\n0,0,-20,0,0,1,system\n0.9,0,20,0,0,1,system\n");
   const std::string out = dir + "/out";
-  const Failed f = run_failing(fmt::format("run --set scenario.type=particles --set particles.file={}/p.csv --set time.t_end=1 "
-                                           "--set capillary.enabled=false --set health.check_every=1000",
-                                           dir),
-                               out, false);
-  EXPECT_NE(f.msg.find("run stopped: step 1 (t = 0.02): neighbour rebuild lost the history"), std::string::npos) << f.msg;
+  const Failed f =
+      run_failing(fmt::format("run --set scenario.type=particles --set particles.file={}/p.csv --set time.t_end=1 "
+                              "--set capillary.enabled=false --set health.check_every=1000",
+                              dir),
+                  out, false);
+  EXPECT_NE(f.msg.find("run stopped: step 1 (t = 0.02): neighbour rebuild lost the history"), std::string::npos)
+      << f.msg;
   EXPECT_NE(f.msg.find("reduce time.dt or raise neighbor.skin"), std::string::npos) << f.msg;
   expect_resume_refused(out);
   if (!HasFailure()) fs::remove_all(dir);
@@ -148,7 +153,9 @@ TEST(Health, HealthyRunPassesEveryCheck) {
   // the default checks do not fire on a normal (short) run, checked at every step
   const std::string dir = temp_dir("health_ok");
   std::string msg;
-  EXPECT_EQ(wetdem::test::run_cli(fmt::format("run -q {} --set health.check_every=1 --out {}/out", kShort, dir), &msg), 0) << msg;
+  EXPECT_EQ(wetdem::test::run_cli(fmt::format("run -q {} --set health.check_every=1 --out {}/out", kShort, dir), &msg),
+            0)
+      << msg;
   EXPECT_NE(read_text(dir + "/out/summary.json").find("\"status\": \"complete\""), std::string::npos);
   if (!HasFailure()) fs::remove_all(dir);
 }

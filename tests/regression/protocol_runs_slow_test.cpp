@@ -43,7 +43,8 @@ TEST_P(DefaultProtocol, NoParticleLeavesTheCell) {
   const auto [P, wet] = GetParam();
   const std::string dir = test::temp_dir(fmt::format("proto_{}_{}", P, wet));
   std::string log;
-  const int rc = test::run_cli(fmt::format("run --out {} -q --set protocol.p_init={} --set capillary.enabled={}", dir, P, wet), &log);
+  const int rc = test::run_cli(
+      fmt::format("run --out {} -q --set protocol.p_init={} --set capillary.enabled={}", dir, P, wet), &log);
   ASSERT_EQ(rc, 0) << log;
   const std::string sum = test::read_text(dir + "/summary.json");
   EXPECT_NE(sum.find("\"status\": \"complete\""), std::string::npos);
@@ -63,9 +64,9 @@ TEST(PaperExamples, ShortRunsOfTheFullProtocolWork) {
   for (const char* ex : {"paper_wet.toml", "paper_dry.toml"}) {
     const std::string dir = test::temp_dir(std::string("paper_") + ex);
     std::string log;
-    const int rc = test::run_cli(std::string("run ") + WETDEM_SOURCE_DIR_T + "/examples/" + ex + " --out " + dir +
-                                     " -q --set time.t_end=1500",
-                                 &log);
+    const int rc = test::run_cli(
+        std::string("run ") + WETDEM_SOURCE_DIR_T + "/examples/" + ex + " --out " + dir + " -q --set time.t_end=1500",
+        &log);
     ASSERT_EQ(rc, 0) << log;
     const auto ts = test::read_csv(dir + "/timeseries.csv");
     EXPECT_EQ(ts.str(ts.rows.size() - 1, "phase"), "shear_servo") << ex;

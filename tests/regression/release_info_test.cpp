@@ -30,13 +30,17 @@ TEST(ReleaseInfo, VersionAndCommitInVersionSummaryAndConfig) {
 
   const std::string out = test::temp_dir("version");
   std::string log;
-  ASSERT_EQ(test::run_cli("run " + std::string(WETDEM_SOURCE_DIR_T) + "/examples/two_disks.toml --out " + out + " -q", &log), 0) << log;
+  ASSERT_EQ(
+      test::run_cli("run " + std::string(WETDEM_SOURCE_DIR_T) + "/examples/two_disks.toml --out " + out + " -q", &log),
+      0)
+      << log;
   const io::JsonDoc s = io::parse_json(test::read_text(out + "/summary.json"), "summary.json");
   EXPECT_EQ(s.at("wetdem_version").get<std::string>(), WETDEM_VERSION);
   ASSERT_TRUE(s.contains("wetdem_commit"));
   const std::string commit = s.at("wetdem_commit").get<std::string>();
   EXPECT_FALSE(commit.empty());
-  EXPECT_NE(v.find(commit), std::string::npos) << "--version and summary.json name different commits: " << v << " / " << commit;
+  EXPECT_NE(v.find(commit), std::string::npos)
+      << "--version and summary.json name different commits: " << v << " / " << commit;
   EXPECT_EQ(s.at("ended_by").get<std::string>(), "t_end");  // a particles run ends at t_end
   // new keys are appended: the first key is still the version, the old ones keep their order
   EXPECT_EQ(s.begin().key(), "wetdem_version");
@@ -54,7 +58,8 @@ TEST(ReleaseInfo, EndOfRunTableAndPhaseLimitWarning) {
                         "energy per particle per cycle", "done: "})
     EXPECT_NE(log.find(s), std::string::npos) << "missing '" << s << "' in:\n" << log;
   // servo_max_cycles = 1 ends the servo phase at its limit, never by convergence
-  EXPECT_NE(log.find("WARNING: phase shear_servo ended at its limit (servo_max_cycles = 1 reached)"), std::string::npos) << log;
+  EXPECT_NE(log.find("WARNING: phase shear_servo ended at its limit (servo_max_cycles = 1 reached)"), std::string::npos)
+      << log;
   // the measure phase ends by its count, no warning for it
   EXPECT_EQ(log.find("WARNING: phase measure"), std::string::npos) << log;
   // stderr is a pipe here: plain progress lines, no carriage returns
@@ -70,7 +75,8 @@ TEST(ReleaseInfo, EndOfRunTableAndPhaseLimitWarning) {
   // the built-in default's shortened phases stop at their limits by design: the same lines
   // are a NOTE there, never a WARNING; a user's run (this one: --set) keeps the WARNING
   const std::string as_default = run::result_text(s, true);
-  EXPECT_NE(as_default.find("NOTE: phase shear_servo ended at its limit (servo_max_cycles = 1 reached)"), std::string::npos)
+  EXPECT_NE(as_default.find("NOTE: phase shear_servo ended at its limit (servo_max_cycles = 1 reached)"),
+            std::string::npos)
       << as_default;
   EXPECT_EQ(as_default.find("WARNING"), std::string::npos) << as_default;
   EXPECT_EQ(run::result_text(s, false).find("NOTE"), std::string::npos);

@@ -36,7 +36,9 @@ using wetdem::test::write_text;
 
 namespace {
 
-bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+bool has(const std::string& s, const std::string& what) {
+  return s.find(what) != std::string::npos;
+}
 
 /// A short shear cell (the S, in a smaller cell): compression to t = 40, one cycle
 /// of each phase, T = 100.
@@ -78,7 +80,8 @@ bool wait_for_file(const std::string& path, pid_t pid) {
 std::vector<std::pair<std::string, std::string>> contents(const std::string& dir) {
   std::vector<std::pair<std::string, std::string>> v;
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file() && !e.is_symlink()) v.emplace_back(fs::relative(e.path(), dir).string(), read_text(e.path().string()));
+    if (e.is_regular_file() && !e.is_symlink())
+      v.emplace_back(fs::relative(e.path(), dir).string(), read_text(e.path().string()));
   std::sort(v.begin(), v.end());
   return v;
 }
@@ -156,15 +159,21 @@ TEST(Health, LeesEdwardsBoxSmallerThanTwiceTheInteractionRangeIsRefusedAndWatche
   EXPECT_TRUE(has(out, "lees_edwards.n_particles = 4")) << out;
   EXPECT_TRUE(has(out, "twice the interaction range, 2 × (largest diameter")) << out;
   EXPECT_FALSE(fs::exists(base + "/a"));
-  EXPECT_EQ(run_cli(fmt::format("run -q {} --set lees_edwards.n_particles=60 --set lees_edwards.aspect=20 --out {}/b", le, base),
-                    &out), 2) << out;
+  EXPECT_EQ(run_cli(fmt::format("run -q {} --set lees_edwards.n_particles=60 --set lees_edwards.aspect=20 --out {}/b",
+                                le, base),
+                    &out),
+            2)
+      << out;
   EXPECT_TRUE(has(out, "ly = ")) << out;
   EXPECT_TRUE(has(out, "lees_edwards.aspect = 20")) << out;
   EXPECT_FALSE(fs::exists(base + "/b"));
   // large enough at the start, too small once the servo has compressed it: a failed
   // health check (exit 1), not a "complete" run with wrong physics
   EXPECT_EQ(run_cli(fmt::format("run -q {} --set capillary.enabled=false --set lees_edwards.n_particles=16 "
-                                "--set lees_edwards.aspect=6 --set lees_edwards.phi_init=0.3 --out {}/c", le, base), &out), 1)
+                                "--set lees_edwards.aspect=6 --set lees_edwards.phi_init=0.3 --out {}/c",
+                                le, base),
+                    &out),
+            1)
       << out;
   EXPECT_TRUE(has(out, "the Lees–Edwards box is ly = ")) << out;
   EXPECT_TRUE(has(out, "then the servo")) << out;
@@ -172,10 +181,17 @@ TEST(Health, LeesEdwardsBoxSmallerThanTwiceTheInteractionRangeIsRefusedAndWatche
   EXPECT_TRUE(has(sum, "\"failure\": \"health\"")) << sum;
   // the particles scenario's box keeps its message (the same check)
   write_text(base + "/two.csv", "x,y,vx,vy,omega,d,group\n0.5,0.5,0,0,0,1,system\n");
-  EXPECT_EQ(run_cli(fmt::format("run -q --set scenario.type=particles --set particles.file={}/two.csv --set domain.periodic_x=true "
-                                "--set domain.xlo=0 --set domain.xhi=1.5 --set domain.ylo=0 --set domain.yhi=10 "
-                                "--set time.t_end=1 --out {}/d", base, base), &out), 2) << out;
-  EXPECT_TRUE(has(out, "domain.xhi − domain.xlo = 1.5 is too small for this pack: a periodic box must be wider")) << out;
+  EXPECT_EQ(
+      run_cli(fmt::format(
+                  "run -q --set scenario.type=particles --set particles.file={}/two.csv --set domain.periodic_x=true "
+                  "--set domain.xlo=0 --set domain.xhi=1.5 --set domain.ylo=0 --set domain.yhi=10 "
+                  "--set time.t_end=1 --out {}/d",
+                  base, base),
+              &out),
+      2)
+      << out;
+  EXPECT_TRUE(has(out, "domain.xhi − domain.xlo = 1.5 is too small for this pack: a periodic box must be wider"))
+      << out;
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
 
@@ -185,8 +201,9 @@ TEST(RunDir, ASymlinkedSnapshotsDirectoryIsNeverWrittenOrClearedThrough) {
   const std::string base = temp_dir("rel3_snaplink");
   const std::string run = base + "/run", mine = base + "/mine";
   std::string out;
-  const std::string args = "--set scenario.type=particles --set time.t_end=2 --set output.snapshot_every=20 "
-                           "--set particles.file=" WETDEM_SOURCE_DIR_T "/examples/two_disks.csv";
+  const std::string args =
+      "--set scenario.type=particles --set time.t_end=2 --set output.snapshot_every=20 "
+      "--set particles.file=" WETDEM_SOURCE_DIR_T "/examples/two_disks.csv";
   ASSERT_EQ(run_cli(fmt::format("run -q {} --out {}", args, run), &out), 0) << out;
   // the user's directory, with files of wetdem's snapshot names, linked in as snapshots/
   fs::create_directories(mine);
@@ -213,9 +230,12 @@ TEST(Sweep, ARerunRemovesOnlyWetdemsFilesFromTheRunDirectory) {
   const std::string base = temp_dir("rel3_sweep_rerun");
   const std::string sweep = base + "/sweep.toml", out_dir = base + "/out";
   const auto plan = [&](double t_end) {
-    write_text(sweep, fmt::format("[sweep]\ndescription = \"rerun\"\n[set]\n\"scenario.type\" = \"particles\"\n\"particles.file\" = \"{}\"\n"
-                                  "\"time.t_end\" = {}\n[grid]\n\"material.mu\" = [0.3]\n",
-                                  WETDEM_SOURCE_DIR_T "/examples/two_disks.csv", t_end));
+    write_text(
+        sweep,
+        fmt::format(
+            "[sweep]\ndescription = \"rerun\"\n[set]\n\"scenario.type\" = \"particles\"\n\"particles.file\" = \"{}\"\n"
+            "\"time.t_end\" = {}\n[grid]\n\"material.mu\" = [0.3]\n",
+            WETDEM_SOURCE_DIR_T "/examples/two_disks.csv", t_end));
   };
   plan(1);
   std::string out;
@@ -250,10 +270,13 @@ TEST(H5md, AFullDiskFailsTheRunWithExit1NotACrash) {
     if (::mount("tmpfs", mnt.c_str(), "tmpfs", 0, (std::string("size=") + size).c_str()) != 0)
       GTEST_SKIP() << "cannot mount a tmpfs here: " << std::strerror(errno);
     std::string out;
-    const int rc = run_cli(fmt::format("run -q --set protocol.period=100 --set protocol.compress_max_time=100 "
-                                       "--set protocol.servo_max_cycles=1 --set protocol.fixed_max_cycles=1 "
-                                       "--set protocol.measure_cycles=1 --set output.h5md=true --set output.snapshot_every=200 "
-                                       "--out {}/out", mnt), &out);
+    const int rc =
+        run_cli(fmt::format("run -q --set protocol.period=100 --set protocol.compress_max_time=100 "
+                            "--set protocol.servo_max_cycles=1 --set protocol.fixed_max_cycles=1 "
+                            "--set protocol.measure_cycles=1 --set output.h5md=true --set output.snapshot_every=200 "
+                            "--out {}/out",
+                            mnt),
+                &out);
     EXPECT_EQ(rc, 1) << size << ": " << out;
     EXPECT_TRUE(has(out, "No space left on device")) << size << ": " << out;
     ::umount(mnt.c_str());
@@ -266,10 +289,12 @@ TEST(H5md, AFullDiskFailsTheRunWithExit1NotACrash) {
 TEST(H5md, ATrajectoryRemovedWhileTheRunWritesItFailsTheRun) {
   const std::string base = temp_dir("rel3_h5_removed");
   const std::string run = base + "/run";
-  const pid_t pid = spawn_sh(fmt::format("{} run -q --set protocol.period=100 --set protocol.compress_max_time=100 "
-                                         "--set protocol.servo_max_cycles=1 --set protocol.fixed_max_cycles=1 "
-                                         "--set protocol.measure_cycles=2 --set output.h5md=true --set output.snapshot_every=500 "
-                                         "--out {} > {}/log 2>&1", WETDEM_BINARY, run, base));
+  const pid_t pid =
+      spawn_sh(fmt::format("{} run -q --set protocol.period=100 --set protocol.compress_max_time=100 "
+                           "--set protocol.servo_max_cycles=1 --set protocol.fixed_max_cycles=1 "
+                           "--set protocol.measure_cycles=2 --set output.h5md=true --set output.snapshot_every=500 "
+                           "--out {} > {}/log 2>&1",
+                           WETDEM_BINARY, run, base));
   // once its layout is written (the first frame) and the run is under way
   const bool running = wait_for_file(run + "/snapshots/particles_000001.vtp", pid);
   fs::remove(run + "/trajectory.h5");
@@ -293,8 +318,12 @@ TEST(BadInputRuntime, AFifoAsTheConfigOrParticleFileIsRefusedNotWaitedOn) {
   // under `timeout`: a hang is the failure (exit 124), not a test that never ends
   EXPECT_EQ(run_timeout(fmt::format("run {} --out {}/o", fifo, base), &out), 2) << out;
   EXPECT_TRUE(has(out, "is a FIFO (named pipe), not a regular file")) << out;
-  EXPECT_EQ(run_timeout(fmt::format("run --set scenario.type=particles --set particles.file={} --set time.t_end=1 --out {}/o", fifo,
-                                    base), &out), 2) << out;
+  EXPECT_EQ(
+      run_timeout(fmt::format("run --set scenario.type=particles --set particles.file={} --set time.t_end=1 --out {}/o",
+                              fifo, base),
+                  &out),
+      2)
+      << out;
   EXPECT_TRUE(has(out, "particles.file '" + fifo + "' is a FIFO")) << out;
   EXPECT_EQ(run_timeout(fmt::format("run --set shear_cell.packing={} --out {}/o", fifo, base), &out), 2) << out;
   EXPECT_TRUE(has(out, "shear_cell.packing '" + fifo + "' is a FIFO")) << out;
@@ -310,11 +339,17 @@ TEST(RunDir, ACheckpointWhoseStreamsAreShorterThanItSaysIsRefusedWithExit2) {
   std::string out;
   // a run stopped at its end condition with its last checkpoint: the finished run extended
   // would continue the streams from the checkpoint's lengths
-  ASSERT_EQ(run_cli(fmt::format("run -q {} --set checkpoint.every=700 --set output.every=300 --set time.t_end=40 --out {}", kSmall,
-                                run), &out), 0) << out;
+  ASSERT_EQ(
+      run_cli(fmt::format("run -q {} --set checkpoint.every=700 --set output.every=300 --set time.t_end=40 --out {}",
+                          kSmall, run),
+              &out),
+      0)
+      << out;
   // a stopped run (SIGINT writes a checkpoint), its timeseries cut behind the checkpoint's back
-  const pid_t pid = spawn_sh(fmt::format("{} run -q {} --set checkpoint.every=700 --set output.every=300 --set protocol.measure_cycles=5 "
-                                         "--out {}/b > /dev/null 2>&1", WETDEM_BINARY, kSmall, base));
+  const pid_t pid = spawn_sh(
+      fmt::format("{} run -q {} --set checkpoint.every=700 --set output.every=300 --set protocol.measure_cycles=5 "
+                  "--out {}/b > /dev/null 2>&1",
+                  WETDEM_BINARY, kSmall, base));
   const bool running = wait_for_file(base + "/b/checkpoint.bin", pid);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ::kill(-pid, SIGINT);
@@ -342,8 +377,9 @@ TEST(BadInput, OverlongValuesAndLineBreaksAreRefusedNamingTheKeyAndQuotedShort) 
   std::string out;
   // a particles.file of 200 000 characters (from a TOML file: a single argument that long is
   // beyond the kernel's limit)
-  write_text(base + "/long.toml", fmt::format("[scenario]\ntype = \"particles\"\n[particles]\nfile = \"{}\"\n[time]\nt_end = 1\n",
-                                              std::string(200000, 'a')));
+  write_text(base + "/long.toml",
+             fmt::format("[scenario]\ntype = \"particles\"\n[particles]\nfile = \"{}\"\n[time]\nt_end = 1\n",
+                         std::string(200000, 'a')));
   EXPECT_EQ(run_cli(fmt::format("run -q {}/long.toml --out {}/o", base, base), &out), 2) << out.substr(0, 600);
   EXPECT_TRUE(has(out, "particles.file '")) << out.substr(0, 600);
   EXPECT_TRUE(has(out, "the path is too long")) << out.substr(0, 600);
@@ -356,9 +392,11 @@ TEST(BadInput, OverlongValuesAndLineBreaksAreRefusedNamingTheKeyAndQuotedShort) 
   EXPECT_TRUE(has(out, "(10000000 characters)")) << out.substr(0, 600);
   EXPECT_LT(out.size(), 2000u);
   // a --set key or value of 100 000 characters
-  EXPECT_EQ(run_cli(fmt::format("run -q --set time.dt={} --out {}/o", std::string(100000, '7'), base), &out), 2) << out.substr(0, 600);
+  EXPECT_EQ(run_cli(fmt::format("run -q --set time.dt={} --out {}/o", std::string(100000, '7'), base), &out), 2)
+      << out.substr(0, 600);
   EXPECT_LT(out.size(), 2000u) << out.substr(0, 600);
-  EXPECT_EQ(run_cli(fmt::format("run -q --set {}=1 --out {}/o", std::string(100000, 'k'), base), &out), 2) << out.substr(0, 600);
+  EXPECT_EQ(run_cli(fmt::format("run -q --set {}=1 --out {}/o", std::string(100000, 'k'), base), &out), 2)
+      << out.substr(0, 600);
   EXPECT_LT(out.size(), 2000u) << out.substr(0, 600);
   // a line break in --set smuggles TOML in
   EXPECT_EQ(run_cli(fmt::format("run -q --set 'time.dt=0.002\n[material]\nkn = 1' --out {}/o", base), &out), 2) << out;
@@ -382,8 +420,12 @@ TEST(RunDir, ARefusedResumeLeavesNothingAndResumeTakesNoOtherOut) {
   for (const auto& e : fs::directory_iterator(empty)) names.push_back(e.path().filename().string());
   EXPECT_EQ(names, std::vector<std::string>{"notes.txt"});
   // --resume A --out B: refused (it would be ignored), B not made; --out A is A
-  ASSERT_EQ(run_cli(fmt::format("run -q --set scenario.type=particles --set time.t_end=1 --set particles.file={} --out {}",
-                                WETDEM_SOURCE_DIR_T "/examples/two_disks.csv", run), &out), 0) << out;
+  ASSERT_EQ(
+      run_cli(fmt::format("run -q --set scenario.type=particles --set time.t_end=1 --set particles.file={} --out {}",
+                          WETDEM_SOURCE_DIR_T "/examples/two_disks.csv", run),
+              &out),
+      0)
+      << out;
   EXPECT_EQ(run_cli(fmt::format("run -q --resume {} --out {}/other", run, base), &out), 2) << out;
   EXPECT_TRUE(has(out, "a resumed run continues in its own directory")) << out;
   EXPECT_FALSE(fs::exists(base + "/other"));
@@ -404,12 +446,14 @@ TEST(Extend, ExtensionKilledInsideACheckpointWriteIsCompletedByResumingAgain) {
   const std::string outs = " --set output.every=300 --set output.snapshot_every=1300 --set checkpoint.every=700";
   std::string out;
   ASSERT_EQ(run_cli(fmt::format("run -q --out {} {}{}", a, kSmall, outs), &out), 0) << out;
-  ASSERT_EQ(run_cli(fmt::format("run -q --out {} {}{} --set protocol.measure_cycles=2", ref, kSmall, outs), &out), 0) << out;
+  ASSERT_EQ(run_cli(fmt::format("run -q --out {} {}{} --set protocol.measure_cycles=2", ref, kSmall, outs), &out), 0)
+      << out;
   for (const int k : {1, 2, 3, 5}) {
     SCOPED_TRACE(fmt::format("killed at the appearance of checkpoint.new.bin number {}", k));
     const std::string c = base + fmt::format("/c{}", k);
     fs::copy(a, c, fs::copy_options::recursive);
-    const pid_t pid = spawn_sh(fmt::format("{} run -q --resume {} --set protocol.measure_cycles=2 > /dev/null 2>&1", WETDEM_BINARY, c));
+    const pid_t pid = spawn_sh(
+        fmt::format("{} run -q --resume {} --set protocol.measure_cycles=2 > /dev/null 2>&1", WETDEM_BINARY, c));
     int seen = 0;
     bool present = false, ended = false;
     const auto t0 = std::chrono::steady_clock::now();
@@ -431,7 +475,8 @@ TEST(Extend, ExtensionKilledInsideACheckpointWriteIsCompletedByResumingAgain) {
     EXPECT_EQ(run_cli("run -q --resume " + c + " --set protocol.measure_cycles=2", &out), 0) << out;
     for (const char* f : {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv", "snapshots/index.csv"})
       EXPECT_TRUE(read_text(ref + "/" + f) == read_text(c + "/" + f)) << f;
-    EXPECT_EQ(summary_without_timing(read_text(ref + "/summary.json")), summary_without_timing(read_text(c + "/summary.json")));
+    EXPECT_EQ(summary_without_timing(read_text(ref + "/summary.json")),
+              summary_without_timing(read_text(c + "/summary.json")));
   }
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
@@ -445,14 +490,22 @@ TEST(BadInput, DiametersWhoseMassUnderflowsAreRefusedNamingTheirSource) {
   write_text(base + "/p.csv", "x,y,vx,vy,omega,d,group\n0,0,0,0,0,1e-200,system\n5,0,0,0,0,1,system\n");
   std::string out;
   EXPECT_EQ(run_cli(fmt::format("run -q --out {}/a --set scenario.type='\"particles\"' --set particles.file={}/p.csv "
-                                "--set time.t_end=1", base, base), &out), 2) << out;
+                                "--set time.t_end=1",
+                                base, base),
+                    &out),
+            2)
+      << out;
   EXPECT_TRUE(has(out, "p.csv:2: column 'd' = 1e-200")) << out;
   EXPECT_TRUE(has(out, "allowed 1e-50 ≤ d ≤ 1e+50")) << out;
   EXPECT_FALSE(has(out, "collision time 0")) << out;
   EXPECT_FALSE(fs::exists(base + "/a"));
   // the shear cell's own diameters (no file): the keys that set them are named
   EXPECT_EQ(run_cli(fmt::format("run -q --out {}/b --set shear_cell.d_min=1e-200 --set shear_cell.d_max=1e-200 "
-                                "--set shear_cell.grid_spacing=1", base), &out), 2) << out;
+                                "--set shear_cell.grid_spacing=1",
+                                base),
+                    &out),
+            2)
+      << out;
   EXPECT_TRUE(has(out, "shear_cell.d_min / shear_cell.d_max")) << out;
   EXPECT_TRUE(has(out, "has d = 1e-200")) << out;
   EXPECT_FALSE(has(out, "collision time 0")) << out;
@@ -496,7 +549,8 @@ TEST(BadInput, AHugeOverlappingPackIsRefusedQuicklyInBoundedMemory) {
   for (int k = 0; k < n * n; ++k) csv += fmt::format("{},{},0,0,0,10,system\n", k % n, k / n);
   write_text(base + "/big.csv", csv);
   const Measured m = run_measured(fmt::format("run -q --out {}/a --set scenario.type='\"particles\"' --set "
-                                              "particles.file={}/big.csv --set time.t_end=1", base, base),
+                                              "particles.file={}/big.csv --set time.t_end=1",
+                                              base, base),
                                   base + "/log");
   std::string out = read_text(base + "/log");
   EXPECT_EQ(m.rc, 2) << out;
@@ -512,11 +566,14 @@ TEST(BadInput, AHugeOverlappingPackIsRefusedQuicklyInBoundedMemory) {
   for (int k = 0; k < 100; ++k) pack += fmt::format("{},{},0,0,0,1,system\n", -9.5 + 2 * (k % 10), -4.5 + (k / 10));
   pack += "-9.5,-4.5,0,0,0,1,system\n-7.5,-4.5,0,0,0,1,system\n-5.3,-4.5,0,0,0,1,system\n";
   write_text(base + "/pack.csv", pack);
-  EXPECT_EQ(run_cli(fmt::format("run -q --out {}/b {} --set shear_cell.packing={}/pack.csv", base, kSmall, base), &out), 2)
+  EXPECT_EQ(run_cli(fmt::format("run -q --out {}/b {} --set shear_cell.packing={}/pack.csv", base, kSmall, base), &out),
+            2)
       << out;
-  EXPECT_TRUE(has(out, "shear_cell.packing '" + base + "/pack.csv': 3 pairs of disks overlap by more than health.max_overlap = 0.4"))
+  EXPECT_TRUE(has(out, "shear_cell.packing '" + base +
+                           "/pack.csv': 3 pairs of disks overlap by more than health.max_overlap = 0.4"))
       << out;
-  EXPECT_TRUE(has(out, "the first: particle 0 (data row 1) at (-9.5, -4.5) with d = 1 and particle 100 (data row 101)")) << out;
+  EXPECT_TRUE(has(out, "the first: particle 0 (data row 1) at (-9.5, -4.5) with d = 1 and particle 100 (data row 101)"))
+      << out;
   EXPECT_FALSE(fs::exists(base + "/b"));
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
@@ -533,7 +590,8 @@ TEST(Extend, ARunFromALeesEdwardsRunStartsFromItsFinalStateAndCompletes) {
   std::string out;
   ASSERT_EQ(run_cli(fmt::format("run -q --out {} {}", src, le), &out), 0) << out;
   // a branch at another shear rate: its own protocol from the beginning, to its end
-  ASSERT_EQ(run_cli(fmt::format("run -q --from {} --out {} --set lees_edwards.shear_rate=4e-3", src, b), &out), 0) << out;
+  ASSERT_EQ(run_cli(fmt::format("run -q --from {} --out {} --set lees_edwards.shear_rate=4e-3", src, b), &out), 0)
+      << out;
   const std::string sb = read_text(b + "/summary.json");
   EXPECT_EQ(json_field(sb, "status"), "complete") << sb;
   EXPECT_TRUE(has(sb, "\"from\": \"" + src + "\"")) << sb;
@@ -544,7 +602,8 @@ TEST(Extend, ARunFromALeesEdwardsRunStartsFromItsFinalStateAndCompletes) {
   EXPECT_EQ(ts.str(0, "phase"), "compress");
   // one step of the branch: the source's final particles, moved by at most a step
   ASSERT_EQ(run_cli(fmt::format("run -q --from {} --out {} --set time.t_end=0.02", src, one), &out), 0) << out;
-  const auto f0 = wetdem::test::read_csv(src + "/final_state.csv"), f1 = wetdem::test::read_csv(one + "/final_state.csv");
+  const auto f0 = wetdem::test::read_csv(src + "/final_state.csv"),
+             f1 = wetdem::test::read_csv(one + "/final_state.csv");
   ASSERT_EQ(f0.rows.size(), f1.rows.size());
   std::size_t close = 0;
   for (std::size_t r = 0; r < f0.rows.size(); ++r) {
@@ -553,7 +612,8 @@ TEST(Extend, ARunFromALeesEdwardsRunStartsFromItsFinalStateAndCompletes) {
   }
   EXPECT_GE(close, f0.rows.size() - 5) << "the branch did not start from the source's final positions";
   // what makes the pack may not change
-  EXPECT_EQ(run_cli(fmt::format("run -q --from {} --out {}/c --set lees_edwards.n_particles=121", src, base), &out), 2) << out;
+  EXPECT_EQ(run_cli(fmt::format("run -q --from {} --out {}/c --set lees_edwards.n_particles=121", src, base), &out), 2)
+      << out;
   EXPECT_TRUE(has(out, "lees_edwards.n_particles = 121")) << out;
   EXPECT_FALSE(fs::exists(base + "/c"));
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
@@ -564,18 +624,24 @@ TEST(Extend, ARunFromALeesEdwardsRunStartsFromItsFinalStateAndCompletes) {
 TEST(BadInput, KeysOnlyAnotherScenarioReadsAreRefusedUnlessAtTheirDefault) {
   const std::string base = temp_dir("rel3_other_keys");
   write_text(base + "/p.csv", "x,y,vx,vy,omega,d,group\n0,0,0,0,0,1,system\n3,0,0,0,0,1,system\n");
-  const std::string particles = fmt::format("--set scenario.type='\"particles\"' --set particles.file={}/p.csv --set time.t_end=1", base);
+  const std::string particles =
+      fmt::format("--set scenario.type='\"particles\"' --set particles.file={}/p.csv --set time.t_end=1", base);
   std::string out;
   // protocol.p_init does nothing in the particles scenario
   EXPECT_EQ(run_cli(fmt::format("run -q --out {}/a {} --set protocol.p_init=0.3", base, particles), &out), 2) << out;
-  EXPECT_TRUE(has(out, "protocol.p_init (--set protocol.p_init) = 0.3: [protocol] is read only by scenario.type = \"shear_cell\", and this "
-                       "run's is \"particles\"")) << out;
+  EXPECT_TRUE(has(out,
+                  "protocol.p_init (--set protocol.p_init) = 0.3: [protocol] is read only by scenario.type = "
+                  "\"shear_cell\", and this "
+                  "run's is \"particles\""))
+      << out;
   EXPECT_FALSE(fs::exists(base + "/a"));
   // a Lees–Edwards key in a shear cell, from a file
   write_text(base + "/cell.toml", "[lees_edwards]\nshear_rate = 0.01\n");
   EXPECT_EQ(run_cli(fmt::format("run -q {}/cell.toml --out {}/b {}", base, base, kSmall), &out), 2) << out;
-  EXPECT_TRUE(has(out, "lees_edwards.shear_rate (" + base + "/cell.toml:2) = 0.01: [lees_edwards] is read only by "
-                       "scenario.type = \"lees_edwards\"")) << out;
+  EXPECT_TRUE(has(out, "lees_edwards.shear_rate (" + base +
+                           "/cell.toml:2) = 0.01: [lees_edwards] is read only by "
+                           "scenario.type = \"lees_edwards\""))
+      << out;
   EXPECT_FALSE(fs::exists(base + "/b"));
   // at its default it passes (every key of a config.toml wetdem wrote is set), and the
   // run's own config.toml runs again

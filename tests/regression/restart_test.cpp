@@ -154,11 +154,14 @@ void expect_same_outputs(const std::string& ref, const std::string& got) {
   for (const auto& f : listing(ref)) {
     // checkpoint.bin records the wall time spent: compared by the resumes it allows, not bytes
     // .wetdem-run holds the run id, .wetdem.lock is empty; checkpoint.prev.bin as checkpoint.bin
-    if (fs::is_directory(ref + "/" + f) || f == "summary.json" || f.rfind("checkpoint", 0) == 0 || f.rfind(".wetdem", 0) == 0) continue;
+    if (fs::is_directory(ref + "/" + f) || f == "summary.json" || f.rfind("checkpoint", 0) == 0 ||
+        f.rfind(".wetdem", 0) == 0)
+      continue;
     const std::string a = read_text(ref + "/" + f), b = read_text(got + "/" + f);
     EXPECT_TRUE(a == b) << f << " differs (" << a.size() << " vs " << b.size() << " bytes)";
   }
-  EXPECT_EQ(summary_without_timing(read_text(ref + "/summary.json")), summary_without_timing(read_text(got + "/summary.json")));
+  EXPECT_EQ(summary_without_timing(read_text(ref + "/summary.json")),
+            summary_without_timing(read_text(got + "/summary.json")));
   EXPECT_NE(read_text(got + "/summary.json").find("\"status\": \"complete\""), std::string::npos);
 }
 
@@ -179,8 +182,9 @@ std::map<std::string, FileState> dir_state(const std::string& dir) {
     h.add_string(text);
     struct stat st {};
     ::stat(e.path().c_str(), &st);
-    m[fs::relative(e.path(), dir).string()] = {h.value(), static_cast<std::int64_t>(text.size()),
-                                               static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
+    m[fs::relative(e.path(), dir).string()] = {
+        h.value(), static_cast<std::int64_t>(text.size()),
+        static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
   }
   return m;
 }
@@ -193,7 +197,7 @@ const std::vector<std::string> kOutputSets = {"checkpoint.every=700", "output.ev
                                               "output.snapshot_format=both"};
 
 std::vector<std::string> shear_sets(bool wet) {
-  std::vector<std::string> s = {"protocol.period=100",        "protocol.compress_max_time=100", "protocol.servo_max_cycles=1",
+  std::vector<std::string> s = {"protocol.period=100", "protocol.compress_max_time=100", "protocol.servo_max_cycles=1",
                                 "protocol.fixed_max_cycles=1", "protocol.measure_cycles=1"};
   if (!wet) s.push_back("capillary.enabled=false");
   return s;
@@ -220,7 +224,7 @@ std::vector<std::string> particles_sets(const std::string& dir) {
 /// A wet Lees–Edwards box: compression by the box-height servo, then steady shear across
 /// the sliding boundaries (bridges and springs across them are checkpointed too).
 std::vector<std::string> lees_edwards_sets() {
-  return {"scenario.type=lees_edwards",        "lees_edwards.n_particles=150", "lees_edwards.window=0.05",
+  return {"scenario.type=lees_edwards",         "lees_edwards.n_particles=150", "lees_edwards.window=0.05",
           "lees_edwards.compress_max_time=200", "lees_edwards.settle_cycles=1", "lees_edwards.measure_cycles=2",
           "lees_edwards.shear_rate=2e-3"};
 }
@@ -255,7 +259,8 @@ double reference_run(const std::vector<std::string>& sets, const std::string& ou
 
 /// Interrupt a run with `sig` at a moment drawn from `rng` (retrying earlier if the run
 /// ended before it), with the given arguments; checks what the interruption must leave.
-void interrupt(const std::vector<std::string>& args, const std::string& dir, int sig, double t_ref, std::mt19937_64& rng) {
+void interrupt(const std::vector<std::string>& args, const std::string& dir, int sig, double t_ref,
+               std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.1, 0.8);
   double frac = u(rng);
   for (int attempt = 0; attempt < 5; ++attempt, frac *= 0.4) {
@@ -343,11 +348,17 @@ void check_scenario(const std::string& tag, const std::vector<std::string>& sets
 
 }  // namespace
 
-TEST(Restart, LeesEdwardsBoxKilledOrStoppedAndResumedIsByteIdentical) { check_scenario("lees_edwards", lees_edwards_sets(), 4242); }
+TEST(Restart, LeesEdwardsBoxKilledOrStoppedAndResumedIsByteIdentical) {
+  check_scenario("lees_edwards", lees_edwards_sets(), 4242);
+}
 
-TEST(Restart, WetShearCellKilledOrStoppedAndResumedIsByteIdentical) { check_scenario("wet", shear_sets(true), 20240601); }
+TEST(Restart, WetShearCellKilledOrStoppedAndResumedIsByteIdentical) {
+  check_scenario("wet", shear_sets(true), 20240601);
+}
 
-TEST(Restart, DryShearCellKilledOrStoppedAndResumedIsByteIdentical) { check_scenario("dry", shear_sets(false), 777); }
+TEST(Restart, DryShearCellKilledOrStoppedAndResumedIsByteIdentical) {
+  check_scenario("dry", shear_sets(false), 777);
+}
 
 TEST(Restart, ParticlesScenarioResumedWithoutItsInputFileOnTwoThreadsIsByteIdentical) {
   // the checkpoint holds the particles: the resumed run does not read the CSV again (it
@@ -414,14 +425,18 @@ TEST(CheckpointRefusal, DamagedTruncatedOrOtherVersionCheckpointsAreRefusedAndCh
   const std::size_t n = ck.size();
 
   std::vector<Bad> bad;
-  for (std::size_t len : {std::size_t{0}, std::size_t{5}, std::size_t{8}, std::size_t{20}, std::size_t{31}, std::size_t{100},
-                          n / 3, n / 2, n - 9, n - 1})
-    bad.push_back({fmt::format("truncated to {} bytes", len), ck.substr(0, len), len < 8 ? "not a wetdem checkpoint" : "truncated"});
-  for (std::size_t at : {std::size_t{2}, std::size_t{8}, std::size_t{13}, std::size_t{17}, std::size_t{30}, std::size_t{200},
-                         n / 2, n - 12, n - 1}) {
+  for (std::size_t len : {std::size_t{0}, std::size_t{5}, std::size_t{8}, std::size_t{20}, std::size_t{31},
+                          std::size_t{100}, n / 3, n / 2, n - 9, n - 1})
+    bad.push_back({fmt::format("truncated to {} bytes", len), ck.substr(0, len),
+                   len < 8 ? "not a wetdem checkpoint" : "truncated"});
+  for (std::size_t at : {std::size_t{2}, std::size_t{8}, std::size_t{13}, std::size_t{17}, std::size_t{30},
+                         std::size_t{200}, n / 2, n - 12, n - 1}) {
     std::string f = ck;
     f[at] = static_cast<char>(f[at] ^ 0x10);
-    const char* msg = at < 8 ? "not a wetdem checkpoint" : at < 12 ? "version-" : at >= 16 && at < 24 ? "truncated or corrupted" : "corrupted";
+    const char* msg = at < 8                ? "not a wetdem checkpoint"
+                      : at < 12             ? "version-"
+                      : at >= 16 && at < 24 ? "truncated or corrupted"
+                                            : "corrupted";
     bad.push_back({fmt::format("byte {} flipped", at), f, msg});
   }
   {
@@ -430,10 +445,12 @@ TEST(CheckpointRefusal, DamagedTruncatedOrOtherVersionCheckpointsAreRefusedAndCh
     bad.push_back({"wrong magic", checkpoint_with_checksum(f), "not a wetdem checkpoint"});
   }
   bad.push_back({"a text file", "[time]\ndt = 0.02\n", "not a wetdem checkpoint"});
-  for (std::uint32_t v : {0u, wetdem::kCheckpointVersion - 1, wetdem::kCheckpointVersion + 1, 1000u}) {  // two older and two newer formats
+  for (std::uint32_t v : {0u, wetdem::kCheckpointVersion - 1, wetdem::kCheckpointVersion + 1,
+                          1000u}) {  // two older and two newer formats
     std::string f = ck;
     std::memcpy(f.data() + 8, &v, 4);
-    bad.push_back({fmt::format("version {}", v), checkpoint_with_checksum(f), fmt::format("is a version-{} checkpoint", v)});
+    bad.push_back(
+        {fmt::format("version {}", v), checkpoint_with_checksum(f), fmt::format("is a version-{} checkpoint", v)});
     bad.push_back({fmt::format("version {} (the supported one named)", v), checkpoint_with_checksum(f),
                    fmt::format("reads version {} only", wetdem::kCheckpointVersion)});
   }
@@ -584,7 +601,8 @@ TEST(Restart, SeveralRowBlocksOnTwoThreadsResumeBitIdentically) {
     wetdem::RunnerState rs;
     wetdem::load_checkpoint(ck, resumed, rs);
     ASSERT_EQ(resumed.step_count(), stop);
-    EXPECT_EQ(resumed.pairs().block_rows, static_cast<std::int32_t>(wetdem::par::block_rows(resumed.particles().size())));
+    EXPECT_EQ(resumed.pairs().block_rows,
+              static_cast<std::int32_t>(wetdem::par::block_rows(resumed.particles().size())));
     while (resumed.step_count() < end) resumed.step();
     EXPECT_EQ(resumed.state_hash(), ref_hash[end]);
     EXPECT_EQ(resumed.ledger().e_w, ref.ledger().e_w);

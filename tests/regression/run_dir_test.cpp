@@ -36,7 +36,9 @@ const char* kShort =
     "--set protocol.period=100 --set protocol.compress_max_time=100 --set protocol.servo_max_cycles=1 "
     "--set protocol.fixed_max_cycles=1 --set protocol.measure_cycles=1 --set output.final_snapshot=false";
 
-bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+bool has(const std::string& s, const std::string& what) {
+  return s.find(what) != std::string::npos;
+}
 
 pid_t spawn_sh(const std::string& cmd) {
   const pid_t pid = ::fork();
@@ -97,7 +99,8 @@ TEST(RunDir, SecondRunOrResumeIntoARunningDirectoryIsRefusedNamingTheHolder) {
   const std::string dir = temp_dir("rd_lock");
   const std::string out = dir + "/out";
   // a run long enough to be caught running (the default protocol, some seconds)
-  const pid_t pid = spawn_sh(fmt::format("exec {} run -q --set checkpoint.every=200 --out {} > {}/log 2>&1", WETDEM_BINARY, out, dir));
+  const pid_t pid = spawn_sh(
+      fmt::format("exec {} run -q --set checkpoint.every=200 --out {} > {}/log 2>&1", WETDEM_BINARY, out, dir));
   ASSERT_TRUE(wait_for_file(out + "/checkpoint.bin")) << read_text(dir + "/log");
   std::string m1, m2;
   const int fresh = run_cli(fmt::format("run -q {} --out {}", kShort, out), &m1);
@@ -111,7 +114,8 @@ TEST(RunDir, SecondRunOrResumeIntoARunningDirectoryIsRefusedNamingTheHolder) {
   EXPECT_TRUE(has(m2, holder)) << m2;
   // the lock dies with its holder: now the resume may go on (and is stopped again here)
   std::string m3;
-  EXPECT_EQ(run_cli(fmt::format("run -q --resume {} --set x=1", out), &m3), 2);  // (--set of a non-end condition is refused)
+  EXPECT_EQ(run_cli(fmt::format("run -q --resume {} --set x=1", out), &m3),
+            2);  // (--set of a non-end condition is refused)
   EXPECT_TRUE(has(m3, "x cannot change when a run continues")) << m3;
   if (!HasFailure()) fs::remove_all(dir);
 }
@@ -169,8 +173,10 @@ TEST(RunDir, FileSizeLimitWithDefaultSigxfszFailsWithExit1AndTheFilesName) {
   const std::string dir = temp_dir("rd_xfsz");
   const std::string out = dir + "/out";
   // SIGXFSZ at its default disposition (which kills with exit 153 unless wetdem ignores it)
-  const int rc = std::system(fmt::format("bash -c \"trap - XFSZ; ulimit -f 100; exec {} run -q {} --out {}\" > {}/log 2>&1",
-                                         WETDEM_BINARY, kShort, out, dir).c_str());
+  const int rc =
+      std::system(fmt::format("bash -c \"trap - XFSZ; ulimit -f 100; exec {} run -q {} --out {}\" > {}/log 2>&1",
+                              WETDEM_BINARY, kShort, out, dir)
+                      .c_str());
   const std::string msg = read_text(dir + "/log");
   ASSERT_TRUE(WIFEXITED(rc)) << msg;
   EXPECT_EQ(WEXITSTATUS(rc), 1) << msg;
@@ -187,15 +193,23 @@ TEST(RunDir, DisksFasterThanHalfTheSkinPerStepStopTheRun) {
   // two disks approaching at 100 d/τc: 2 d per step of 0.02, they would pass through each other
   write_text(dir + "/p.csv", "x,y,vx,vy,omega,d,group\n-5,0,100,0,0,1,system\n5,0,-100,0,0,1,system\n");
   std::string msg;
-  const int rc = run_cli(fmt::format("run -q --set scenario.type=particles --set particles.file={}/p.csv --set time.t_end=1 "
-                                     "--set health.check_every=1 --out {}/out", dir, dir), &msg);
+  const int rc =
+      run_cli(fmt::format("run -q --set scenario.type=particles --set particles.file={}/p.csv --set time.t_end=1 "
+                          "--set health.check_every=1 --out {}/out",
+                          dir, dir),
+              &msg);
   EXPECT_EQ(rc, 1) << msg;
   EXPECT_TRUE(has(msg, "run stopped: step 1 (t = 0.02): particle id 0 moves 2 per step")) << msg;
   EXPECT_TRUE(has(msg, "more than half the Verlet skin (neighbor.skin / 2 = 0.15)")) << msg;
-  EXPECT_TRUE(has(read_text(dir + "/out/summary.json"), "\"failure\": \"health\"")) << read_text(dir + "/out/summary.json");
+  EXPECT_TRUE(has(read_text(dir + "/out/summary.json"), "\"failure\": \"health\""))
+      << read_text(dir + "/out/summary.json");
   // with the default check_every (100) the check at the last step (50) still stops it
   EXPECT_EQ(run_cli(fmt::format("run -q --set scenario.type=particles --set particles.file={}/p.csv --set time.t_end=1 "
-                                "--out {}/out2", dir, dir), &msg), 1) << msg;
+                                "--out {}/out2",
+                                dir, dir),
+                    &msg),
+            1)
+      << msg;
   EXPECT_TRUE(has(msg, "moves 2 per step")) << msg;
   if (!HasFailure()) fs::remove_all(dir);
 }
@@ -205,12 +219,20 @@ TEST(RunDir, AHugeVelocityOrDiameterIsAFailureNotComplete) {
   std::string msg;
   write_text(dir + "/v.csv", "x,y,vx,vy,omega,d,group\n-5,0,1e200,0,0,1,system\n5,0,0,0,0,1,system\n");
   EXPECT_EQ(run_cli(fmt::format("run -q --set scenario.type=particles --set particles.file={}/v.csv --set time.t_end=1 "
-                                "--out {}/o1", dir, dir), &msg), 1) << msg;
+                                "--out {}/o1",
+                                dir, dir),
+                    &msg),
+            1)
+      << msg;
   EXPECT_TRUE(has(msg, "run stopped: step ")) << msg;
   EXPECT_TRUE(has(msg, "non-finite state") || has(msg, "moves 2e+198 per step")) << msg;
   write_text(dir + "/d.csv", "x,y,vx,vy,omega,d,group\n0,0,0.1,0,0,1e200,system\n");
   EXPECT_EQ(run_cli(fmt::format("run -q --set scenario.type=particles --set particles.file={}/d.csv --set time.t_end=1 "
-                                "--out {}/o2", dir, dir), &msg), 2) << msg;
+                                "--out {}/o2",
+                                dir, dir),
+                    &msg),
+            2)
+      << msg;
   // a diameter whose mass is not a finite double is a bad input, refused before any step
   EXPECT_TRUE(has(msg, "column 'd' = 1e+200") && has(msg, "allowed 1e-50 ≤ d ≤ 1e+50")) << msg;
   EXPECT_FALSE(fs::exists(dir + "/o2"));
@@ -226,8 +248,9 @@ TEST(RunDir, ACheckpointResumesOnlyIntoItsOwnRunWithItsOwnConfig) {
   std::string msg;
   // two interrupted runs: SIGTERM as soon as a checkpoint exists
   for (const auto& [o, mu] : {std::pair{a, "0.3"}, std::pair{b, "0.5"}}) {
-    const pid_t pid = spawn_sh(fmt::format("exec {} run -q --set material.mu={} --set checkpoint.every=100 --out {} > {}.log 2>&1",
-                                           WETDEM_BINARY, mu, o, o));
+    const pid_t pid =
+        spawn_sh(fmt::format("exec {} run -q --set material.mu={} --set checkpoint.every=100 --out {} > {}.log 2>&1",
+                             WETDEM_BINARY, mu, o, o));
     ASSERT_TRUE(wait_for_file(o + "/checkpoint.bin"));
     ::kill(pid, SIGTERM);
     ASSERT_EQ(wait_rc(pid), 143) << read_text(o + ".log");
@@ -267,11 +290,12 @@ TEST(RunDir, SweepRefusesAPlanWithARunThatFailsAConstructorCheck) {
   EXPECT_EQ(rc, 2) << msg;
   EXPECT_TRUE(has(msg, "run 1")) << msg;
   EXPECT_TRUE(has(msg, "too large for the stiffest pair")) << msg;
-  EXPECT_FALSE(fs::exists(dir + "/out/" ) && fs::exists(dir + "/out/runs.csv")) << "the sweep started";
+  EXPECT_FALSE(fs::exists(dir + "/out/") && fs::exists(dir + "/out/runs.csv")) << "the sweep started";
   write_text(dir + "/bad.csv", "x,y,vx,vy,omega,d,group\n0,0,0,0,0,-1,system\n");
   write_text(dir + "/good.csv", "x,y,vx,vy,omega,d,group\n0,0,0,0,0,1,system\n2,0,0.1,0,0,1,system\n");
   write_text(dir + "/p.toml", fmt::format("[sweep]\n[set]\n\"scenario.type\" = \"particles\"\n\"time.t_end\" = 1\n"
-                                          "[grid]\n\"particles.file\" = [\"{0}/good.csv\", \"{0}/bad.csv\"]\n", dir));
+                                          "[grid]\n\"particles.file\" = [\"{0}/good.csv\", \"{0}/bad.csv\"]\n",
+                                          dir));
   EXPECT_EQ(run_cli(fmt::format("sweep -q {}/p.toml --out {}/pout", dir, dir), &msg), 2) << msg;
   EXPECT_TRUE(has(msg, "column 'd' = -1 must be > 0")) << msg;
   EXPECT_FALSE(fs::exists(dir + "/pout/runs.csv"));
@@ -318,12 +342,23 @@ TEST(RunDir, SmallerInputCasesGetTheirReason) {
   EXPECT_TRUE(has(msg, "allowed any finite number")) << msg;
   // '+0.5' in the particle CSV is a number
   write_text(dir + "/p.csv", "x,y,vx,vy,omega,d,group\n+0.5,0,0,0,0,1,system\n5,0,+0.1,0,0,+1,system\n");
-  EXPECT_EQ(run_cli(fmt::format("run -q --set scenario.type=particles --set particles.file={}/p.csv --set time.t_end=0.2 "
-                                "--out {}/o", dir, dir), &msg), 0) << msg;
+  EXPECT_EQ(
+      run_cli(fmt::format("run -q --set scenario.type=particles --set particles.file={}/p.csv --set time.t_end=0.2 "
+                          "--out {}/o",
+                          dir, dir),
+              &msg),
+      0)
+      << msg;
   // a device as a config or particle file: exit 2 with the reason (not a read that never ends)
   EXPECT_EQ(run_cli(fmt::format("run -q /dev/zero --out {}/o2", dir), &msg), 2) << msg;
   EXPECT_TRUE(has(msg, "config file '/dev/zero' is a device")) << msg;
-  EXPECT_EQ(run_cli(fmt::format("run -q --set scenario.type=particles --set particles.file=/dev/zero --set time.t_end=1 --out {}/o3", dir), &msg), 2) << msg;
+  EXPECT_EQ(
+      run_cli(fmt::format(
+                  "run -q --set scenario.type=particles --set particles.file=/dev/zero --set time.t_end=1 --out {}/o3",
+                  dir),
+              &msg),
+      2)
+      << msg;
   EXPECT_TRUE(has(msg, "is a device")) << msg;
   // an over-long path
   EXPECT_EQ(run_cli(fmt::format("run -q --out {}/{}", dir, std::string(300, 'a')), &msg), 2) << msg;
@@ -360,7 +395,9 @@ TEST(RunDir, ACellTooLargeForTheMemoryIsBadInputWithTheReason) {
   if (std::getenv("ASAN_OPTIONS") != nullptr) GTEST_SKIP() << "ASan reserves more address space than the limit";
   const std::string dir = temp_dir("rd_memory");
   const int rc = std::system(fmt::format("bash -c \"ulimit -v 400000; exec {} run -q --set shear_cell.lx=3000 "
-                                         "--set shear_cell.ly=3000 --out {}/out\" > {}/log 2>&1", WETDEM_BINARY, dir, dir).c_str());
+                                         "--set shear_cell.ly=3000 --out {}/out\" > {}/log 2>&1",
+                                         WETDEM_BINARY, dir, dir)
+                                 .c_str());
   const std::string msg = read_text(dir + "/log");
   ASSERT_TRUE(WIFEXITED(rc)) << msg;
   EXPECT_EQ(WEXITSTATUS(rc), 2) << msg;

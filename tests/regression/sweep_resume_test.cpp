@@ -6,8 +6,8 @@
 //    to that of an uninterrupted sweep;
 //  - `mpirun -n 2 wetdem sweep` gives the same sweep.csv as `--jobs 2` (when this build
 //    has MPI and mpirun exists; a build without MPI must refuse mpirun -n 2 clearly).
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -47,8 +47,8 @@ description = "regression: tiny sweep"
 "capillary.enabled" = [true, false]
 )";
 
-const char* kRun[] = {"run_0000_p_init=0.1_enabled=true", "run_0001_p_init=0.1_enabled=false", "run_0002_p_init=0.2_enabled=true",
-                      "run_0003_p_init=0.2_enabled=false"};
+const char* kRun[] = {"run_0000_p_init=0.1_enabled=true", "run_0001_p_init=0.1_enabled=false",
+                      "run_0002_p_init=0.2_enabled=true", "run_0003_p_init=0.2_enabled=false"};
 
 pid_t spawn_sweep(const std::vector<std::string>& args, const std::string& log) {
   std::vector<std::string> a = {WETDEM_BINARY, "sweep"};
@@ -121,9 +121,12 @@ class SweepRegression : public ::testing::Test {
     const std::string out = dir_ + "/" + tag;
     const pid_t pid = spawn_sweep({dir_ + "/tiny.toml", "--jobs", "1", "--out", out}, out + ".log1");
     const std::string r0 = out + "/" + kRun[0], r1 = out + "/" + kRun[1];
-    const bool ok = wait_for([&] { return status_of(r0) == "complete" && fs::exists(r1 + "/timeseries.csv.partial") &&
-                                          fs::file_size(r1 + "/timeseries.csv.partial") > 0; },
-                             60);
+    const bool ok = wait_for(
+        [&] {
+          return status_of(r0) == "complete" && fs::exists(r1 + "/timeseries.csv.partial") &&
+                 fs::file_size(r1 + "/timeseries.csv.partial") > 0;
+        },
+        60);
     ::kill(pid, sig);
     const int rc1 = wait_rc(pid);
     ASSERT_TRUE(ok) << "the first run did not finish in time:\n" << test::read_text(out + ".log1");
@@ -144,8 +147,10 @@ class SweepRegression : public ::testing::Test {
     EXPECT_EQ(log.find(std::string("start  ") + kRun[0]), std::string::npos) << "finished run redone:\n" << log;
     EXPECT_EQ(mtime_ns(r0 + "/summary.json"), t0) << "finished run's summary.json was rewritten";
     EXPECT_EQ(test::read_text(r0 + "/cycles.csv"), cycles0);
-    EXPECT_EQ(test::read_text(r1 + "/run.log").find("== wetdem sweep: resume"), test::read_text(r1 + "/run.log").rfind("== wetdem sweep: resume"));
-    EXPECT_EQ(test::read_text(out + "/sweep.csv"), ref_) << "sweep.csv of the resumed sweep differs from the uninterrupted one";
+    EXPECT_EQ(test::read_text(r1 + "/run.log").find("== wetdem sweep: resume"),
+              test::read_text(r1 + "/run.log").rfind("== wetdem sweep: resume"));
+    EXPECT_EQ(test::read_text(out + "/sweep.csv"), ref_)
+        << "sweep.csv of the resumed sweep differs from the uninterrupted one";
     // a third call finds everything done and changes nothing
     const std::int64_t t1 = mtime_ns(r1 + "/summary.json");
     ASSERT_EQ(test::run_cli("sweep " + dir_ + "/tiny.toml --out " + out, &log), 0) << log;
@@ -160,9 +165,13 @@ std::string SweepRegression::dir_, SweepRegression::ref_;
 
 }  // namespace
 
-TEST_F(SweepRegression, SigtermMidwayThenResume) { interrupt_and_resume(SIGTERM, "term"); }
+TEST_F(SweepRegression, SigtermMidwayThenResume) {
+  interrupt_and_resume(SIGTERM, "term");
+}
 
-TEST_F(SweepRegression, SigkillOfTheSweepThenResume) { interrupt_and_resume(SIGKILL, "kill"); }
+TEST_F(SweepRegression, SigkillOfTheSweepThenResume) {
+  interrupt_and_resume(SIGKILL, "kill");
+}
 
 TEST_F(SweepRegression, ChangedConfigIsRerunNotSkipped) {
   // copy the reference, change one [set] value: every run's config differs -> all start clean
@@ -182,8 +191,8 @@ TEST_F(SweepRegression, MpirunTwoRanksEqualsJobsTwo) {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not found: MPI sweep not tested";
   const std::string root = ::geteuid() == 0 ? "--allow-run-as-root " : "";
   const std::string out = dir_ + "/mpi";
-  const std::string cmd = "timeout 180 mpirun " + root + "--oversubscribe -n 2 " + std::string(WETDEM_BINARY) + " sweep " + dir_ +
-                          "/tiny.toml --out " + out + " 2>&1";
+  const std::string cmd = "timeout 180 mpirun " + root + "--oversubscribe -n 2 " + std::string(WETDEM_BINARY) +
+                          " sweep " + dir_ + "/tiny.toml --out " + out + " 2>&1";
   FILE* f = ::popen(cmd.c_str(), "r");
   ASSERT_NE(f, nullptr);
   std::string log;

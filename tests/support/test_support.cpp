@@ -147,8 +147,10 @@ Csv read_csv(const std::string& path) {
         f.push_back(line.substr(a, k - a));
         a = k + 1;
       }
-    if (first) c.header = f;
-    else c.rows.push_back(f);
+    if (first)
+      c.header = f;
+    else
+      c.rows.push_back(f);
     first = false;
   }
   return c;

@@ -25,13 +25,14 @@ capillary::Params params(capillary::Rupture r = capillary::Rupture::willett) {
 }
 
 // adaptive Simpson quadrature to a relative tolerance
-double simpson(const std::function<double(double)>& f, double a, double b, double fa, double fm, double fb, double whole,
-               double tol, int depth) {
+double simpson(const std::function<double(double)>& f, double a, double b, double fa, double fm, double fb,
+               double whole, double tol, int depth) {
   const double m = 0.5 * (a + b), lm = 0.5 * (a + m), rm = 0.5 * (m + b);
   const double flm = f(lm), frm = f(rm);
   const double left = (m - a) / 6.0 * (fa + 4 * flm + fm), right = (b - m) / 6.0 * (fm + 4 * frm + fb);
   if (depth <= 0 || std::fabs(left + right - whole) <= 15.0 * tol) return left + right + (left + right - whole) / 15.0;
-  return simpson(f, a, m, fa, flm, fm, left, 0.5 * tol, depth - 1) + simpson(f, m, b, fm, frm, fb, right, 0.5 * tol, depth - 1);
+  return simpson(f, a, m, fa, flm, fm, left, 0.5 * tol, depth - 1) +
+         simpson(f, m, b, fm, frm, fb, right, 0.5 * tol, depth - 1);
 }
 double integrate(const std::function<double(double)>& f, double a, double b, double tol) {
   const double fa = f(a), fb = f(b), fm = f(0.5 * (a + b));
@@ -83,7 +84,7 @@ TEST(Capillary, ForceAtContactAndOverlap) {
   const auto p = params();
   EXPECT_NEAR(capillary::force(0.0, 1.0, p), std::numbers::pi * p.sigma * p.cos_theta, 1e-15);
   EXPECT_EQ(capillary::force(-0.05, 1.0, p), capillary::force(0.0, 1.0, p));  // S < 0 is taken as 0
-  EXPECT_NEAR(capillary::force_at_contact(1.0, p), 0.085, 0.001);            // docs/model.md §8: F_c(0) ≈ 0.085 at d̄ = 0.5 mm
+  EXPECT_NEAR(capillary::force_at_contact(1.0, p), 0.085, 0.001);  // docs/model.md §8: F_c(0) ≈ 0.085 at d̄ = 0.5 mm
   EXPECT_EQ(capillary::energy(-0.1, 1.0, p), 0.0);
 }
 
@@ -102,9 +103,11 @@ TEST(Capillary, RuptureDistancesForAnUnequalPair) {
   EXPECT_NEAR(d, 0.96, 1e-15);
   const double th = 12.0 * std::numbers::pi / 180.0, v13 = std::cbrt(7.4e-3);
   const double r = 0.48, vs13 = std::cbrt(7.4e-3 / (r * r * r));
-  EXPECT_NEAR(capillary::s_max(d, params(capillary::Rupture::willett)), r * (1 + th / 2) * (vs13 + 0.1 * vs13 * vs13), 1e-14);
+  EXPECT_NEAR(capillary::s_max(d, params(capillary::Rupture::willett)), r * (1 + th / 2) * (vs13 + 0.1 * vs13 * vs13),
+              1e-14);
   EXPECT_NEAR(capillary::s_max(d, params(capillary::Rupture::willett)), 0.22402, 5e-5);
-  EXPECT_NEAR(capillary::s_max(d, params(capillary::Rupture::paper_printed)), (2 + th) * (v13 / d + 2 * v13 * v13 / (d * d)), 1e-14);
+  EXPECT_NEAR(capillary::s_max(d, params(capillary::Rupture::paper_printed)),
+              (2 + th) * (v13 / d + 2 * v13 * v13 / (d * d)), 1e-14);
   EXPECT_NEAR(capillary::s_max(d, params(capillary::Rupture::paper_printed)), 0.63057, 5e-5);
   EXPECT_NEAR(capillary::s_max(d, params(capillary::Rupture::paper_corrected)), 0.46670, 5e-5);
   EXPECT_NEAR(capillary::s_max(d, params(capillary::Rupture::lian)), 0.2153, 5e-5);  // independent of d

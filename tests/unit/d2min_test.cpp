@@ -16,8 +16,8 @@ TEST(D2min, ZeroForAffineMaps) {
     x0[k] = rng.uniform(0, 20);
     y0[k] = rng.uniform(0, 20);
   }
-  const double maps[][6] = {{1, 0, 0, 1, 0, 0}, {1.1, 0.05, -0.02, 0.95, 3.0, -1.0}, {0.8, 0.6, -0.6, 0.8, 0, 0},
-                            {1, 0.3, 0, 1, 0.5, 0.5}};
+  const double maps[][6] = {
+      {1, 0, 0, 1, 0, 0}, {1.1, 0.05, -0.02, 0.95, 3.0, -1.0}, {0.8, 0.6, -0.6, 0.8, 0, 0}, {1, 0.3, 0, 1, 0.5, 0.5}};
   for (const auto& M : maps) {
     std::vector<double> x1(x0.size()), y1(y0.size());
     for (std::size_t k = 0; k < x0.size(); ++k) {
@@ -54,8 +54,13 @@ TEST(D2min, HandComputedSquareWithOneDisplacedCorner) {
     double Y00 = 0, Y01 = 0, Y11 = 0, X00 = 0, X01 = 0, X10 = 0, X11 = 0;
     for (int n = 0; n < 3; ++n) {
       const double a0 = x0[n] - x0[3], a1 = y0[n] - y0[3], b0 = x1[n] - x1[3], b1 = y1[n] - y1[3];
-      Y00 += a0 * a0; Y01 += a0 * a1; Y11 += a1 * a1;
-      X00 += b0 * a0; X01 += b0 * a1; X10 += b1 * a0; X11 += b1 * a1;
+      Y00 += a0 * a0;
+      Y01 += a0 * a1;
+      Y11 += a1 * a1;
+      X00 += b0 * a0;
+      X01 += b0 * a1;
+      X10 += b1 * a0;
+      X11 += b1 * a1;
     }
     const double det = Y00 * Y11 - Y01 * Y01;
     const double J00 = (X00 * Y11 - X01 * Y01) / det, J01 = (X01 * Y00 - X00 * Y01) / det;

@@ -76,7 +76,9 @@ TEST(KickDriftPrepare, IsBitForBitThePassesItFuses) {
   };
   const std::vector<Case> cases = {
       {{"capillary.enabled=true", "physics.gravity=true"}, 3000, true},
-      {{"scenario.type=lees_edwards", "lees_edwards.n_particles=6000", "lees_edwards.compress_max_time=5"}, 200, false}};
+      {{"scenario.type=lees_edwards", "lees_edwards.n_particles=6000", "lees_edwards.compress_max_time=5"},
+       200,
+       false}};
   for (const Case& c : cases) {
     Simulation sim(resolve(test::tree(c.sets)));
     for (int k = 0; k < c.steps; ++k) sim.step();
@@ -96,7 +98,10 @@ TEST(KickDriftPrepare, IsBitForBitThePassesItFuses) {
       for (const DriftCheck* check : checks)
         for (bool driven : {false, c.walls}) {
           SCOPED_TRACE(fmt::format("{} threads {} check {} free driven {}", c.sets[0], threads,
-                                   check == &built ? "built" : check == &tight ? "tight" : "always", driven));
+                                   check == &built   ? "built"
+                                   : check == &tight ? "tight"
+                                                     : "always",
+                                   driven));
           compare_fused(sim, *check, threads, driven);
         }
   }

@@ -36,7 +36,10 @@ seeds = [1, 2]
 TEST(JsonRoundTrip, SummaryJsonOfARunReadsBackToTheSameText) {
   const std::string out = test::temp_dir("json_rt");
   std::string log;
-  ASSERT_EQ(test::run_cli("run " + std::string(WETDEM_SOURCE_DIR_T) + "/examples/two_disks.toml --out " + out + " -q", &log), 0) << log;
+  ASSERT_EQ(
+      test::run_cli("run " + std::string(WETDEM_SOURCE_DIR_T) + "/examples/two_disks.toml --out " + out + " -q", &log),
+      0)
+      << log;
   const std::string text = test::read_text(out + "/summary.json");
   const io::JsonDoc j = io::parse_json(text, "summary.json");
   EXPECT_EQ(io::json_text(j), text);

@@ -102,7 +102,7 @@ TEST(ForcePass, RotationEntersTangentialVelocity) {
   s[0].x = 0.0;
   s[0].y = 0.0;
   s[0].omega = 0.3;  // ω_i
-  s[1].x = 0.99;  // overlap 0.01
+  s[1].x = 0.99;     // overlap 0.01
   s[1].y = 0.0;
   Simulation sim(c, s);
   Particles& p = sim.particles();
@@ -112,7 +112,8 @@ TEST(ForcePass, RotationEntersTangentialVelocity) {
   const double R = 0.5, w = 0.3, dt = c.dt;
   const double vt = -(R * w);  // (v_i − v_j)·t = 0
   const double m = 0.5;        // reduced mass of two unit disks
-  const double ft = -c.law.tangential.kt * (vt * dt) - c.law.tangential.eta_t * m * vt;  // along t = (−n_y, n_x), n = (−1, 0) -> t = (0, −1)
+  const double ft = -c.law.tangential.kt * (vt * dt) -
+                    c.law.tangential.eta_t * m * vt;  // along t = (−n_y, n_x), n = (−1, 0) -> t = (0, −1)
   const double fn = c.law.normal.kn * 0.01;
   EXPECT_NEAR(p.fx[i], -fn, 1e-15);  // repulsion pushes i towards −x
   EXPECT_NEAR(p.fy[i], -ft, 1e-15);  // F = ft t, t = (0, −1)

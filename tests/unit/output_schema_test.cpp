@@ -15,8 +15,8 @@
 #include "io/json.hpp"
 #include "io/particle_csv.hpp"
 #include "run/output_schemas.hpp"
-#include "scenario/scenario.hpp"
 #include "run/summary.hpp"
+#include "scenario/scenario.hpp"
 
 using namespace wetdem;
 
@@ -29,9 +29,11 @@ CycleRow sample_cycle_row(int k) {
   r.start_step = 1000 * k;
   r.end_step = 1000 * k + 999;
   double x = 0.1 + k;
-  for (double* f : {&r.p1, &r.p2, &r.p_cf, &r.p_stress, &r.sxx, &r.sxy, &r.syy, &r.gap, &r.e_w, &r.de_kin, &r.de_el, &r.de_cap,
-                    &r.de_grav, &r.e_bb, &r.e_l_balance, &r.e_l_direct, &r.e_diss, &r.residual, &r.e_damp_n, &r.e_damp_t,
-                    &r.e_slip, &r.de_el_n, &r.de_el_t, &r.de_kin_rot, &r.mean_bridges, &r.mean_contacts})
+  for (double* f :
+       {&r.p1,          &r.p2,         &r.p_cf,       &r.p_stress,     &r.sxx,          &r.sxy,      &r.syy,
+        &r.gap,         &r.e_w,        &r.de_kin,     &r.de_el,        &r.de_cap,       &r.de_grav,  &r.e_bb,
+        &r.e_l_balance, &r.e_l_direct, &r.e_diss,     &r.residual,     &r.e_damp_n,     &r.e_damp_t, &r.e_slip,
+        &r.de_el_n,     &r.de_el_t,    &r.de_kin_rot, &r.mean_bridges, &r.mean_contacts})
     *f = (x *= -1.37);
   r.d2min_mean = std::numeric_limits<double>::quiet_NaN();
   r.n_formed = 17;
@@ -49,21 +51,55 @@ std::uint64_t bits(double v) {
 
 TEST(OutputSchema, RowsAndHeadersAreTheFilesFormat) {
   // the column lists are a contract (docs/outputs.md): a change here must be a deliberate one
-  const std::vector<std::string> cycles = {
-      "cycle", "phase", "start_step", "end_step", "p1", "p2", "p_cf", "p_stress", "sxx", "sxy", "syy", "gap",
-      "e_w", "de_kin", "de_el", "de_cap", "de_grav", "e_bb", "e_l_balance", "e_l_direct", "e_diss", "residual",
-      "e_damp_n", "e_damp_t", "e_slip", "de_el_n", "de_el_t", "de_kin_rot", "n_formed", "n_ruptured",
-      "mean_bridges", "mean_contacts", "d2min_mean", "e_bf", "e_l_paper", "strain", "shear_rate", "mu_eff",
-      "inertial_number", "cohesion_number"};
+  const std::vector<std::string> cycles = {"cycle",
+                                           "phase",
+                                           "start_step",
+                                           "end_step",
+                                           "p1",
+                                           "p2",
+                                           "p_cf",
+                                           "p_stress",
+                                           "sxx",
+                                           "sxy",
+                                           "syy",
+                                           "gap",
+                                           "e_w",
+                                           "de_kin",
+                                           "de_el",
+                                           "de_cap",
+                                           "de_grav",
+                                           "e_bb",
+                                           "e_l_balance",
+                                           "e_l_direct",
+                                           "e_diss",
+                                           "residual",
+                                           "e_damp_n",
+                                           "e_damp_t",
+                                           "e_slip",
+                                           "de_el_n",
+                                           "de_el_t",
+                                           "de_kin_rot",
+                                           "n_formed",
+                                           "n_ruptured",
+                                           "mean_bridges",
+                                           "mean_contacts",
+                                           "d2min_mean",
+                                           "e_bf",
+                                           "e_l_paper",
+                                           "strain",
+                                           "shear_rate",
+                                           "mu_eff",
+                                           "inertial_number",
+                                           "cohesion_number"};
   EXPECT_EQ(run::cycles_schema().names(), cycles);
   const CycleRow r = sample_cycle_row(1);
   const std::string row = run::cycles_schema().row(r);
   EXPECT_EQ(row.substr(0, 22), "4,measure,1000,1999,-1");
   EXPECT_EQ(static_cast<std::size_t>(std::count(row.begin(), row.end(), ',')), cycles.size() - 1);
   EXPECT_NE(row.find(",17,12,"), std::string::npos);  // n_formed, n_ruptured as integers
-  const std::vector<std::string> bins = {"cycle", "phase", "branch", "bin", "alpha_lo", "alpha_hi", "e_bb",
-                                         "n_ruptured", "n_formed", "e_w", "e_l_direct", "d2min_mean", "d2min_n",
-                                         "p_cf", "n_samples", "steps"};
+  const std::vector<std::string> bins = {"cycle",   "phase",      "branch",    "bin",  "alpha_lo",   "alpha_hi",
+                                         "e_bb",    "n_ruptured", "n_formed",  "e_w",  "e_l_direct", "d2min_mean",
+                                         "d2min_n", "p_cf",       "n_samples", "steps"};
   EXPECT_EQ(run::alpha_bins_schema().names(), bins);
   BinRow b;
   b.cycle = 2;
@@ -76,7 +112,8 @@ TEST(OutputSchema, RowsAndHeadersAreTheFilesFormat) {
   b.d2min_mean = std::nan("");
   b.p_cf = 0.2;
   b.steps = 12;
-  EXPECT_EQ(run::alpha_bins_schema().row(b), "2,shear_fixed,down,4,-0.4444444444444444,0.4444444444444444,1e-09,0,0,0,0,nan,0,0.2,0,12\n");
+  EXPECT_EQ(run::alpha_bins_schema().row(b),
+            "2,shear_fixed,down,4,-0.4444444444444444,0.4444444444444444,1e-09,0,0,0,0,nan,0,0.2,0,12\n");
   // timeseries.csv keeps the columns it has, in their order: a new column is appended to
   // the schema (then docs/outputs.md is regenerated), never renamed, moved or removed, so
   // that a reader of an older run finds each column where it was
@@ -99,8 +136,10 @@ TEST(OutputSchema, EachRunWritesOnlyTheColumnsOfItsCapabilities) {
   // a run's files keep the schema's order and drop exactly the columns whose capability it
   // lacks (those would be NaN by construction)
   const auto names_of = [](const auto& schema, unsigned caps) { return schema.subset(caps).names(); };
-  const std::vector<std::string> walls = {"p1", "p2", "p_cf", "gap", "top_y", "top_vy", "top_fy", "bottom_y", "bottom_vy", "bottom_fy"};
-  const std::vector<std::string> box = {"strain", "shear_rate", "box_ly", "mu_eff", "inertial_number", "cohesion_number"};
+  const std::vector<std::string> walls = {"p1",     "p2",     "p_cf",     "gap",       "top_y",
+                                          "top_vy", "top_fy", "bottom_y", "bottom_vy", "bottom_fy"};
+  const std::vector<std::string> box = {"strain", "shear_rate",      "box_ly",
+                                        "mu_eff", "inertial_number", "cohesion_number"};
   const std::vector<std::string> stress = {"p_stress", "sxx", "sxy", "syy"};
   const auto& ts = run::timeseries_schema();
   auto without = [&](std::vector<std::vector<std::string>> drop) {
@@ -114,10 +153,10 @@ TEST(OutputSchema, EachRunWritesOnlyTheColumnsOfItsCapabilities) {
   };
   const std::vector<std::string> work = {"driven_work"};
   const unsigned cell = run::kWalls | run::kStressArea | run::kDrivenWork | run::kD2min;
-  EXPECT_EQ(names_of(ts, cell), without({box}));                                             // shear cell
-  EXPECT_EQ(names_of(ts, run::kShearBox | run::kStressArea), without({walls, work}));        // Lees–Edwards
-  EXPECT_EQ(names_of(ts, run::kStressArea | run::kDrivenWork), without({walls, box}));      // periodic particles
-  EXPECT_EQ(names_of(ts, run::kDrivenWork | run::kD2min), without({walls, box, stress}));   // open particles
+  EXPECT_EQ(names_of(ts, cell), without({box}));                                           // shear cell
+  EXPECT_EQ(names_of(ts, run::kShearBox | run::kStressArea), without({walls, work}));      // Lees–Edwards
+  EXPECT_EQ(names_of(ts, run::kStressArea | run::kDrivenWork), without({walls, box}));     // periodic particles
+  EXPECT_EQ(names_of(ts, run::kDrivenWork | run::kD2min), without({walls, box, stress}));  // open particles
   EXPECT_EQ(names_of(ts, run::kAllCapabilities), ts.names());
   const auto cyc = names_of(run::cycles_schema(), cell);
   EXPECT_EQ(std::count(cyc.begin(), cyc.end(), "mu_eff"), 0);
@@ -159,7 +198,8 @@ TEST(OutputSchema, FinalStateIsTheParticleCsvFormat) {
   const Particles p = make_particles(specs, MassScaling::d2);
   const std::string csv = run::final_state_csv(p);
   EXPECT_EQ(csv, io::final_state_csv(p));
-  EXPECT_EQ(csv.substr(0, csv.find('\n', csv.find('\n') + 1) + 1), "id,x,y,vx,vy,omega,d,group\n0,0.5,1.25,-0.1,0.2,0,1.1,fixed\n");
+  EXPECT_EQ(csv.substr(0, csv.find('\n', csv.find('\n') + 1) + 1),
+            "id,x,y,vx,vy,omega,d,group\n0,0.5,1.25,-0.1,0.2,0,1.1,fixed\n");
 }
 
 TEST(OutputSchema, ReaderFindsColumnsByName) {
@@ -195,9 +235,23 @@ TEST(OutputSchema, PerCycleAveragesSkipTheColumnsThatIdentifyARow) {
 
 TEST(Json, NumbersReadBackBitForBit) {
   std::mt19937_64 rng(7);
-  std::vector<double> vals = {0.0, -0.0, 1.0, 2.0, -3.0, 0.1, 1.0 / 3.0, 1e-5, 1e15, 1e16, 123456789012.0, 6.573e4,
-                              std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::min(),
-                              std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(), 0.16033104109276300};
+  std::vector<double> vals = {0.0,
+                              -0.0,
+                              1.0,
+                              2.0,
+                              -3.0,
+                              0.1,
+                              1.0 / 3.0,
+                              1e-5,
+                              1e15,
+                              1e16,
+                              123456789012.0,
+                              6.573e4,
+                              std::numeric_limits<double>::denorm_min(),
+                              std::numeric_limits<double>::min(),
+                              std::numeric_limits<double>::max(),
+                              -std::numeric_limits<double>::max(),
+                              0.16033104109276300};
   for (int k = 0; k < 2000; ++k) {
     double v;
     const std::uint64_t b = rng();
@@ -210,7 +264,8 @@ TEST(Json, NumbersReadBackBitForBit) {
   const std::string text = io::json_text(j);
   const io::JsonDoc back = io::parse_json(text, "test");
   ASSERT_EQ(back["values"].size(), vals.size());
-  for (std::size_t k = 0; k < vals.size(); ++k) EXPECT_EQ(bits(back["values"][k].get<double>()), bits(vals[k])) << text.substr(0, 0) << vals[k];
+  for (std::size_t k = 0; k < vals.size(); ++k)
+    EXPECT_EQ(bits(back["values"][k].get<double>()), bits(vals[k])) << text.substr(0, 0) << vals[k];
   EXPECT_EQ(back["n"].get<std::int64_t>(), -42);
   EXPECT_TRUE(back["nan"].is_null());
   // the text summary.json has always had: shortest digits, integral values without ".0"

@@ -98,7 +98,8 @@ TEST(Scenario, RegistryKnowsTheShearCellAndParticlesAndRefusesOthers) {
     (void)make_scenario("couette", {});
     FAIL() << "an unknown scenario was built";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("\"couette\" is not a scenario; allowed: \"shear_cell\", \"particles\", \"lees_edwards\""),
+    EXPECT_NE(std::string(e.what()).find(
+                  "\"couette\" is not a scenario; allowed: \"shear_cell\", \"particles\", \"lees_edwards\""),
               std::string::npos)
         << e.what();
   }
@@ -123,7 +124,10 @@ TEST(Scenario, ScenarioTypeChoicesAndKeysAreThoseOfTheRegisteredTypes) {
   EXPECT_EQ(k->choices, names);
   EXPECT_EQ(std::get<std::string>(k->def), names.front());
   for (const std::string name : {"shear_cell", "particles", "lees_edwards"})
-    EXPECT_EQ(resolve(test::tree({"scenario.type=" + name, "particles.file=x.csv", "time.t_end=1"})).scenario, name);
+    EXPECT_EQ(resolve(test::tree({"scenario.type=" + name,
+                                  name == "particles" ? "particles.file=x.csv" : "time.t_end=1", "time.t_end=1"}))
+                  .scenario,
+              name);
   // the shear cell's keys are its own (io declares none of them)
   const ScenarioType* cell = find_scenario_type("shear_cell");
   ASSERT_NE(cell, nullptr);
@@ -217,9 +221,10 @@ TEST(Scenario, AScenarioAddedThroughTheRegistryAloneRunsThroughSimulation) {
 
   // its keys reach its config through the public parse path: a TOML file and --set
   config::Tree tree = config_tree();
-  config::parse_toml("[scenario]\ntype = \"test_two_disks\"\n[capillary]\nenabled = false\n[time]\nt_end = 20.0\n"
-                     "[test_two_disks]\ngap = 0.3\n[output]\nevery = 100\n",
-                     "two_disks.toml", tree);
+  config::parse_toml(
+      "[scenario]\ntype = \"test_two_disks\"\n[capillary]\nenabled = false\n[time]\nt_end = 20.0\n"
+      "[test_two_disks]\ngap = 0.3\n[output]\nevery = 100\n",
+      "two_disks.toml", tree);
   config::apply_override("test_two_disks.speed=0.05", tree);
   const SimConfig c = resolve(tree);
   EXPECT_EQ(c.scenario, "test_two_disks");
@@ -231,7 +236,9 @@ TEST(Scenario, AScenarioAddedThroughTheRegistryAloneRunsThroughSimulation) {
     config::apply_override("test_two_disks.gap=2", tree);
     FAIL() << "an out-of-range gap was taken";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("'test_two_disks.gap' = 2.0 is out of range: allowed (0, 1]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'test_two_disks.gap' = 2.0 is out of range: allowed (0, 1]"),
+              std::string::npos)
+        << e.what();
   }
   try {
     config::apply_override("test_two_disks.gapp=0.1", tree);
@@ -244,7 +251,8 @@ TEST(Scenario, AScenarioAddedThroughTheRegistryAloneRunsThroughSimulation) {
   ASSERT_NE(own, std::string::npos) << text;
   EXPECT_LT(text.find("\n[protocol]\n"), own);
   EXPECT_LT(own, text.find("\n[analysis]\n"));
-  EXPECT_NE(text.find("# gap between the two disks\n#   [two_disks.toml:8; unit d̄; allowed (0, 1]]\ngap = 0.3\n"), std::string::npos)
+  EXPECT_NE(text.find("# gap between the two disks\n#   [two_disks.toml:8; unit d̄; allowed (0, 1]]\ngap = 0.3\n"),
+            std::string::npos)
       << text.substr(own, 400);
   // the rendered config reads back (a checkpoint's config does)
   config::Tree again = config_tree();

@@ -113,7 +113,8 @@ int compare_all(bool periodic, bool wet, const std::vector<std::string>& laws) {
   std::vector<std::string> sets = {wet ? "capillary.enabled=true" : "capillary.enabled=false", "time.t_end=10"};
   sets.insert(sets.end(), laws.begin(), laws.end());
   if (periodic)
-    for (const char* s : {"domain.periodic_x=true", "domain.periodic_y=true", "domain.xlo=0", "domain.xhi=40", "domain.ylo=0", "domain.yhi=40"})
+    for (const char* s : {"domain.periodic_x=true", "domain.periodic_y=true", "domain.xlo=0", "domain.xhi=40",
+                          "domain.ylo=0", "domain.yhi=40"})
       sets.push_back(s);
   SimConfig c = test::particles_config(sets);
   Simulation sim(c, specs);
@@ -159,7 +160,8 @@ TEST(SimdKernel, LawKeysNameEveryCompiledModel) {
 }
 
 TEST(SimdKernel, BitIdenticalToTheScalarReference) {
-  if (simd_kernels_here().empty()) GTEST_SKIP() << "no SIMD pair loop compiled in (WETDEM_SIMD=scalar) or none runs here";
+  if (simd_kernels_here().empty())
+    GTEST_SKIP() << "no SIMD pair loop compiled in (WETDEM_SIMD=scalar) or none runs here";
   std::set<int> compiled;  // the laws::Choice of each case: every compiled loop must be reached
   for (bool periodic : {false, true})
     for (bool wet : {false, true})
@@ -174,10 +176,12 @@ TEST(SimdKernel, PrefetchingAheadChangesNoBit) {
   // the prefetch of large packs (ForceParams::prefetch_min_particles) on a small wet cell,
   // periodic and not: the same forces, history and sums as without it, and (under ASan)
   // no read outside the pair arrays near the end of the list
-  if (simd_kernels_here().empty()) GTEST_SKIP() << "no SIMD pair loop compiled in (WETDEM_SIMD=scalar) or none runs here";
+  if (simd_kernels_here().empty())
+    GTEST_SKIP() << "no SIMD pair loop compiled in (WETDEM_SIMD=scalar) or none runs here";
   for (const bool periodic : {false, true}) {
     std::vector<std::string> sets = {"capillary.enabled=true"};
-    if (periodic) sets = {"scenario.type=lees_edwards", "lees_edwards.n_particles=300", "lees_edwards.compress_max_time=20"};
+    if (periodic)
+      sets = {"scenario.type=lees_edwards", "lees_edwards.n_particles=300", "lees_edwards.compress_max_time=20"};
     Simulation sim(resolve(test::tree(sets)));
     for (int k = 0; k < 1500; ++k) sim.step();
     for (const contact::KernelTable* kernel : simd_kernels_here()) {
@@ -189,7 +193,7 @@ TEST(SimdKernel, PrefetchingAheadChangesNoBit) {
       const TwoPasses r = two_passes(sim, fa, fb, false);  // the sampling loops do not prefetch
       expect_same_bits(r);
       EXPECT_EQ(std::memcmp(&r.ta, &r.tb, sizeof r.ta), 0);  // the same loop: the same sums
-      EXPECT_GT(r.ta.damp_n, 0.0);  // pairs in contact: the loop did work
+      EXPECT_GT(r.ta.damp_n, 0.0);                           // pairs in contact: the loop did work
     }
   }
 }
@@ -197,9 +201,11 @@ TEST(SimdKernel, PrefetchingAheadChangesNoBit) {
 TEST(SimdKernel, LeesEdwardsImagesAreBitIdenticalToTheScalarReference) {
   // a wet Lees–Edwards box while it shears: pairs across the sliding boundary, with the
   // shifted image and the velocity jump, in every loop; Σ k F (the boundary work) agrees
-  if (simd_kernels_here().empty()) GTEST_SKIP() << "no SIMD pair loop compiled in (WETDEM_SIMD=scalar) or none runs here";
-  SimConfig c = resolve(test::tree({"scenario.type=lees_edwards", "lees_edwards.n_particles=300", "lees_edwards.compress_max_time=60",
-                                    "lees_edwards.shear_rate=0.01", "lees_edwards.window=0.1"}));
+  if (simd_kernels_here().empty())
+    GTEST_SKIP() << "no SIMD pair loop compiled in (WETDEM_SIMD=scalar) or none runs here";
+  SimConfig c = resolve(
+      test::tree({"scenario.type=lees_edwards", "lees_edwards.n_particles=300", "lees_edwards.compress_max_time=60",
+                  "lees_edwards.shear_rate=0.01", "lees_edwards.window=0.1"}));
   Simulation sim(c);
   for (int k = 0; k < 4000; ++k) sim.step();
   ASSERT_NE(sim.phase(), Phase::compress);

@@ -21,7 +21,9 @@ using namespace wetdem::sweep;
 
 namespace {
 
-SweepSpec spec_of(const std::string& text, const std::string& dir = ".") { return parse_sweep(text, "test.toml", dir); }
+SweepSpec spec_of(const std::string& text, const std::string& dir = ".") {
+  return parse_sweep(text, "test.toml", dir);
+}
 
 std::string error_of(const std::string& text, const std::string& dir = ".") {
   try {
@@ -156,7 +158,8 @@ base = "dry.toml"
 
 TEST(SweepPlan, ParticlesFileBecomesAbsolute) {
   const std::string dir = test::temp_dir("sweep_pfile");
-  test::write_text(dir + "/base.toml", "[scenario]\ntype = \"particles\"\n[particles]\nfile = \"pack.csv\"\n[time]\nt_end = 1.0\n");
+  test::write_text(dir + "/base.toml",
+                   "[scenario]\ntype = \"particles\"\n[particles]\nfile = \"pack.csv\"\n[time]\nt_end = 1.0\n");
   test::write_text(dir + "/s.toml", "[sweep]\nbase = \"base.toml\"\n[grid]\n\"material.mu\" = [0.1, 0.2]\n");
   // planning checks every run as its first step would: the file must exist and be valid
   test::write_text(dir + "/pack.csv", "x,y,vx,vy,omega,d,group\n0,0,0,0,0,1,system\n2,0,0.1,0,0,1,system\n");
@@ -191,7 +194,8 @@ TEST(SweepPlan, ValidationErrorsNameTheProblem) {
   has(error_of("[sweep]\nseeds = [1, 1]\n"), "seed 1 twice");
   has(error_of("[sweep]\nseeds = []\n"), "non-empty list");
   has(error_of("[sweep]\nseeds = [1]\n[grid]\n\"scenario.seed\" = [1, 2]\n"), "use one of them");
-  has(error_of("[set]\n\"protocol.p_init\" = 0.1\n[grid]\n\"protocol.p_init\" = [0.2]\n"), "both in [set] and in [grid]");
+  has(error_of("[set]\n\"protocol.p_init\" = 0.1\n[grid]\n\"protocol.p_init\" = [0.2]\n"),
+      "both in [set] and in [grid]");
   has(error_of("[sweep]\nbase = \"no_such_file.toml\"\n"), "does not exist");
   has(error_of("[[variant]]\n\"capillary.enabled\" = false\n"), "needs a name");
   has(error_of("[[variant]]\nname = \"a b\"\n"), "variant name");
@@ -270,10 +274,11 @@ TEST(SweepResume, JobCommandLines) {
   Job j;
   j.dir = "/o/run_0001";
   j.action = Action::fresh;
-  EXPECT_EQ(job_argv(j, "/bin/wetdem"),
-            (std::vector<std::string>{"/bin/wetdem", "run", "/o/run_0001/sweep_config.toml", "--out", "/o/run_0001", "-q"}));
+  EXPECT_EQ(job_argv(j, "/bin/wetdem"), (std::vector<std::string>{"/bin/wetdem", "run", "/o/run_0001/sweep_config.toml",
+                                                                  "--out", "/o/run_0001", "-q"}));
   j.action = Action::resume;
-  EXPECT_EQ(job_argv(j, "/bin/wetdem"), (std::vector<std::string>{"/bin/wetdem", "run", "--resume", "/o/run_0001", "-q"}));
+  EXPECT_EQ(job_argv(j, "/bin/wetdem"),
+            (std::vector<std::string>{"/bin/wetdem", "run", "--resume", "/o/run_0001", "-q"}));
 }
 
 TEST(SweepSpec, CommandLineSetsApplyToEveryRun) {
@@ -291,7 +296,8 @@ TEST(SweepSpec, CommandLineSetsApplyToEveryRun) {
 }
 
 TEST(SweepTable, FlattenJson) {
-  const auto j = flatten_json(R"({"a": 1.5e-3, "s": "x\"y", "o": {"b": null, "t": true, "arr": [1, {"c": -2}]}, "e": {}})");
+  const auto j =
+      flatten_json(R"({"a": 1.5e-3, "s": "x\"y", "o": {"b": null, "t": true, "arr": [1, {"c": -2}]}, "e": {}})");
   EXPECT_EQ(j.at("a"), "1.5e-3");
   EXPECT_EQ(j.at("s"), "x\"y");
   EXPECT_EQ(j.at("o.b"), "null");
@@ -307,7 +313,10 @@ TEST(SweepTable, RowsCopySummaryDigitsVerbatim) {
   const auto spec = spec_of("[grid]\n\"protocol.p_init\" = [0.1, 0.2, 0.3]\n");
   const auto runs = expand(spec);
   const std::string header = sweep_csv_header(spec);
-  EXPECT_EQ(header.rfind("run,dir,protocol.p_init,capillary.enabled,protocol.period,material.mu,scenario.seed,status,n_system,measure_cycles,p1_mean,p1_stderr,", 0), 0u);
+  EXPECT_EQ(header.rfind("run,dir,protocol.p_init,capillary.enabled,protocol.period,material.mu,scenario.seed,status,n_"
+                         "system,measure_cycles,p1_mean,p1_stderr,",
+                         0),
+            0u);
   EXPECT_NE(header.find(",e_diss_mean,e_diss_stderr,"), std::string::npos);
   EXPECT_NE(header.find(",d2min_mean_mean,d2min_mean_stderr,"), std::string::npos);
   EXPECT_EQ(header.find("wall_seconds"), std::string::npos);
@@ -327,7 +336,8 @@ TEST(SweepTable, RowsCopySummaryDigitsVerbatim) {
   test::write_text(r1 + "/summary.json", R"({"status": "interrupted", "n_system": 546})");
   const std::string csv = sweep_csv(spec, runs, dir);
   std::vector<std::string> lines;
-  for (std::size_t a = 0, b; (b = csv.find('\n', a)) != std::string::npos; a = b + 1) lines.push_back(csv.substr(a, b - a));
+  for (std::size_t a = 0, b; (b = csv.find('\n', a)) != std::string::npos; a = b + 1)
+    lines.push_back(csv.substr(a, b - a));
   ASSERT_EQ(lines.size(), 4u);
   auto cells = [](const std::string& l) {
     std::vector<std::string> c;
@@ -370,7 +380,8 @@ TEST(SweepTable, RowsCopySummaryDigitsVerbatim) {
 TEST(SweepExamples, ShippedSweepFilesExpand) {
   const fs::path ex = fs::path(WETDEM_SOURCE_DIR_T) / "examples";
   int checked = 0;
-  const std::pair<const char*, std::size_t> files[] = {{"quick_sweep.toml", 14}, {"paper_sweep.toml", 20}, {"shear_rate_sweep.toml", 18}};
+  const std::pair<const char*, std::size_t> files[] = {
+      {"quick_sweep.toml", 14}, {"paper_sweep.toml", 20}, {"shear_rate_sweep.toml", 18}};
   for (const auto& [name, count] : files) {
     const fs::path p = ex / name;
     ASSERT_TRUE(fs::exists(p)) << p;
@@ -421,7 +432,8 @@ TEST(SweepExamples, WetStudySweepsExpandToTheirVariants) {
       config::parse_toml(r.config_text, c.file, t);
       const SimConfig s = resolve(t);
       EXPECT_TRUE(s.capillary) << r.name;
-      special += (s.mu == 0.0) + (s.restitution == 1.0) + (s.law.bridge.rupture == capillary::Rupture::paper_printed) + (s.diameter_m == 1e-3);
+      special += (s.mu == 0.0) + (s.restitution == 1.0) + (s.law.bridge.rupture == capillary::Rupture::paper_printed) +
+                 (s.diameter_m == 1e-3);
     }
     EXPECT_EQ(special, 14) << c.file;  // every run has exactly one of the studied changes
   }

@@ -148,15 +148,17 @@ TEST(BudgetConvergence, ClosureImprovesAsDtIsReduced) {
     const double dts[3] = {0.02, 0.01, 0.005};
     for (int k = 0; k < 3; ++k) {
       const RunOut r = run(fmt::format("budget_dt{}_{}", k, wet),
-                        fmt::format("--set time.dt={} --set protocol.period=400 --set protocol.servo_max_cycles=1 "
-                                    "--set protocol.fixed_max_cycles=0 --set protocol.fixed_min_cycles=0 "
-                                    "--set protocol.measure_cycles=1 --set capillary.enabled={}", dts[k], wet));
+                           fmt::format("--set time.dt={} --set protocol.period=400 --set protocol.servo_max_cycles=1 "
+                                       "--set protocol.fixed_max_cycles=0 --set protocol.fixed_min_cycles=0 "
+                                       "--set protocol.measure_cycles=1 --set capillary.enabled={}",
+                                       dts[k], wet));
       cyc[k] = rel_residual_max(r.cycles);
       whole[k] = rel_residual_run(r.ts);
     }
-    std::printf("%s: max |residual|/e_w per cycle: dt 0.02 -> %.3e, 0.01 -> %.3e, 0.005 -> %.3e; "
-                "whole run (incl. compression): %.3e, %.3e, %.3e\n", wet ? "wet" : "dry", cyc[0], cyc[1], cyc[2],
-                whole[0], whole[1], whole[2]);
+    std::printf(
+        "%s: max |residual|/e_w per cycle: dt 0.02 -> %.3e, 0.01 -> %.3e, 0.005 -> %.3e; "
+        "whole run (incl. compression): %.3e, %.3e, %.3e\n",
+        wet ? "wet" : "dry", cyc[0], cyc[1], cyc[2], whole[0], whole[1], whole[2]);
     EXPECT_LT(cyc[0], 1e-3);
     EXPECT_LT(cyc[2], cyc[0]);
     EXPECT_LT(whole[1], whole[0]);
@@ -168,17 +170,19 @@ TEST(BudgetConvergence, ClosureImprovesAsDtIsReduced) {
 // closed: with bridges formed at a distance the energy they bring is the channel e_bf, and
 // the paper's balance without it (e_l_paper) differs from e_l_balance by exactly e_bf.
 TEST(BudgetReadings, EveryReadingClosesTheDirectLedger) {
-  const std::string shortp = "--set protocol.period=1000 --set protocol.servo_min_cycles=1 --set protocol.servo_max_cycles=1 "
-                             "--set protocol.fixed_min_cycles=1 --set protocol.fixed_max_cycles=1 --set protocol.measure_cycles=2 ";
+  const std::string shortp =
+      "--set protocol.period=1000 --set protocol.servo_min_cycles=1 --set protocol.servo_max_cycles=1 "
+      "--set protocol.fixed_min_cycles=1 --set protocol.fixed_max_cycles=1 --set protocol.measure_cycles=2 ";
   struct Reading {
     const char* tag;
     const char* sets;
     bool distance;
   };
-  for (const Reading& rd : {Reading{"distance", "--set capillary.formation=distance", true},
-                            Reading{"distance_net", "--set capillary.formation=distance --set material.friction_normal=net", true},
-                            Reading{"untruncated", "--set material.slip_rule=untruncated", false},
-                            Reading{"untruncated_dry", "--set material.slip_rule=untruncated --set capillary.enabled=false", false}}) {
+  for (const Reading& rd :
+       {Reading{"distance", "--set capillary.formation=distance", true},
+        Reading{"distance_net", "--set capillary.formation=distance --set material.friction_normal=net", true},
+        Reading{"untruncated", "--set material.slip_rule=untruncated", false},
+        Reading{"untruncated_dry", "--set material.slip_rule=untruncated --set capillary.enabled=false", false}}) {
     const RunOut r = run(std::string("budget_") + rd.tag, shortp + rd.sets);
     const auto& c = r.cycles;
     ASSERT_GE(c.rows.size(), 4u) << rd.tag;

@@ -40,7 +40,8 @@ Collision head_on(double dt, double restitution) {
     if (prev > 0 && ov <= 0 && t_out < 0) t_out = t - dt * ov / (ov - prev);
     prev = ov;
   }
-  const double vrel = p.vx[0] < p.vx[1] ? (p.x[0] < p.x[1] ? p.vx[1] - p.vx[0] : p.vx[0] - p.vx[1]) : std::fabs(p.vx[0] - p.vx[1]);
+  const double vrel =
+      p.vx[0] < p.vx[1] ? (p.x[0] < p.x[1] ? p.vx[1] - p.vx[0] : p.vx[0] - p.vx[1]) : std::fabs(p.vx[0] - p.vx[1]);
   return {vrel / 1.0, t_out - t_in};
 }
 
@@ -153,8 +154,8 @@ TEST(ObliqueImpact, PaperRestitutionIncludesTheTensileLobe) {
 TEST(RestingDisk, StaticOverlapFromWeight) {
   // a unit disk on two fixed unit disks at x = ±0.6 under gravity, frictionless:
   // 2 kn x cos φ = m g, cos φ = h / (1 − x) with h the height of the free disk
-  SimConfig c = test::particles_config({"capillary.enabled=false", "physics.gravity=true", "material.mu=0",
-                                        "time.dt=0.02", "time.t_end=400"});
+  SimConfig c = test::particles_config(
+      {"capillary.enabled=false", "physics.gravity=true", "material.mu=0", "time.dt=0.02", "time.t_end=400"});
   const double a = 0.6;
   std::vector<ParticleSpec> s(3);
   s[0].x = 0.0;

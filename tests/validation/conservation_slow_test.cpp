@@ -88,9 +88,10 @@ TEST(DryGas, EnergyErrorFallsAsDtSquared) {
     sxy += lx * ly;
   }
   const double slope = (4 * sxy - sx * sy) / (4 * sxx - sx * sx);
-  std::printf("dry gas, e = 1, mu = 0, over %g (rms over %d seeds of max |dE|/E): dt 0.02 -> %.3e, 0.01 -> %.3e, "
-              "0.005 -> %.3e, 0.0025 -> %.3e; log-log slope %.2f (second order: 2)\n", T, seeds, rms[0], rms[1], rms[2],
-              rms[3], slope);
+  std::printf(
+      "dry gas, e = 1, mu = 0, over %g (rms over %d seeds of max |dE|/E): dt 0.02 -> %.3e, 0.01 -> %.3e, "
+      "0.005 -> %.3e, 0.0025 -> %.3e; log-log slope %.2f (second order: 2)\n",
+      T, seeds, rms[0], rms[1], rms[2], rms[3], slope);
   EXPECT_GT(slope, 1.6);
   EXPECT_LT(slope, 2.6);
   EXPECT_GT(rms[0] / rms[3], 30.0);  // 8x smaller dt, 64x smaller error ideally
@@ -131,10 +132,10 @@ Drift wet_pack_drift(double dt, double t_end, std::uint64_t seed, double* end_si
   const int nx = 30, ny = 26;
   const double a = 1.1, lx = nx * a, ly = ny * a * std::sqrt(3.0) / 2.0;
   const auto specs = test::lattice_pack(seed, nx, ny, a, 0.8, 1.0, 0.3);
-  SimConfig c = test::particles_config({"capillary.enabled=true", "material.restitution=1", "material.mu=0",
-                                        fmt::format("time.dt={}", dt), fmt::format("time.t_end={}", t_end),
-                                        "domain.periodic_x=true", "domain.periodic_y=true", "domain.xlo=0",
-                                        fmt::format("domain.xhi={}", lx), "domain.ylo=0", fmt::format("domain.yhi={}", ly)});
+  SimConfig c = test::particles_config(
+      {"capillary.enabled=true", "material.restitution=1", "material.mu=0", fmt::format("time.dt={}", dt),
+       fmt::format("time.t_end={}", t_end), "domain.periodic_x=true", "domain.periodic_y=true", "domain.xlo=0",
+       fmt::format("domain.xhi={}", lx), "domain.ylo=0", fmt::format("domain.yhi={}", ly)});
   Simulation sim(c, specs);
   auto energy = [&] {
     const Stored s = sim.stored();
@@ -159,9 +160,10 @@ TEST(WetPack, EnergyWithBridgesIsConservedOver1e5Steps) {
   // 1e5 steps at dt = 0.02, several seeds: E_kin + E_el + e_cap + e_cap_overlap + e_bb
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const Drift a = wet_pack_drift(0.02, 2000.0, seed);
-    std::printf("wet pack seed %llu, 1e5 steps at dt = 0.02: max |dE|/E = %.3e (end %.3e), %lld formed, %lld ruptured\n",
-                static_cast<unsigned long long>(seed), a.max_rel, a.end_rel, static_cast<long long>(a.formed),
-                static_cast<long long>(a.ruptures));
+    std::printf(
+        "wet pack seed %llu, 1e5 steps at dt = 0.02: max |dE|/E = %.3e (end %.3e), %lld formed, %lld ruptured\n",
+        static_cast<unsigned long long>(seed), a.max_rel, a.end_rel, static_cast<long long>(a.formed),
+        static_cast<long long>(a.ruptures));
     ASSERT_GT(a.ruptures, 500);  // many formations and ruptures are exercised
     EXPECT_LT(a.max_rel, 1e-3);
   }
@@ -183,8 +185,10 @@ TEST(WetPack, EnergyErrorFallsAtLeastLinearlyWithDt) {
       rms[k] += d.max_rel * d.max_rel / seeds;
     }
   for (double& r : rms) r = std::sqrt(r);
-  std::printf("wet pack over %g (rms over %d seeds of max |dE|/E): dt 0.02 -> %.3e, 0.01 -> %.3e, 0.005 -> %.3e; "
-              "ratios %.2f, %.2f (first order: 2, 2)\n", T, seeds, rms[0], rms[1], rms[2], rms[0] / rms[1], rms[1] / rms[2]);
+  std::printf(
+      "wet pack over %g (rms over %d seeds of max |dE|/E): dt 0.02 -> %.3e, 0.01 -> %.3e, 0.005 -> %.3e; "
+      "ratios %.2f, %.2f (first order: 2, 2)\n",
+      T, seeds, rms[0], rms[1], rms[2], rms[0] / rms[1], rms[1] / rms[2]);
   EXPECT_LT(rms[0], 1e-3);
   EXPECT_GT(rms[0] / rms[1], 1.4);
   EXPECT_GT(rms[1] / rms[2], 1.4);

@@ -38,7 +38,8 @@ LeRun le_run(const std::string& tag, const std::string& sets) {
   std::string log;
   const int rc = test::run_cli("run -q --out " + r.dir +
                                    " --set scenario.type=lees_edwards --set lees_edwards.n_particles=200 "
-                                   "--set lees_edwards.compress_max_time=1000 --set output.every=100 " + sets,
+                                   "--set lees_edwards.compress_max_time=1000 --set output.every=100 " +
+                                   sets,
                                &log);
   EXPECT_EQ(rc, 0) << log;
   r.cycles = test::read_csv(r.dir + "/cycles.csv");
@@ -101,8 +102,9 @@ TEST(LeesEdwards, ThePairListFindsPairsAcrossTheSlidingBoundary) {
 }
 
 TEST(LeesEdwards, SteadyShearClosesTheBudgetPerWindowAndItsWorkIsTheStressPower) {
-  const LeRun r = le_run("le_steady", "--set capillary.enabled=false --set lees_edwards.shear_rate=2e-3 "
-                                       "--set lees_edwards.window=0.2 --set lees_edwards.measure_cycles=3");
+  const LeRun r = le_run("le_steady",
+                         "--set capillary.enabled=false --set lees_edwards.shear_rate=2e-3 "
+                         "--set lees_edwards.window=0.2 --set lees_edwards.measure_cycles=3");
   ASSERT_GE(r.cycles.rows.size(), 4u);
   ASSERT_GT(r.box_lx, 0.0);
   double mu = 0.0, n = 0.0;
@@ -139,9 +141,10 @@ TEST(LeesEdwards, SteadyShearClosesTheBudgetPerWindowAndItsWorkIsTheStressPower)
 }
 
 TEST(LeesEdwards, OscillatoryShearAtConstantVolumeWetClosesTheBudget) {
-  const LeRun r = le_run("le_osc", "--set lees_edwards.mode=oscillatory --set lees_edwards.amplitude=0.05 "
-                                    "--set lees_edwards.period=400 --set lees_edwards.normal=volume "
-                                    "--set lees_edwards.measure_cycles=2");
+  const LeRun r = le_run("le_osc",
+                         "--set lees_edwards.mode=oscillatory --set lees_edwards.amplitude=0.05 "
+                         "--set lees_edwards.period=400 --set lees_edwards.normal=volume "
+                         "--set lees_edwards.measure_cycles=2");
   ASSERT_GE(r.cycles.rows.size(), 3u);
   double ebb = 0.0;
   for (std::size_t k = 0; k < r.cycles.rows.size(); ++k) {

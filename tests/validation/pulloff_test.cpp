@@ -22,8 +22,9 @@ struct PullOff {
 // A unit disk touching a fixed unit disk (S = 0, the bridge forms at t = 0) moves away
 // along the line of centres at v0 (in units of the escape speed sqrt(2 E_c(S_max)/m)).
 PullOff pull_off(double dt, double v_over_escape, double t_end, const char* rupture = "willett") {
-  SimConfig c = test::particles_config({"capillary.enabled=true", fmt::format("time.dt={}", dt),
-                                        fmt::format("time.t_end={}", t_end), fmt::format("capillary.rupture={}", rupture)});
+  SimConfig c =
+      test::particles_config({"capillary.enabled=true", fmt::format("time.dt={}", dt),
+                              fmt::format("time.t_end={}", t_end), fmt::format("capillary.rupture={}", rupture)});
   const double ec = capillary::energy(capillary::s_max(1.0, c.law.bridge), 1.0, c.law.bridge);
   const double v_esc = std::sqrt(2.0 * ec / 1.0);
   std::vector<ParticleSpec> s(2);
@@ -68,8 +69,9 @@ TEST(PullOff, KineticEnergyDropsByTheRuptureEnergy) {
     ASSERT_EQ(r.formed, 1);
     ASSERT_EQ(r.ruptures, 1) << "dt " << dts[k];
     err[k] = std::fabs((r.ke0 - r.ke1) - r.ec_smax) / r.ec_smax;
-    std::printf("pull-off dt = %g: dKE = %.7e, E_c(S_max) = %.7e, rel. error %.3e; rupture at S = %.5f (S_max = %.5f)\n",
-                dts[k], r.ke0 - r.ke1, r.ec_smax, err[k], r.s_rupture, r.s_max);
+    std::printf(
+        "pull-off dt = %g: dKE = %.7e, E_c(S_max) = %.7e, rel. error %.3e; rupture at S = %.5f (S_max = %.5f)\n",
+        dts[k], r.ke0 - r.ke1, r.ec_smax, err[k], r.s_rupture, r.s_max);
     // e_bb rises by E_c(S_max), once
     EXPECT_DOUBLE_EQ(r.e_bb, r.ec_smax);
     // the rupture happens at the first step past S_max
@@ -80,8 +82,8 @@ TEST(PullOff, KineticEnergyDropsByTheRuptureEnergy) {
     // a linear envelope in dt
     EXPECT_LE(err[k] * r.ec_smax, r.f_smax * r.v_rupture * dts[k]);
   }
-  EXPECT_LT(err[0], 0.01);   // dt = 0.02
-  EXPECT_LT(err[3], 2e-3);   // dt = 0.002
+  EXPECT_LT(err[0], 0.01);  // dt = 0.02
+  EXPECT_LT(err[3], 2e-3);  // dt = 0.002
   EXPECT_LT(err[3], err[0]);
 }
 

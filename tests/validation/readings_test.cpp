@@ -111,8 +111,8 @@ TEST(Formation, OnContactTheRuptureDissipatesEcSmax) {
 
 TEST(Formation, PairsWithinSmaxThatNeverTouchedFeelTheBridgeByDistance) {
   // the pair of Hysteresis.SeparatedPairBeyondSmaxDoesNotReattach, S = 0.1 < S_max at rest
-  SimConfig c = test::particles_config({"capillary.enabled=true", "time.dt=0.02", "time.t_end=2",
-                                        "capillary.formation=distance"});
+  SimConfig c = test::particles_config(
+      {"capillary.enabled=true", "time.dt=0.02", "time.t_end=2", "capillary.formation=distance"});
   std::vector<ParticleSpec> s(2);
   s[1].x = 1.1;
   Simulation sim(c, s);
@@ -164,8 +164,8 @@ contact::PairOut<double> one_pair(double x, double vt, double xi, bool net, laws
 TEST(FrictionNormal, NetCapsOnContactMinusCapillaryForce) {
   const SimConfig c = test::particles_config({"capillary.enabled=true"});
   const double f0 = capillary::force_at_contact(1.0, c.law.bridge);
-  for (double x : {0.005, 0.01, 0.05}) {  // contact force below, near and above F_c(0)
-    const double fn = c.law.normal.kn * x;           // no normal motion: no dashpot
+  for (double x : {0.005, 0.01, 0.05}) {    // contact force below, near and above F_c(0)
+    const double fn = c.law.normal.kn * x;  // no normal motion: no dashpot
     const auto a = one_pair(x, 0.5, 0.0, false, laws::SlipRule::scaled);
     const auto b = one_pair(x, 0.5, 0.0, true, laws::SlipRule::scaled);
     // sliding fast: the tangential force is the cap; fy is −F_t·n_x... here the force on i

@@ -14,7 +14,9 @@ using namespace wetdem;
 
 namespace {
 
-SimConfig cell_config(const std::vector<std::string>& extra = {}) { return resolve(test::tree(extra)); }
+SimConfig cell_config(const std::vector<std::string>& extra = {}) {
+  return resolve(test::tree(extra));
+}
 
 }  // namespace
 
@@ -49,7 +51,8 @@ TEST(ShearCell, BuiltCellHasNoOverlaps) {
 TEST(ShearCell, WallsLeaveNoGapAtAnyShape) {
   // neighbouring wall particles must be closer than wall_d + d_min (no passage) for the
   // flat and the most bent shape; the row ends meet the side columns
-  SimConfig c = cell_config({"protocol.servo_max_cycles=0", "protocol.servo_min_cycles=0", "protocol.compress_hold_time=0"});
+  SimConfig c =
+      cell_config({"protocol.servo_max_cycles=0", "protocol.servo_min_cycles=0", "protocol.compress_hold_time=0"});
   Simulation sim(c);
   auto& pr = as_shear_cell(sim.scenario()).protocol_state();
   auto& p = sim.particles();
@@ -62,7 +65,8 @@ TEST(ShearCell, WallsLeaveNoGapAtAnyShape) {
     for (int w = 0; w < 4; ++w) {
       const auto& ws = pr.wall(static_cast<WallId>(w));
       for (std::int32_t k = ws.begin + 1; k < ws.end; ++k)
-        EXPECT_LT(std::hypot(p.x[k] - p.x[k - 1], p.y[k] - p.y[k - 1]), dmin_gap) << wall_name(static_cast<WallId>(w)) << " step " << n;
+        EXPECT_LT(std::hypot(p.x[k] - p.x[k - 1], p.y[k] - p.y[k - 1]), dmin_gap)
+            << wall_name(static_cast<WallId>(w)) << " step " << n;
     }
     // corners: the end particles of the top/bottom rows are within reach of a side column particle
     for (int w = 0; w < 2; ++w) {
@@ -79,7 +83,8 @@ TEST(ShearCell, WallsLeaveNoGapAtAnyShape) {
 }
 
 TEST(ShearCell, WallShapeAndVelocityMatchTheFormulas) {
-  SimConfig c = cell_config({"protocol.servo_max_cycles=0", "protocol.servo_min_cycles=0", "protocol.compress_hold_time=0"});
+  SimConfig c =
+      cell_config({"protocol.servo_max_cycles=0", "protocol.servo_min_cycles=0", "protocol.compress_hold_time=0"});
   Simulation sim(c);
   auto& pr = as_shear_cell(sim.scenario()).protocol_state();
   auto& p = sim.particles();
@@ -87,18 +92,21 @@ TEST(ShearCell, WallShapeAndVelocityMatchTheFormulas) {
   const std::int64_t n0 = 1000;
   ASSERT_TRUE(pr.compress_sample(n0, 0.0, 1.0));
   EXPECT_EQ(pr.phase(), Phase::shear_fixed);
-  const double T = pr.clock().period_effective(), Lx = c.scenario_as<ShearCellConfig>().lx, am = c.scenario_as<ShearCellConfig>().alpha_max, dt = c.dt;
+  const double T = pr.clock().period_effective(), Lx = c.scenario_as<ShearCellConfig>().lx,
+               am = c.scenario_as<ShearCellConfig>().alpha_max, dt = c.dt;
   EXPECT_NEAR(T, c.scenario_as<ShearCellConfig>().period, dt);
   const double cb = pr.wall(WallId::bottom).base, ct = pr.wall(WallId::top).base;
-  for (std::int64_t k : {std::int64_t{0}, std::int64_t{1}, std::int64_t{777}, pr.clock().steps_per_cycle() / 4,
-                         pr.clock().steps_per_cycle() / 3, pr.clock().steps_per_cycle() - 1, 5 * pr.clock().steps_per_cycle() + 123}) {
+  for (std::int64_t k :
+       {std::int64_t{0}, std::int64_t{1}, std::int64_t{777}, pr.clock().steps_per_cycle() / 4,
+        pr.clock().steps_per_cycle() / 3, pr.clock().steps_per_cycle() - 1, 5 * pr.clock().steps_per_cycle() + 123}) {
     const std::int64_t n = n0 + k;
     pr.move_walls(p, n);  // positions at n+1, velocities of the step n -> n+1
     const double t1 = static_cast<double>(k + 1) * dt, th = (static_cast<double>(k) + 0.5) * dt;
     const double a1 = am * std::sin(2 * std::numbers::pi * t1 / T);
     const double h1 = 0.5 * Lx * std::tan(a1);
     const double ah = am * std::sin(2 * std::numbers::pi * th / T);
-    const double hdot = 0.5 * Lx / (std::cos(ah) * std::cos(ah)) * am * std::cos(2 * std::numbers::pi * th / T) * 2 * std::numbers::pi / T;
+    const double hdot = 0.5 * Lx / (std::cos(ah) * std::cos(ah)) * am * std::cos(2 * std::numbers::pi * th / T) * 2 *
+                        std::numbers::pi / T;
     EXPECT_NEAR(pr.clock().alpha_at(n + 1), a1, 1e-12);
     for (int w = 0; w < 2; ++w) {
       const auto& ws = pr.wall(static_cast<WallId>(w));
@@ -131,8 +139,8 @@ TEST(ShearCell, WallShapeAndVelocityMatchTheFormulas) {
 }
 
 TEST(ShearCell, CycleAndAlphaBookkeepingFollowTheTime) {
-  SimConfig c = cell_config({"protocol.servo_max_cycles=0", "protocol.servo_min_cycles=0", "protocol.compress_hold_time=0",
-                             "protocol.period=100"});
+  SimConfig c = cell_config({"protocol.servo_max_cycles=0", "protocol.servo_min_cycles=0",
+                             "protocol.compress_hold_time=0", "protocol.period=100"});
   Simulation sim(c);
   auto& pr = as_shear_cell(sim.scenario()).protocol_state();
   pr.wall(WallId::bottom).pressure = pr.wall(WallId::top).pressure = c.scenario_as<ShearCellConfig>().p_init;
@@ -171,7 +179,8 @@ struct Rest {
 // the stress: for the system, Σ_i Σ_c (x_c − x_i) ⊗ f_c = Σ_wall contacts x_c ⊗ f_c −
 // Σ_i x_i ⊗ F_i (internal pairs cancel), so Π_yy A = Σ_wall y_c f_y − Σ y_i F_y,i + Σ m v_y².
 Rest compress(bool wet, double P) {
-  SimConfig c = resolve(test::tree({wet ? "capillary.enabled=true" : "capillary.enabled=false", fmt::format("protocol.p_init={}", P)}));
+  SimConfig c = resolve(
+      test::tree({wet ? "capillary.enabled=true" : "capillary.enabled=false", fmt::format("protocol.p_init={}", P)}));
   Simulation sim(c);
   Rest r;
   while (sim.phase() == Phase::compress && sim.time() < c.scenario_as<ShearCellConfig>().compress_max_time + 1) {
@@ -208,10 +217,11 @@ TEST(ShearCell, CompressionReachesEquilibriumAtPinit) {
   for (bool wet : {true, false}) {
     for (double P : {0.08, 0.2}) {
       const Rest r = compress(wet, P);
-      std::printf("compress wet=%d P=%.2f: at rest at t = %.0f; P1 = %.5f, P2 = %.5f, Pi_yy = %.5f (boundary form %.5f, "
-                  "of which side walls %.5f), Pi_xx = %.5f, p_stress = %.5f, Pi_xx/Pi_yy = %.3f, gap = %.3f\n",
-                  wet, P, r.t, r.s.p1, r.s.p2, r.s.syy, r.boundary_yy, r.side_yy, r.s.sxx, r.s.p_stress,
-                  r.s.sxx / r.s.syy, r.s.gap);
+      std::printf(
+          "compress wet=%d P=%.2f: at rest at t = %.0f; P1 = %.5f, P2 = %.5f, Pi_yy = %.5f (boundary form %.5f, "
+          "of which side walls %.5f), Pi_xx = %.5f, p_stress = %.5f, Pi_xx/Pi_yy = %.3f, gap = %.3f\n",
+          wet, P, r.t, r.s.p1, r.s.p2, r.s.syy, r.boundary_yy, r.side_yy, r.s.sxx, r.s.p_stress, r.s.sxx / r.s.syy,
+          r.s.gap);
       EXPECT_EQ(r.reason, "at rest");
       EXPECT_NEAR(r.s.p1 / P, 1.0, 0.02);
       EXPECT_NEAR(r.s.p2 / P, 1.0, 0.02);
@@ -230,7 +240,8 @@ TEST(ShearCell, WithGravityTheBottomServoCarriesTheWeight) {
   // pack and walls down at W/(γM) until particles left under the side walls (a dry run at
   // P_init = 0.06 stopped at t ≈ 1946). The bottom servo pushes with P_init + W/Lx instead.
   const double P = 0.06;
-  SimConfig c = resolve(test::tree({"capillary.enabled=false", "physics.gravity=true", fmt::format("protocol.p_init={}", P)}));
+  SimConfig c =
+      resolve(test::tree({"capillary.enabled=false", "physics.gravity=true", fmt::format("protocol.p_init={}", P)}));
   Simulation sim(c);
   Sample s;
   while (sim.phase() == Phase::compress && sim.time() < c.scenario_as<ShearCellConfig>().compress_max_time + 1) {
@@ -250,8 +261,9 @@ TEST(ShearCell, WithGravityTheBottomServoCarriesTheWeight) {
 
 TEST(ShearCell, FirstDirectionDownMirrorsTheCycle) {
   for (const char* dir : {"up", "down"}) {
-    SimConfig c = cell_config({"protocol.servo_max_cycles=0", "protocol.servo_min_cycles=0", "protocol.compress_hold_time=0",
-                               "protocol.period=100", fmt::format("protocol.first_direction={}", dir)});
+    SimConfig c =
+        cell_config({"protocol.servo_max_cycles=0", "protocol.servo_min_cycles=0", "protocol.compress_hold_time=0",
+                     "protocol.period=100", fmt::format("protocol.first_direction={}", dir)});
     Simulation sim(c);
     auto& pr = as_shear_cell(sim.scenario()).protocol_state();
     pr.wall(WallId::bottom).pressure = pr.wall(WallId::top).pressure = c.scenario_as<ShearCellConfig>().p_init;

@@ -8,5 +8,7 @@ namespace wetdem::contact {
 namespace {
 constexpr KernelTable kTable = make_kernel_table<PackLanes<xsimd::avx2>, HotLanes>("avx2");
 }
-const KernelTable* kernels_avx2() { return &kTable; }
+const KernelTable* kernels_avx2() {
+  return &kTable;
+}
 }  // namespace wetdem::contact

@@ -12,5 +12,7 @@ namespace wetdem::contact {
 namespace {
 constexpr KernelTable kTable = make_kernel_table<PackLanes<xsimd::avx512bw>, HotLanes>("avx512");
 }
-const KernelTable* kernels_avx512() { return &kTable; }
+const KernelTable* kernels_avx512() {
+  return &kTable;
+}
 }  // namespace wetdem::contact

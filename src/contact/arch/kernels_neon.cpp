@@ -6,5 +6,7 @@ namespace wetdem::contact {
 namespace {
 constexpr KernelTable kTable = make_kernel_table<PackLanes<xsimd::neon64>, HotLanes>("neon");
 }
-const KernelTable* kernels_neon() { return &kTable; }
+const KernelTable* kernels_neon() {
+  return &kTable;
+}
 }  // namespace wetdem::contact

@@ -7,5 +7,7 @@ namespace wetdem::contact {
 namespace {
 constexpr KernelTable kTable = make_kernel_table<SoaLanes, SoaLanes>("scalar");
 }
-const KernelTable* kernels_scalar() { return &kTable; }
+const KernelTable* kernels_scalar() {
+  return &kTable;
+}
 }  // namespace wetdem::contact

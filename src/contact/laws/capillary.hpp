@@ -61,7 +61,8 @@ struct BridgeStep {
 /// bridge; `bridged`: it held one before the step; `at_distance`: Formation::distance.
 template <class T>
 WETDEM_INLINE BridgeStep<T> bridge_step(const T& x, const simd::mask_t<T>& bridged, const simd::mask_t<T>& allowed,
-                                 const T& f0, const T& k, const T& s_max, const T& ec_smax, bool at_distance = false) {
+                                        const T& f0, const T& k, const T& s_max, const T& ec_smax,
+                                        bool at_distance = false) {
   const T zero(0.0);
   BridgeStep<T> b;
   if (at_distance) {
@@ -89,7 +90,9 @@ WETDEM_INLINE T stored_energy(const T& S, const T& f0, const T& k) {
 }
 
 /// Reduced diameter d = 2 di dj / (di + dj).
-inline double reduced_diameter(double di, double dj) { return 2.0 * di * dj / (di + dj); }
+inline double reduced_diameter(double di, double dj) {
+  return 2.0 * di * dj / (di + dj);
+}
 
 /// Force scale π d σ cosθ (the force at contact).
 inline double force_at_contact(double d, const Params& p) {
@@ -97,7 +100,9 @@ inline double force_at_contact(double d, const Params& p) {
 }
 
 /// Ŝ / S = sqrt(d / (2V)).
-inline double separation_scale(double d, const Params& p) { return std::sqrt(d / (2.0 * p.volume)); }
+inline double separation_scale(double d, const Params& p) {
+  return std::sqrt(d / (2.0 * p.volume));
+}
 
 /// Willett force magnitude (attractive) at surface separation S (S < 0 is treated as 0).
 inline double force(double S, double d, const Params& p) {
@@ -117,7 +122,9 @@ inline double energy(double S, double d, const Params& p) {
 /// Stored energy of a bridge whose disks overlap (S < 0): F_c(0) S ≤ 0, the potential of
 /// the constant force at contact (docs/model.md §5), so that the bridge force is
 /// conservative through contact.
-inline double energy_overlapping(double S, double f0) { return f0 * S; }
+inline double energy_overlapping(double S, double f0) {
+  return f0 * S;
+}
 
 /// Rupture distance S_max for the rule in p (docs/model.md §3.2; θ in radians):
 ///  willett         (d/2)(1 + θ/2)(V*^{1/3} + 0.1 V*^{2/3}), V* = V/(d/2)³   [Willett 2000, eq. 15]

@@ -18,8 +18,8 @@ enum class NormalModel : int;  ///< material.normal_law (laws/law_models.hpp)
 enum class SlipRule : int;     ///< material.slip_rule (laws/law_models.hpp)
 
 struct NormalParams {
-  double kn = 0.0;     ///< spring constant (simulation units, π²/2)
-  double eta_n = 0.0;  ///< damping rate; multiplied by the reduced mass of the pair
+  double kn = 0.0;      ///< spring constant (simulation units, π²/2)
+  double eta_n = 0.0;   ///< damping rate; multiplied by the reduced mass of the pair
   NormalModel model{};  ///< linear
 };
 

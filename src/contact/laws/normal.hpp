@@ -34,7 +34,8 @@ inline namespace WETDEM_ARCH_NS {
 template <class F>
 WETDEM_INLINE decltype(auto) with_normal_model(NormalModel m, F&& f) {
   switch (m) {
-    case NormalModel::linear: break;
+    case NormalModel::linear:
+      break;
   }
   return f(std::integral_constant<NormalModel, NormalModel::linear>{});
 }

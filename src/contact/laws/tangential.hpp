@@ -60,8 +60,8 @@ inline namespace WETDEM_ARCH_NS {
 /// One step of the Cundall–Strack law with slip rule R. xi_old: spring at the start of
 /// the step; vt: tangential relative velocity; fn_abs: |F_n| for the cap.
 template <SlipRule R, class T>
-WETDEM_INLINE TangentialStep<T> tangential_step(const T& xi_old, const T& vt, const T& fn_abs, const T& m_red, double dt,
-                                         const TangentialParams& p) {
+WETDEM_INLINE TangentialStep<T> tangential_step(const T& xi_old, const T& vt, const T& fn_abs, const T& m_red,
+                                                double dt, const TangentialParams& p) {
   TangentialStep<T> r;
   const T kt(p.kt);
   r.xi_trial = xi_old + vt * T(dt);
@@ -91,11 +91,14 @@ WETDEM_INLINE TangentialStep<T> tangential_step(const T& xi_old, const T& vt, co
 
 /// The same with the rule chosen at run time (one pair; tests and tools).
 WETDEM_INLINE TangentialStep<double> tangential_step(double xi_old, double vt, double fn_abs, double m_red, double dt,
-                                              const TangentialParams& p) {
+                                                     const TangentialParams& p) {
   switch (p.rule) {
-    case SlipRule::luding: return tangential_step<SlipRule::luding>(xi_old, vt, fn_abs, m_red, dt, p);
-    case SlipRule::untruncated: return tangential_step<SlipRule::untruncated>(xi_old, vt, fn_abs, m_red, dt, p);
-    case SlipRule::scaled: break;
+    case SlipRule::luding:
+      return tangential_step<SlipRule::luding>(xi_old, vt, fn_abs, m_red, dt, p);
+    case SlipRule::untruncated:
+      return tangential_step<SlipRule::untruncated>(xi_old, vt, fn_abs, m_red, dt, p);
+    case SlipRule::scaled:
+      break;
   }
   return tangential_step<SlipRule::scaled>(xi_old, vt, fn_abs, m_red, dt, p);
 }
