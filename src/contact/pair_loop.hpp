@@ -584,9 +584,9 @@ void pair_loop_as(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTot
 }
 
 // The prefetching loop is a separate instantiation: a test of KernelArgs::prefetch inside
-// the pack loop made the wet loop of the 688-disk cell 1.25x slower (docs/performance.md,
-// issue 18 third round). The sampling steps (one in many) do without it, which keeps the
-// loops to compile per instruction set at 36 (24 without any prefetch) rather than 48.
+// the pack loop slows the wet loop of small packs (docs/performance.md). The sampling steps
+// (one in many) do without it, which keeps the number of loops each instruction set compiles
+// small.
 template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::Choice C>
 void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
   out = StepTotals{};

@@ -9,7 +9,7 @@ namespace wetdem {
 namespace {
 
 // The row loops take their arrays as restrict parameters: called through a lambda that
-// captured the pointers, GCC 12 did not vectorise them (the kick ran 3x slower).
+// captured the pointers, GCC 12 does not vectorise them (docs/performance.md).
 void kick_rows(double* __restrict vx, double* __restrict vy, double* __restrict w, const double* __restrict fx,
                const double* __restrict fy, const double* __restrict tq, const double* __restrict im,
                const double* __restrict ii, double h, std::size_t lo, std::size_t hi) {
