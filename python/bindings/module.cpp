@@ -107,13 +107,6 @@ config::Tree make_tree(const std::optional<std::string>& file, const py::dict& o
   return t;
 }
 
-/// OpenMP threads as the CLI takes them (--threads: 1 to 1024); anything else is an InputError.
-int checked_threads(int n) {
-  if (n < 1 || n > 1024)
-    throw InputError("threads = " + std::to_string(n) + ": allowed 1 to 1024 (the CLI's --threads range)");
-  return n;
-}
-
 /// The Simulation as Python sees it: the simulator plus the config tree it was built from
 /// and the last sample (pressures and stress tensor) a step produced.
 class PySimulation {
@@ -152,7 +145,7 @@ class PySimulation {
 
   static int checked_threads(int n) {
     if (n < 1 || n > 1024)
-      throw InputError(fmt::format("threads = {} is out of range: allowed 1 … 1024 (as wetdem run --threads)", n));
+      throw InputError(fmt::format("threads = {} is out of range: allowed 1 to 1024 (as wetdem run --threads)", n));
     return n;
   }
 

@@ -161,8 +161,8 @@ def test_refused_writes(tmp):
     q["y"][cell.n_system] += 0.1
     expect_refused(cell.sync, f"particles['y'][{cell.n_system}]", "system particles", f"[0, {cell.n_system})")
     # threads as --threads
-    expect_refused(lambda: setattr(sim, "threads", 0), "threads = 0", "1 … 1024")
-    expect_refused(lambda: wetdem.Simulation(overrides=dict(SHORT), threads=-2), "threads = -2", "1 … 1024")
+    expect_refused(lambda: setattr(sim, "threads", 0), "threads = 0", "1 to 1024")
+    expect_refused(lambda: wetdem.Simulation(overrides=dict(SHORT), threads=-2), "threads = -2", "1 to 1024")
     assert sim.threads == 1
     print("refused writes: non-finite, overlap, speed, wall particle, threads = 0; each undone")
 
