@@ -554,8 +554,14 @@ TEST(BadInput, AHugeOverlappingPackIsRefusedQuicklyInBoundedMemory) {
                                   base + "/log");
   std::string out = read_text(base + "/log");
   EXPECT_EQ(m.rc, 2) << out;
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer's shadow memory and quarantine make time and memory no measure here:
+  // the release pass of the suite checks both bounds
+  (void)m.seconds;
+#else
   EXPECT_LT(m.seconds, 10.0) << out;
   EXPECT_LT(m.rss_mib, 200.0) << out;  // the file's text and its rows; no neighbour list
+#endif
   EXPECT_TRUE(has(out, "particles.file '" + base + "/big.csv': its 50176 disks cover an area of")) << out;
   EXPECT_TRUE(has(out, "the bounding box of the disks, 233 × 233")) << out;
   EXPECT_TRUE(has(out, "is the file in units of the mean diameter")) << out;
