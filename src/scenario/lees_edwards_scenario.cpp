@@ -280,15 +280,7 @@ void LeesEdwardsScenario::state_fields(A& a, S& s) {
   a.field("le_vx", s.dom_.le_vx);
   a.field("le_vy", s.dom_.le_vy);
   a.field("le_travel", s.dom_.le_travel);
-  a.field("phase", s.phase_);
-  if constexpr (reads)
-    if (static_cast<std::int32_t>(s.phase_) < 0 || static_cast<std::int32_t>(s.phase_) > kLastPhase)
-      a.bad("phase", "is not a phase");
-  std::int64_t shear_start = s.clock_.shear_start();
-  a.field("shear_start", shear_start);
-  if constexpr (reads) s.clock_.start(shear_start);
-  a.field("cycles_in_phase", s.cycles_in_phase_);
-  a.field("hold_time", s.hold_time_);
+  phase_clock_fields(a, s.phase_, static_cast<Phase>(kLastPhase), s.clock_, s.cycles_in_phase_, s.hold_time_);
   a.field("gamma", s.gamma_);
   a.field("d_shift", s.d_shift_);
   a.field("d_ly", s.d_ly_);

@@ -302,16 +302,7 @@ void ShearProtocol::state_fields(A& a, S& s, const ShearProtocol& built) {
     if (s.shape_.size() != nw || s.y_prev_.size() != nw || s.fx_prev_.size() != nw || s.fy_prev_.size() != nw)
       a.bad("shape", "has another number of wall particles than the run's config");
   }
-  a.field("phase", s.phase_);
-  if constexpr (reads)
-    if (static_cast<std::int32_t>(s.phase_) < 0 ||
-        static_cast<std::int32_t>(s.phase_) > static_cast<std::int32_t>(Phase::free))
-      a.bad("phase", "is not a phase");
-  std::int64_t shear_start = s.clock_.shear_start();
-  a.field("shear_start", shear_start);
-  if constexpr (reads) s.clock_.start(shear_start);
-  a.field("cycles_in_phase", s.cycles_in_phase_);
-  a.field("hold_time", s.hold_time_);
+  phase_clock_fields(a, s.phase_, Phase::free, s.clock_, s.cycles_in_phase_, s.hold_time_);
   a.field("last_gap_mean", s.last_gap_mean_);
   a.field("last_p_mean", s.last_p_mean_);
   a.field("have_last", s.have_last_);

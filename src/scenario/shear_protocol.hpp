@@ -52,6 +52,21 @@ struct PhaseRecord {
   std::string reason;
 };
 
+/// The phase, its cycle clock's start and the time in it as checkpoint fields, one list for
+/// both directions; the reader refuses a phase past `last` (the scenario's last phase).
+template <class A, class P, class C, class N, class T>
+void phase_clock_fields(A& a, P& phase, Phase last, C& clock, N& cycles_in_phase, T& hold_time) {
+  a.field("phase", phase);
+  if constexpr (io::reads<A>)
+    if (static_cast<std::int32_t>(phase) < 0 || static_cast<std::int32_t>(phase) > static_cast<std::int32_t>(last))
+      a.bad("phase", "is not a phase");
+  std::int64_t shear_start = clock.shear_start();
+  a.field("shear_start", shear_start);
+  if constexpr (io::reads<A>) clock.start(shear_start);
+  a.field("cycles_in_phase", cycles_in_phase);
+  a.field("hold_time", hold_time);
+}
+
 /// The phase history as checkpoint fields (a count, then each record), one list for both
 /// directions (io::FieldWriter with a const vector, io::FieldReader); the reader refuses
 /// an implausible count (r.bad).
