@@ -125,6 +125,17 @@ if(WETDEM_SANITIZE)
   target_compile_options(wetdem_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(wetdem_flags INTERFACE -fsanitize=address,undefined)
 endif()
+# The fuzzing build instruments every layer the parsers reach (the config resolution
+# needs the scenario registry, so the fuzzers link wd_sim and all below it): coverage for
+# libFuzzer plus ASan/UBSan. tests/fuzz/CMakeLists.txt adds the fuzzer's own runtime.
+if(WETDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "WETDEM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ or the `fuzz` preset")
+  endif()
+  target_compile_options(wetdem_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                                                -fno-omit-frame-pointer)
+  target_link_options(wetdem_flags INTERFACE -fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 include(cmake/WetdemVersion.cmake)

@@ -19,7 +19,7 @@ build=${BUILD_DIR:-build/fuzz}
 targets=${FUZZ_TARGETS:-"fuzz_config fuzz_particles_csv"}
 
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="${CXX:-clang++}" -DWETDEM_FUZZ=ON \
-  -DWETDEM_BUILD_TESTS=OFF -DWETDEM_BUILD_BENCH=OFF -DWETDEM_OPENMP=OFF -DWETDEM_MPI=OFF >/dev/null
+  -DWETDEM_BUILD_TESTS=OFF -DWETDEM_BUILD_BENCH=OFF -DWETDEM_OPENMP=OFF -DWETDEM_MPI=OFF -DWETDEM_SIMD=scalar >/dev/null
 cmake --build "$build" --target $targets -j2
 
 status=0

@@ -9,7 +9,7 @@ wetdem_check_layers(${CMAKE_CURRENT_SOURCE_DIR})
 # core: header-only vocabulary (units, errors, RNG, hashes, timers, threads, SIMD)
 add_library(wd_core INTERFACE)
 target_include_directories(wd_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
-target_compile_definitions(wd_core INTERFACE WETDEM_VERSION="${PROJECT_VERSION}" WETDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(wd_core INTERFACE WETDEM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wd_core INTERFACE fmt::fmt wetdem_flags)
 if(WETDEM_OPENMP)
   target_link_libraries(wd_core INTERFACE OpenMP::OpenMP_CXX)
@@ -28,7 +28,16 @@ wetdem_layer(contact neighbor contact/force_pass.cpp contact/bridge_setup.cpp co
 wetdem_layer(integrate contact integrate/velocity_verlet.cpp)
 wetdem_layer(io integrate io/config_registry.cpp io/config_toml.cpp io/config_validate.cpp io/config_render.cpp
              io/files.cpp io/json.cpp io/particle_csv.cpp io/snapshot.cpp io/h5md.cpp io/gsd.cpp)
-target_link_libraries(wd_io PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+if(WETDEM_FUZZ)
+  # toml++ header-only, so that the fuzzers see into (and instrument) the TOML parser itself;
+  # the Debian package otherwise links its shared library
+  get_target_property(_toml_inc tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(wd_io SYSTEM PUBLIC ${_toml_inc})
+  target_compile_definitions(wd_io PUBLIC TOML_HEADER_ONLY=1)
+  target_link_libraries(wd_io PUBLIC nlohmann_json::nlohmann_json)
+else()
+  target_link_libraries(wd_io PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+endif()
 # HDF5 only for the H5MD trajectory writer (io/h5md.cpp; output.h5md)
 if(WETDEM_HDF5)
   set_source_files_properties(io/h5md.cpp PROPERTIES COMPILE_DEFINITIONS WETDEM_HAVE_HDF5=1 INCLUDE_DIRECTORIES "${HDF5_C_INCLUDE_DIRS}")
@@ -50,7 +59,11 @@ if(WETDEM_MPI)
 endif()
 wetdem_layer(tools sweep tools/tools.cpp)
 # the installed scripts, relative to the prefix (the binary finds them from its own path)
-set_source_files_properties(tools/tools.cpp PROPERTIES COMPILE_DEFINITIONS "WETDEM_INSTALL_PYTHON_DIR=\"${CMAKE_INSTALL_DATADIR}/wetdem/python\"")
+# and the source tree (only this file: a path in every unit's flags would make each
+# checkout's objects differ for the compiler cache)
+set_source_files_properties(
+  tools/tools.cpp PROPERTIES COMPILE_DEFINITIONS
+  "WETDEM_INSTALL_PYTHON_DIR=\"${CMAKE_INSTALL_DATADIR}/wetdem/python\";WETDEM_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 # Everything, for the command, the tests and the benchmarks.
 add_library(wetdem_core INTERFACE)
