@@ -23,6 +23,11 @@ void ForceScratch::resize(const PairList& pl) {
   block_totals.assign(pl.n_blocks(), StepTotals{});
 }
 
+void PairRecord::resize(std::size_t n_pairs, bool losses) {
+  for (auto* v : {&event, &e_bb, &e_bf}) v->resize(n_pairs);
+  for (auto* v : {&damp_n, &damp_t, &slip}) v->resize(losses ? n_pairs : 0);
+}
+
 namespace contact {
 // The instruction sets this build did not compile (CMake option WETDEM_SIMD) have no loop.
 #if !WETDEM_SIMD_AVX512
@@ -115,6 +120,18 @@ contact::KernelArgs kernel_args(Particles& p, PairList& pl, const Domain& dom, c
   a.le_vy = dom.le_vy;
   a.ledger = fp.ledger;
   a.prefetch = p.size() >= fp.prefetch_min_particles;
+  if (fp.record_events || fp.record_losses) {
+    if (sc.rec.size() != pl.size() || sc.rec.damp_n.size() != (fp.record_losses ? pl.size() : 0))
+      sc.rec.resize(pl.size(), fp.record_losses);
+    a.rec_event = sc.rec.event.data();
+    a.rec_e_bb = sc.rec.e_bb.data();
+    a.rec_e_bf = sc.rec.e_bf.data();
+    if (fp.record_losses) {
+      a.rec_damp_n = sc.rec.damp_n.data();
+      a.rec_damp_t = sc.rec.damp_t.data();
+      a.rec_slip = sc.rec.slip.data();
+    }
+  }
   return a;
 }
 

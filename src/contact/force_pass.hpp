@@ -31,6 +31,22 @@ const char* simd_kernel_name();
 /// Every SIMD pair loop compiled in that runs on this CPU, best first.
 std::vector<const contact::KernelTable*> simd_kernels_here();
 
+/// What each listed pair did in the last force pass: its bridge event and energies
+/// (ForceParams::record_events) and its losses in each channel of the ledger
+/// (record_losses); exactly the terms the pass's StepTotals sum (docs/model.md §5).
+/// Indexed like the pair list of that pass (valid until the next rebuild); arrays not
+/// asked for stay empty. The event is a double so that the SIMD loops store it as they
+/// store the losses.
+struct PairRecord {
+  static constexpr double kFormed = 1.0;     ///< a bridge formed in the pass
+  static constexpr double kRuptured = 2.0;   ///< a bridge ruptured in the pass
+  std::vector<double> damp_n, damp_t, slip;  ///< dashpots and Coulomb slip (with the turn terms)
+  std::vector<double> e_bb, e_bf;            ///< rupture E_c(S_max); energy of a bridge formed apart
+  std::vector<double> event;                 ///< 0, kFormed, kRuptured (or their sum)
+  void resize(std::size_t n_pairs, bool losses);
+  std::size_t size() const { return event.size(); }
+};
+
 /// Scratch space of the force pass, sized at rebuilds (no allocation in the step loop):
 /// the packed particle records, and the share of j of every pair whose j lies in a later
 /// block, written by the pair loop and added by the spill phase.
@@ -38,6 +54,7 @@ struct ForceScratch {
   std::vector<HotParticle> hot;                      ///< packed at the start of every pass
   std::vector<double> spill_fx, spill_fy, spill_tq;  ///< per spill slot: −F and the torque on j
   std::vector<StepTotals> block_totals;
+  PairRecord rec;  ///< ForceParams::record_*: what each pair did in the last pass
   void resize(const PairList& pl);
 };
 

@@ -33,14 +33,43 @@ struct TwoPasses {
   Particles pa, pb;
   PairList la, lb;
   StepTotals ta, tb;
+  ForceScratch sa, sb;  ///< with what each pair did (ForceParams::record_events, record_losses)
 };
 
 TwoPasses two_passes(Simulation& sim, const ForceParams& fa, const ForceParams& fb, bool sample) {
-  TwoPasses r{sim.particles(), sim.particles(), sim.pairs(), sim.pairs(), {}, {}};
-  ForceScratch sa, sb;
-  r.ta = force_pass(r.pa, r.la, sim.domain(), fa, sa, sample, 1);
-  r.tb = force_pass(r.pb, r.lb, sim.domain(), fb, sb, sample, 1);
+  TwoPasses r{sim.particles(), sim.particles(), sim.pairs(), sim.pairs(), {}, {}, {}, {}};
+  r.ta = force_pass(r.pa, r.la, sim.domain(), fa, r.sa, sample, 1);
+  r.tb = force_pass(r.pb, r.lb, sim.domain(), fb, r.sb, sample, 1);
   return r;
+}
+
+/// The record of each pair's losses and events (ForceParams::record_events, record_losses) against the pass's
+/// totals: the same terms, summed in pair order here (to rounding), the events counted.
+void expect_record_sums_to_totals(const PairRecord& rec, const StepTotals& t, std::size_t n_pairs) {
+  ASSERT_EQ(rec.size(), n_pairs);
+  double dn = 0, dt = 0, sl = 0, bb = 0, bf = 0;
+  std::int64_t formed = 0, ruptured = 0;
+  for (std::size_t q = 0; q < n_pairs; ++q) {
+    dn += rec.damp_n[q];
+    dt += rec.damp_t[q];
+    sl += rec.slip[q];
+    bb += rec.e_bb[q];
+    bf += rec.e_bf[q];
+    const auto ev = static_cast<int>(rec.event[q]);
+    formed += ev & 1;
+    ruptured += (ev >> 1) & 1;
+    if (!(ev & 2)) {
+      EXPECT_EQ(rec.e_bb[q], 0.0) << "pair " << q << ": a rupture energy without a rupture";
+    }
+  }
+  auto near = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * (std::fabs(a) + std::fabs(b)) + 1e-300; };
+  EXPECT_TRUE(near(dn, t.damp_n)) << dn << " " << t.damp_n;
+  EXPECT_TRUE(near(dt, t.damp_t)) << dt << " " << t.damp_t;
+  EXPECT_TRUE(near(sl, t.slip)) << sl << " " << t.slip;
+  EXPECT_TRUE(near(bb, t.e_bb)) << bb << " " << t.e_bb;
+  EXPECT_TRUE(near(bf, t.e_bf)) << bf << " " << t.e_bf;
+  EXPECT_EQ(formed, t.formed);
+  EXPECT_EQ(ruptured, t.ruptured);
 }
 
 bool same(const std::vector<double>& a, const std::vector<double>& b) {
@@ -129,6 +158,7 @@ int compare_all(bool periodic, bool wet, const std::vector<std::string>& laws) {
       ForceParams fa = sim.force_params(), fb = sim.force_params();
       fa.simd = false;
       fb.kernel = kernel;
+      fa.record_losses = fb.record_losses = true;
       const TwoPasses r = two_passes(sim, fa, fb, sample);
       const PairList& la = r.la;
       const StepTotals &ta = r.ta, &tb = r.tb;
@@ -144,6 +174,11 @@ int compare_all(bool periodic, bool wet, const std::vector<std::string>& laws) {
       }
       expect_same_bits(r);
       expect_same_totals(ta, tb);
+      // each pair's record: the same numbers in both loops, and the totals' terms
+      for (auto f : {&PairRecord::damp_n, &PairRecord::damp_t, &PairRecord::slip, &PairRecord::e_bb, &PairRecord::e_bf,
+                     &PairRecord::event})
+        EXPECT_EQ(r.sa.rec.*f, r.sb.rec.*f);  // as numbers: a zero's sign may differ between the loops
+      expect_record_sums_to_totals(r.sa.rec, ta, la.size());
       if (sample) {
         EXPECT_NE(ta.vxx, 0.0);  // the virial was summed
       }
@@ -223,4 +258,28 @@ TEST(SimdKernel, LeesEdwardsImagesAreBitIdenticalToTheScalarReference) {
       EXPECT_NE(ta.le_fx, 0.0);  // pairs across the boundary exist
       expect_same_totals(ta, tb);
     }
+}
+
+TEST(SimdKernel, RecordingEachPairChangesNoBitOfTheStep) {
+  // ForceParams::record_losses only stores: forces, history, flags and totals are those of a pass
+  // without it, on the reference loop and on the best SIMD loop
+  for (bool wet : {false, true}) {
+    const auto specs = test::random_gas(13, 800, 36.0, 36.0, 0.8, 1.2, 0.6);
+    Simulation sim(test::particles_config({wet ? "capillary.enabled=true" : "capillary.enabled=false",
+                                           "capillary.formation=distance", "time.t_end=10"}),
+                   specs);
+    for (int k = 0; k < 200; ++k) sim.step();
+    for (bool simd : {false, true}) {
+      SCOPED_TRACE(fmt::format("wet {} simd {}", wet, simd));
+      ForceParams off = sim.force_params(), on = sim.force_params();
+      off.simd = on.simd = simd;
+      on.record_losses = true;
+      const TwoPasses r = two_passes(sim, off, on, false);
+      expect_same_bits(r);
+      StepTotals::for_each_field([](const char* name, const auto& a, const auto& b) { EXPECT_EQ(a, b) << name; }, r.ta,
+                                 r.tb);
+      EXPECT_EQ(r.sa.rec.size(), 0u);  // off: nothing kept
+      expect_record_sums_to_totals(r.sb.rec, r.tb, r.lb.size());
+    }
+  }
 }
