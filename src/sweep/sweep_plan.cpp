@@ -202,6 +202,158 @@ std::string render_set_values(const config::Tree& tree) {
   return out;
 }
 
+namespace {
+
+/// [sweep]: base, seeds, description.
+void parse_sweep_table(const toml::table& tbl, const std::string& source, SweepSpec& spec) {
+  const auto* sw = tbl["sweep"].as_table();
+  if (!sw) return;
+  const std::vector<std::string> keys = {"base", "seeds", "description"};
+  for (auto&& [k, n] : *sw) {
+    const std::string key(k.str());
+    const std::string org = where(n, source);
+    if (key == "base") {
+      const auto s = n.value_exact<std::string>();
+      if (!s)
+        throw InputError(
+            fmt::format("{}: sweep.base must be a string (a config file path), got {}", org, node_kind(n)));
+      spec.base = existing_base(*s, spec.dir, org);
+    } else if (key == "description") {
+      const auto s = n.value_exact<std::string>();
+      if (!s) throw InputError(fmt::format("{}: sweep.description must be a string, got {}", org, node_kind(n)));
+      spec.description = *s;
+    } else if (key == "seeds") {
+      const auto* arr = n.as_array();
+      if (!arr || arr->empty())
+        throw InputError(
+            fmt::format("{}: sweep.seeds must be a non-empty list of whole numbers ≥ 0, e.g. [1, 2, 3]", org));
+      std::set<std::int64_t> uniq;
+      const config::KeyDef& kd = key_def("scenario.seed", org);
+      for (const auto& e : *arr) {
+        const Value v = to_value(e, kd, where(e, source));
+        const std::int64_t s = std::get<std::int64_t>(v);
+        if (!uniq.insert(s).second)
+          throw InputError(fmt::format("{}: sweep.seeds lists seed {} twice", where(e, source), s));
+        spec.seeds.push_back(s);
+      }
+    } else {
+      throw InputError(fmt::format("{}: unknown key 'sweep.{}'{}; allowed: base, seeds, description", org, key,
+                                   did_you_mean(key, keys)));
+    }
+  }
+}
+
+/// [set]: one value per key, for every run.
+void parse_set_table(const toml::table& tbl, const std::string& source, SweepSpec& spec) {
+  const auto* st = tbl["set"].as_table();
+  if (!st) return;
+  for (const auto& [key, n] : leaves(*st)) {
+    const std::string org = where(*n, source);
+    const config::KeyDef& kd = key_def(key, org);
+    if (n->is_array())
+      throw InputError(fmt::format(
+          "{}: [set] '{}' is a list; [set] values apply to every run, lists of values go in [grid]", org, key));
+    spec.sets.emplace_back(key, to_value(*n, kd, org));
+    spec.set_origins.push_back(org);
+  }
+}
+
+/// [grid]: a list of values per key; the runs are their product.
+void parse_grid_table(const toml::table& tbl, const std::string& source, SweepSpec& spec) {
+  const auto* gr = tbl["grid"].as_table();
+  if (!gr) return;
+  for (const auto& [key, n] : leaves(*gr)) {
+    const std::string org = where(*n, source);
+    const config::KeyDef& kd = key_def(key, org);
+    const auto* arr = n->as_array();
+    if (!arr)
+      throw InputError(fmt::format(
+          "{}: [grid] '{}' must be a list of values, e.g. [0.1, 0.2]; a single value goes in [set]", org, key));
+    if (arr->empty())
+      throw InputError(fmt::format("{}: [grid] '{}' is an empty list: it would give no runs", org, key));
+    std::vector<Value> vals;
+    std::set<std::string> uniq;
+    for (const auto& e : *arr) {
+      const Value v = to_value(e, kd, where(e, source));
+      if (!uniq.insert(config::value_to_string(v)).second)
+        throw InputError(
+            fmt::format("{}: [grid] '{}' lists the value {} twice", where(e, source), key, config::value_to_string(v)));
+      vals.push_back(v);
+    }
+    spec.grid.emplace_back(key, std::move(vals));
+    spec.grid_origins.push_back(org);
+  }
+}
+
+/// [[variant]]: named sets of values, each a column of runs.
+void parse_variants(const toml::table& tbl, const std::string& source, SweepSpec& spec) {
+  const auto* va = tbl["variant"].as_array();
+  if (!va) return;
+  std::set<std::string> names;
+  for (const auto& e : *va) {
+    const auto& t = *e.as_table();
+    const std::string org = where(e, source);
+    Variant v;
+    for (const auto& [key, n] : leaves(t)) {
+      const std::string o = where(*n, source);
+      if (key == "name") {
+        const auto s = n->value_exact<std::string>();
+        if (!s || !valid_name(*s))
+          throw InputError(
+              fmt::format("{}: variant name must be a short string of letters, digits, _ - . + (it becomes part of "
+                          "the run directory names), got {}",
+                          o, s ? "\"" + *s + "\"" : node_kind(*n)));
+        v.name = *s;
+      } else if (key == "base") {
+        const auto s = n->value_exact<std::string>();
+        if (!s)
+          throw InputError(
+              fmt::format("{}: variant base must be a string (a config file path), got {}", o, node_kind(*n)));
+        v.base = existing_base(*s, spec.dir, o);
+      } else {
+        const config::KeyDef& kd = key_def(key, o);
+        if (n->is_array())
+          throw InputError(fmt::format("{}: variant value '{}' is a list; lists of values go in [grid]", o, key));
+        v.sets.emplace_back(key, to_value(*n, kd, o));
+        v.origins.push_back(o);
+      }
+    }
+    if (v.name.empty()) throw InputError(fmt::format("{}: every [[variant]] needs a name, e.g. name = \"wet\"", org));
+    if (!names.insert(v.name).second) throw InputError(fmt::format("{}: two variants are named '{}'", org, v.name));
+    spec.variants.push_back(std::move(v));
+  }
+}
+
+/// A key may vary in one place only; sweep.seeds and scenario.seed exclude each other.
+void check_conflicts(const std::string& source, const SweepSpec& spec) {
+  std::map<std::string, std::string> grid_keys;
+  for (std::size_t g = 0; g < spec.grid.size(); ++g) grid_keys[spec.grid[g].first] = spec.grid_origins[g];
+  for (std::size_t s = 0; s < spec.sets.size(); ++s)
+    if (grid_keys.count(spec.sets[s].first))
+      throw InputError(fmt::format("{}: '{}' is both in [set] and in [grid] ({})", spec.set_origins[s],
+                                   spec.sets[s].first, grid_keys[spec.sets[s].first]));
+  for (const auto& v : spec.variants)
+    for (std::size_t s = 0; s < v.sets.size(); ++s)
+      if (grid_keys.count(v.sets[s].first))
+        throw InputError(fmt::format("{}: '{}' is both in variant '{}' and in [grid] ({})", v.origins[s],
+                                     v.sets[s].first, v.name, grid_keys[v.sets[s].first]));
+  if (!spec.seeds.empty()) {
+    if (grid_keys.count("scenario.seed"))
+      throw InputError(fmt::format("{}: scenario.seed is in [grid] and sweep.seeds is given: use one of them", source));
+    for (std::size_t s = 0; s < spec.sets.size(); ++s)
+      if (spec.sets[s].first == "scenario.seed")
+        throw InputError(fmt::format("{}: scenario.seed is in [set] and sweep.seeds is given: use one of them",
+                                     spec.set_origins[s]));
+    for (const auto& v : spec.variants)
+      for (std::size_t s = 0; s < v.sets.size(); ++s)
+        if (v.sets[s].first == "scenario.seed")
+          throw InputError(fmt::format("{}: scenario.seed is in variant '{}' and sweep.seeds is given: use one of them",
+                                       v.origins[s], v.name));
+  }
+}
+
+}  // namespace
+
 SweepSpec parse_sweep(const std::string& text, const std::string& source, const std::string& dir) {
   SweepSpec spec;
   spec.source = source;
@@ -227,139 +379,11 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source, const 
           name == "variant" ? "an array of tables, written [[variant]]" : "a table, written [" + name + "]"));
   }
 
-  if (const auto* sw = tbl["sweep"].as_table()) {
-    const std::vector<std::string> keys = {"base", "seeds", "description"};
-    for (auto&& [k, n] : *sw) {
-      const std::string key(k.str());
-      const std::string org = where(n, source);
-      if (key == "base") {
-        const auto s = n.value_exact<std::string>();
-        if (!s)
-          throw InputError(
-              fmt::format("{}: sweep.base must be a string (a config file path), got {}", org, node_kind(n)));
-        spec.base = existing_base(*s, spec.dir, org);
-      } else if (key == "description") {
-        const auto s = n.value_exact<std::string>();
-        if (!s) throw InputError(fmt::format("{}: sweep.description must be a string, got {}", org, node_kind(n)));
-        spec.description = *s;
-      } else if (key == "seeds") {
-        const auto* arr = n.as_array();
-        if (!arr || arr->empty())
-          throw InputError(
-              fmt::format("{}: sweep.seeds must be a non-empty list of whole numbers ≥ 0, e.g. [1, 2, 3]", org));
-        std::set<std::int64_t> uniq;
-        const config::KeyDef& kd = key_def("scenario.seed", org);
-        for (const auto& e : *arr) {
-          const Value v = to_value(e, kd, where(e, source));
-          const std::int64_t s = std::get<std::int64_t>(v);
-          if (!uniq.insert(s).second)
-            throw InputError(fmt::format("{}: sweep.seeds lists seed {} twice", where(e, source), s));
-          spec.seeds.push_back(s);
-        }
-      } else {
-        throw InputError(fmt::format("{}: unknown key 'sweep.{}'{}; allowed: base, seeds, description", org, key,
-                                     did_you_mean(key, keys)));
-      }
-    }
-  }
-
-  if (const auto* st = tbl["set"].as_table()) {
-    for (const auto& [key, n] : leaves(*st)) {
-      const std::string org = where(*n, source);
-      const config::KeyDef& kd = key_def(key, org);
-      if (n->is_array())
-        throw InputError(fmt::format(
-            "{}: [set] '{}' is a list; [set] values apply to every run, lists of values go in [grid]", org, key));
-      spec.sets.emplace_back(key, to_value(*n, kd, org));
-      spec.set_origins.push_back(org);
-    }
-  }
-
-  if (const auto* gr = tbl["grid"].as_table()) {
-    for (const auto& [key, n] : leaves(*gr)) {
-      const std::string org = where(*n, source);
-      const config::KeyDef& kd = key_def(key, org);
-      const auto* arr = n->as_array();
-      if (!arr)
-        throw InputError(fmt::format(
-            "{}: [grid] '{}' must be a list of values, e.g. [0.1, 0.2]; a single value goes in [set]", org, key));
-      if (arr->empty())
-        throw InputError(fmt::format("{}: [grid] '{}' is an empty list: it would give no runs", org, key));
-      std::vector<Value> vals;
-      std::set<std::string> uniq;
-      for (const auto& e : *arr) {
-        const Value v = to_value(e, kd, where(e, source));
-        if (!uniq.insert(config::value_to_string(v)).second)
-          throw InputError(fmt::format("{}: [grid] '{}' lists the value {} twice", where(e, source), key,
-                                       config::value_to_string(v)));
-        vals.push_back(v);
-      }
-      spec.grid.emplace_back(key, std::move(vals));
-      spec.grid_origins.push_back(org);
-    }
-  }
-
-  if (const auto* va = tbl["variant"].as_array()) {
-    std::set<std::string> names;
-    for (const auto& e : *va) {
-      const auto& t = *e.as_table();
-      const std::string org = where(e, source);
-      Variant v;
-      for (const auto& [key, n] : leaves(t)) {
-        const std::string o = where(*n, source);
-        if (key == "name") {
-          const auto s = n->value_exact<std::string>();
-          if (!s || !valid_name(*s))
-            throw InputError(
-                fmt::format("{}: variant name must be a short string of letters, digits, _ - . + (it becomes part of "
-                            "the run directory names), got {}",
-                            o, s ? "\"" + *s + "\"" : node_kind(*n)));
-          v.name = *s;
-        } else if (key == "base") {
-          const auto s = n->value_exact<std::string>();
-          if (!s)
-            throw InputError(
-                fmt::format("{}: variant base must be a string (a config file path), got {}", o, node_kind(*n)));
-          v.base = existing_base(*s, spec.dir, o);
-        } else {
-          const config::KeyDef& kd = key_def(key, o);
-          if (n->is_array())
-            throw InputError(fmt::format("{}: variant value '{}' is a list; lists of values go in [grid]", o, key));
-          v.sets.emplace_back(key, to_value(*n, kd, o));
-          v.origins.push_back(o);
-        }
-      }
-      if (v.name.empty()) throw InputError(fmt::format("{}: every [[variant]] needs a name, e.g. name = \"wet\"", org));
-      if (!names.insert(v.name).second) throw InputError(fmt::format("{}: two variants are named '{}'", org, v.name));
-      spec.variants.push_back(std::move(v));
-    }
-  }
-
-  // conflicts: a key may vary in one place only
-  std::map<std::string, std::string> grid_keys;
-  for (std::size_t g = 0; g < spec.grid.size(); ++g) grid_keys[spec.grid[g].first] = spec.grid_origins[g];
-  for (std::size_t s = 0; s < spec.sets.size(); ++s)
-    if (grid_keys.count(spec.sets[s].first))
-      throw InputError(fmt::format("{}: '{}' is both in [set] and in [grid] ({})", spec.set_origins[s],
-                                   spec.sets[s].first, grid_keys[spec.sets[s].first]));
-  for (const auto& v : spec.variants)
-    for (std::size_t s = 0; s < v.sets.size(); ++s)
-      if (grid_keys.count(v.sets[s].first))
-        throw InputError(fmt::format("{}: '{}' is both in variant '{}' and in [grid] ({})", v.origins[s],
-                                     v.sets[s].first, v.name, grid_keys[v.sets[s].first]));
-  if (!spec.seeds.empty()) {
-    if (grid_keys.count("scenario.seed"))
-      throw InputError(fmt::format("{}: scenario.seed is in [grid] and sweep.seeds is given: use one of them", source));
-    for (std::size_t s = 0; s < spec.sets.size(); ++s)
-      if (spec.sets[s].first == "scenario.seed")
-        throw InputError(fmt::format("{}: scenario.seed is in [set] and sweep.seeds is given: use one of them",
-                                     spec.set_origins[s]));
-    for (const auto& v : spec.variants)
-      for (std::size_t s = 0; s < v.sets.size(); ++s)
-        if (v.sets[s].first == "scenario.seed")
-          throw InputError(fmt::format("{}: scenario.seed is in variant '{}' and sweep.seeds is given: use one of them",
-                                       v.origins[s], v.name));
-  }
+  parse_sweep_table(tbl, source, spec);
+  parse_set_table(tbl, source, spec);
+  parse_grid_table(tbl, source, spec);
+  parse_variants(tbl, source, spec);
+  check_conflicts(source, spec);
   return spec;
 }
 
