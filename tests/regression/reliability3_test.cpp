@@ -30,8 +30,11 @@
 namespace fs = std::filesystem;
 using wetdem::test::read_text;
 using wetdem::test::run_cli;
+using wetdem::test::spawn_sh;
 using wetdem::test::summary_without_timing;
 using wetdem::test::temp_dir;
+using wetdem::test::wait_for_file;
+using wetdem::test::wait_rc;
 using wetdem::test::write_text;
 
 namespace {
@@ -45,46 +48,6 @@ bool has(const std::string& s, const std::string& what) {
 const char* kSmall =
     "--set shear_cell.lx=20 --set shear_cell.ly=10 --set protocol.period=100 --set protocol.compress_max_time=40 "
     "--set protocol.servo_max_cycles=1 --set protocol.fixed_max_cycles=1 --set protocol.measure_cycles=1";
-
-/// `sh -c CMD` in its own session (a signal to the group reaches only it).
-pid_t spawn_sh(const std::string& cmd) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::setsid();
-    ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int wait_rc(pid_t pid) {
-  int st = 0;
-  while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
-
-/// Wait until `path` exists or the process ends (at most 120 s); true when it exists and
-/// the process still runs.
-bool wait_for_file(const std::string& path, pid_t pid) {
-  for (int k = 0; k < 240000; ++k) {
-    if (fs::exists(path)) return true;
-    int st = 0;
-    if (::waitpid(pid, &st, WNOHANG) == pid) return false;
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
-  return false;
-}
-
-/// All files under `dir` (links not followed) with their contents.
-std::vector<std::pair<std::string, std::string>> contents(const std::string& dir) {
-  std::vector<std::pair<std::string, std::string>> v;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file() && !e.is_symlink())
-      v.emplace_back(fs::relative(e.path(), dir).string(), read_text(e.path().string()));
-  std::sort(v.begin(), v.end());
-  return v;
-}
 
 /// `wetdem ARGS` under `timeout 20` (exit 124 when it hangs), output in `out`.
 int run_timeout(const std::string& args, std::string* out) {
@@ -133,18 +96,18 @@ TEST(Extend, FromBranchKilledBeforeItsFirstCheckpointResumesFromItsSourcesState)
     EXPECT_TRUE(read_text(u + "/" + f) == read_text(b + "/" + f)) << f;
   // the source gone: refused (exit 2), never a fresh start, nothing changed
   fs::rename(src, base + "/src_moved");
-  const auto before = contents(b2);
+  const auto before = wetdem::test::dir_contents(b2);
   EXPECT_EQ(run_cli("run -q --resume " + b2, &out), 2) << out;
   EXPECT_TRUE(has(out, "started with --from")) << out;
   EXPECT_TRUE(has(out, "no such run directory")) << out;
-  EXPECT_TRUE(before == contents(b2));
+  EXPECT_TRUE(before == wetdem::test::dir_contents(b2));
   EXPECT_FALSE(fs::exists(b2 + "/summary.json"));
   // the source continued since (another last state): refused too
   fs::rename(base + "/src_moved", src);
   ASSERT_EQ(run_cli("run -q --resume " + src + " --set protocol.measure_cycles=2", &out), 0) << out;
   EXPECT_EQ(run_cli("run -q --resume " + b2, &out), 2) << out;
   EXPECT_TRUE(has(out, "now holds another state")) << out;
-  EXPECT_TRUE(before == contents(b2));
+  EXPECT_TRUE(before == wetdem::test::dir_contents(b2));
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
 
@@ -211,16 +174,16 @@ TEST(RunDir, ASymlinkedSnapshotsDirectoryIsNeverWrittenOrClearedThrough) {
   write_text(mine + "/index.csv", "mine\n");
   fs::remove_all(run + "/snapshots");
   fs::create_directory_symlink(mine, run + "/snapshots");
-  const auto before = contents(mine);
+  const auto before = wetdem::test::dir_contents(mine);
   EXPECT_EQ(run_cli(fmt::format("run -q {} --force --out {}", args, run), &out), 2) << out;
   EXPECT_TRUE(has(out, "is a symbolic link")) << out;
-  EXPECT_TRUE(before == contents(mine));
+  EXPECT_TRUE(before == wetdem::test::dir_contents(mine));
   EXPECT_TRUE(fs::exists(run + "/summary.json"));  // the earlier run is not cleared either
   // a fresh directory with the link: the same
   fs::create_directories(base + "/fresh");
   fs::create_directory_symlink(mine, base + "/fresh/snapshots");
   EXPECT_EQ(run_cli(fmt::format("run -q {} --out {}/fresh", args, base), &out), 2) << out;
-  EXPECT_TRUE(before == contents(mine));
+  EXPECT_TRUE(before == wetdem::test::dir_contents(mine));
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
 
@@ -356,17 +319,17 @@ TEST(RunDir, ACheckpointWhoseStreamsAreShorterThanItSaysIsRefusedWithExit2) {
   EXPECT_EQ(wait_rc(pid), 130);
   ASSERT_TRUE(running);
   fs::resize_file(base + "/b/timeseries.csv.partial", 40);
-  const auto before = contents(base + "/b");
+  const auto before = wetdem::test::dir_contents(base + "/b");
   EXPECT_EQ(run_cli("run -q --resume " + base + "/b", &out), 2) << out;
   EXPECT_TRUE(has(out, "timeseries.csv.partial' at byte")) << out;
   EXPECT_TRUE(has(out, "has only 40 bytes")) << out;
-  EXPECT_TRUE(before == contents(base + "/b"));
+  EXPECT_TRUE(before == wetdem::test::dir_contents(base + "/b"));
   // the extension of the finished run with its cycles.csv removed: the same
   fs::remove(run + "/cycles.csv");
-  const auto before_run = contents(run);
+  const auto before_run = wetdem::test::dir_contents(run);
   EXPECT_EQ(run_cli("run -q --resume " + run + " --set time.t_end=60", &out), 2) << out;
   EXPECT_TRUE(has(out, "is missing")) << out;
-  EXPECT_TRUE(before_run == contents(run));
+  EXPECT_TRUE(before_run == wetdem::test::dir_contents(run));
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
 

@@ -27,7 +27,10 @@
 namespace fs = std::filesystem;
 using wetdem::test::read_text;
 using wetdem::test::run_cli;
+using wetdem::test::spawn_sh;
 using wetdem::test::temp_dir;
+using wetdem::test::wait_for_file;
+using wetdem::test::wait_rc;
 using wetdem::test::write_text;
 
 namespace {
@@ -38,38 +41,6 @@ const char* kShort =
 
 bool has(const std::string& s, const std::string& what) {
   return s.find(what) != std::string::npos;
-}
-
-pid_t spawn_sh(const std::string& cmd) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::setsid();
-    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int wait_rc(pid_t pid) {
-  int st = 0;
-  while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
-
-/// Wait until `path` exists (at most 60 s).
-bool wait_for_file(const std::string& path) {
-  for (int k = 0; k < 120000 && !fs::exists(path); ++k) std::this_thread::sleep_for(std::chrono::microseconds(500));
-  return fs::exists(path);
-}
-
-/// All files under `dir` with their contents.
-std::vector<std::pair<std::string, std::string>> contents(const std::string& dir) {
-  std::vector<std::pair<std::string, std::string>> v;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) v.emplace_back(fs::relative(e.path(), dir).string(), read_text(e.path().string()));
-  std::sort(v.begin(), v.end());
-  return v;
 }
 
 }  // namespace
@@ -89,7 +60,7 @@ TEST(RunDir, ResumeOfAnEmptyPathIsRefusedAndTouchesNothing) {
   EXPECT_EQ(rc, 2);
   EXPECT_EQ(rc2, 2) << msg;
   EXPECT_TRUE(has(msg, "--resume: the directory is empty")) << msg;
-  EXPECT_EQ(contents(dir + "/out").size(), 1u) << "a refused --resume \"\" wrote into ./out";
+  EXPECT_EQ(wetdem::test::dir_contents(dir + "/out").size(), 1u) << "a refused --resume \"\" wrote into ./out";
   if (!HasFailure()) fs::remove_all(dir);
 }
 
@@ -126,7 +97,7 @@ TEST(RunDir, FreshRunNeverOverwritesAUsersConfigOrTemporaries) {
   const std::string dir = temp_dir("rd_foreign");
   write_text(dir + "/config.toml", "[time]\ndt = 0.02\n");
   write_text(dir + "/notes.tmp.123", "my notes\n");
-  const auto before = contents(dir);
+  const auto before = wetdem::test::dir_contents(dir);
   std::string msg;
   // `wetdem run config.toml --out .`
   const std::string cwd = fs::current_path().string();
@@ -135,7 +106,7 @@ TEST(RunDir, FreshRunNeverOverwritesAUsersConfigOrTemporaries) {
   fs::current_path(cwd);
   EXPECT_EQ(rc, 2) << msg;
   EXPECT_TRUE(has(msg, "'./config.toml' exists and was not written by wetdem")) << msg;
-  EXPECT_EQ(contents(dir), before) << "a refused run changed the directory";
+  EXPECT_EQ(wetdem::test::dir_contents(dir), before) << "a refused run changed the directory";
   // into a directory of its own the run goes, and a user's temporaries there survive it
   const std::string out = dir + "/out";
   fs::create_directories(out);
@@ -151,11 +122,11 @@ TEST(RunDir, FreshRunOverACompleteRunNeedsForceAndReplacesOnlyWetdemsFiles) {
   std::string msg;
   ASSERT_EQ(run_cli(fmt::format("run -q {} --out {}", kShort, out), &msg), 0) << msg;
   write_text(out + "/analysis.py", "print(1)\n");
-  const auto before = contents(out);
+  const auto before = wetdem::test::dir_contents(out);
   EXPECT_EQ(run_cli(fmt::format("run -q {} --set material.mu=0.3 --out {}", kShort, out), &msg), 2) << msg;
   EXPECT_TRUE(has(msg, "holds a complete earlier run")) << msg;
   EXPECT_TRUE(has(msg, "--force")) << msg;
-  EXPECT_EQ(contents(out), before) << "a refused run changed the directory";
+  EXPECT_EQ(wetdem::test::dir_contents(out), before) << "a refused run changed the directory";
   // an edited config.toml is not wetdem's any more: refused even with --force
   write_text(out + "/config.toml", read_text(out + "/config.toml") + "# my edit\n");
   EXPECT_EQ(run_cli(fmt::format("run -q {} --force --out {}", kShort, out), &msg), 2) << msg;
@@ -258,10 +229,10 @@ TEST(RunDir, ACheckpointResumesOnlyIntoItsOwnRunWithItsOwnConfig) {
   // b's checkpoint copied into a
   const std::string a_ck = read_text(a + "/checkpoint.bin");
   fs::copy_file(b + "/checkpoint.bin", a + "/checkpoint.bin", fs::copy_options::overwrite_existing);
-  const auto before = contents(a);
+  const auto before = wetdem::test::dir_contents(a);
   EXPECT_EQ(run_cli("run -q --resume " + a, &msg), 2) << msg;
   EXPECT_TRUE(has(msg, "belongs to another run")) << msg;
-  EXPECT_EQ(contents(a), before);
+  EXPECT_EQ(wetdem::test::dir_contents(a), before);
   write_text(a + "/checkpoint.bin", a_ck);
   // an edited config.toml is refused
   const std::string cfg = read_text(a + "/config.toml");

@@ -28,6 +28,8 @@
 namespace fs = std::filesystem;
 using namespace wetdem;
 
+using wetdem::test::wait_rc;
+
 namespace {
 
 const char* kSweep = R"(
@@ -65,12 +67,6 @@ pid_t spawn_sweep(const std::vector<std::string>& args, const std::string& log) 
     ::_exit(127);
   }
   return pid;
-}
-
-int wait_rc(pid_t pid) {
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
 std::int64_t mtime_ns(const std::string& p) {

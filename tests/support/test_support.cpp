@@ -3,13 +3,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <thread>
 
 #include "core/rng.hpp"
 #include "scenario/scenario.hpp"
@@ -159,6 +163,45 @@ Csv read_csv(const std::string& path) {
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream o(path, std::ios::binary);
   o << text;
+}
+
+int spawn_sh(const std::string& cmd) {
+  const std::string line = cmd.rfind("exec ", 0) == 0 ? cmd : "exec " + cmd;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::setsid();
+    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return static_cast<int>(pid);
+}
+
+int wait_rc(int pid) {
+  int st = 0;
+  while (::waitpid(static_cast<pid_t>(pid), &st, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+bool wait_for_file(const std::string& path, int pid, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    if (std::filesystem::exists(path)) return true;
+    int st = 0;
+    if (pid > 0 && ::waitpid(static_cast<pid_t>(pid), &st, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  return std::filesystem::exists(path);
+}
+
+std::vector<std::pair<std::string, std::string>> dir_contents(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::pair<std::string, std::string>> v;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file() && !e.is_symlink())
+      v.emplace_back(fs::relative(e.path(), dir).string(), read_text(e.path().string()));
+  std::sort(v.begin(), v.end());
+  return v;
 }
 
 }  // namespace wetdem::test

@@ -53,4 +53,17 @@ struct Csv {
 Csv read_csv(const std::string& path);
 void write_text(const std::string& path, const std::string& text);
 
+// Child processes (tests that kill a run at a chosen moment)
+
+/// `sh -c "exec CMD"` in its own session, so that a signal to the process group reaches
+/// only it; `exec` is not added when CMD starts with it.
+int spawn_sh(const std::string& cmd);
+/// Wait for the child `pid`: its exit code, or 128 + the signal that ended it.
+int wait_rc(int pid);
+/// Wait until `path` exists (at most `seconds`); with a `pid`, stop early when that child
+/// ends. True when the file exists (and the child, if given, still runs).
+bool wait_for_file(const std::string& path, int pid = -1, double seconds = 120.0);
+/// Every regular file under `dir` (links not followed), relative path and contents, sorted.
+std::vector<std::pair<std::string, std::string>> dir_contents(const std::string& dir);
+
 }  // namespace wetdem::test
