@@ -21,6 +21,7 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 // which runs have the columns of a capability (docs/outputs.md, "written by")
 const char* const kWallsScope = "runs with walls: shear cell";
 const char* const kBoxScope = "runs in a sheared periodic box: Lees–Edwards";
+const char* const kD2minScope = "runs in an open (not periodic) domain: shear cell";
 const char* const kStressScope =
     "runs with an area for the stress: shear cell, Lees–Edwards; particles with a periodic box or `domain.area`";
 
@@ -280,7 +281,7 @@ Schema<CR> make_cycles() {
           cm("mean_contacts", "–", "cycle mean of `n_contacts`", "", &CR::mean_contacts),
           needing(cm("d2min_mean", "d̄²", "mean over the cycle's D²min intervals of the per-particle average of D²min",
                      "", &CR::d2min_mean, "D²_min"),
-                  kD2min, "runs in an open (not periodic) domain: shear cell"),
+                  kD2min, kD2minScope),
           cm("e_bf", E,
              "energy brought by bridges formed apart during the cycle (0 unless capillary.formation = \"distance\")",
              "", &CR::e_bf),
@@ -314,25 +315,27 @@ Schema<BR> make_alpha_bins() {
   auto phase = computed<BR>("phase", "–", "the phase of the cycle", "",
                             [](const BR& r) { return std::string(phase_name(r.phase)); });
   phase.set = [](BR& r, const std::string& s) { r.phase = phase_from_name(s); };
-  return Schema<BR>("alpha_bins.csv",
-                    {
-                        identifying(bm("cycle", "–", "cycle number", &BR::cycle)),
-                        identifying(phase),
-                        identifying(bm("branch", "–", "`up` (dα/dt > 0), `down` or `all`", &BR::branch)),
-                        identifying(bm("bin", "–", "bin number, 0 at −α_m", &BR::bin)),
-                        bm("alpha_lo", "degree", "lower bin edge", &BR::alpha_lo),
-                        bm("alpha_hi", "degree", "upper bin edge", &BR::alpha_hi),
-                        bm("e_bb", "energy", "rupture loss in the bin", &BR::e_bb),
-                        bm("n_ruptured", "–", "ruptures in the bin", &BR::n_ruptured),
-                        bm("n_formed", "–", "formations in the bin", &BR::n_formed),
-                        bm("e_w", "energy", "wall work in the bin", &BR::e_w),
-                        bm("e_l_direct", "energy", "direct losses in the bin", &BR::e_l_direct),
-                        bm("d2min_mean", "d̄²", "mean D²min of the intervals centred in the bin", &BR::d2min_mean),
-                        bm("d2min_n", "–", "number of those intervals", &BR::d2min_n),
-                        bm("p_cf", "pressure", "mean P_cf of the samples in the bin", &BR::p_cf),
-                        bm("n_samples", "–", "number of those samples", &BR::n_samples),
-                        bm("steps", "–", "steps counted in the bin", &BR::steps),
-                    });
+  return Schema<BR>(
+      "alpha_bins.csv",
+      {
+          identifying(bm("cycle", "–", "cycle number", &BR::cycle)),
+          identifying(phase),
+          identifying(bm("branch", "–", "`up` (dα/dt > 0), `down` or `all`", &BR::branch)),
+          identifying(bm("bin", "–", "bin number, 0 at −α_m", &BR::bin)),
+          bm("alpha_lo", "degree", "lower bin edge", &BR::alpha_lo),
+          bm("alpha_hi", "degree", "upper bin edge", &BR::alpha_hi),
+          bm("e_bb", "energy", "rupture loss in the bin", &BR::e_bb),
+          bm("n_ruptured", "–", "ruptures in the bin", &BR::n_ruptured),
+          bm("n_formed", "–", "formations in the bin", &BR::n_formed),
+          bm("e_w", "energy", "wall work in the bin", &BR::e_w),
+          bm("e_l_direct", "energy", "direct losses in the bin", &BR::e_l_direct),
+          needing(bm("d2min_mean", "d̄²", "mean D²min of the intervals centred in the bin", &BR::d2min_mean), kD2min,
+                  kD2minScope),
+          needing(bm("d2min_n", "–", "number of those intervals", &BR::d2min_n), kD2min, kD2minScope),
+          with_walls(bm("p_cf", "pressure", "mean P_cf of the samples in the bin", &BR::p_cf)),
+          bm("n_samples", "–", "number of those samples", &BR::n_samples),
+          bm("steps", "–", "steps counted in the bin", &BR::steps),
+      });
 }
 
 using PR = ParticleRow;

@@ -60,16 +60,18 @@ Schema<Row> run_columns(const Schema<Row>& all, unsigned caps, bool resume, cons
 void RunFiles::open(bool resume, const RunnerState& rs, const Simulation& sim) {
   const unsigned caps = capabilities(sim);
   const std::string ts_path = out_ + "/" + timeseries_schema().file(), cyc_path = out_ + "/" + cycles_schema().file();
+  const std::string bin_path = out_ + "/" + alpha_bins_schema().file();
   ts_schema_ = run_columns(timeseries_schema(), caps, resume, ts_path);
   cyc_schema_ = run_columns(cycles_schema(), caps, resume && cycles_, cyc_path);
+  bin_schema_ = run_columns(alpha_bins_schema(), caps, resume && cycles_, bin_path);
   ts_.open(ts_path, resume ? rs.off_timeseries : 0);
   if (!resume) ts_.write(ts_schema_.header());
   if (cycles_) {
     cyc_.open(cyc_path, resume ? rs.off_cycles : 0);
-    bins_.open(out_ + "/" + alpha_bins_schema().file(), resume ? rs.off_bins : 0);
+    bins_.open(bin_path, resume ? rs.off_bins : 0);
     if (!resume) {
       cyc_.write(cyc_schema_.header());
-      bins_.write(alpha_bins_schema().header());
+      bins_.write(bin_schema_.header());
     }
   }
   if (snapshots_on_) snaps_.open(resume, rs.snapshot_count, rs.off_snap_index, rs.off_dump);
@@ -92,7 +94,7 @@ void RunFiles::timeseries(const Simulation& sim, const Sample& s) {
 
 void RunFiles::cycle(const StepEvents& ev) {
   cyc_.write(cyc_schema_.row(ev.cycle_row));
-  for (const auto& b : ev.bin_rows) bins_.write(alpha_bins_schema().row(b));
+  for (const auto& b : ev.bin_rows) bins_.write(bin_schema_.row(b));
 }
 
 void RunFiles::flush(RunnerState& rs) {

@@ -46,6 +46,7 @@ class RunFiles {
   io::StreamFile ts_, cyc_, bins_;
   Schema<TimeseriesRow> ts_schema_ = timeseries_schema();
   Schema<CycleRow> cyc_schema_ = cycles_schema();
+  Schema<BinRow> bin_schema_ = alpha_bins_schema();
   SnapshotWriter snaps_;
 };
 

@@ -286,7 +286,7 @@ JsonDoc units_of_files(const Simulation& sim) {
   add(timeseries_schema().subset(caps));
   if (has_cycles(sim)) {
     add(cycles_schema().subset(caps));
-    add(alpha_bins_schema());
+    add(alpha_bins_schema().subset(caps));
   }
   add(final_state_schema());
   return u;

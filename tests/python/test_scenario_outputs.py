@@ -4,7 +4,7 @@ own figures (issue 30, item 1), and a user's run that hits a phase limit warns (
 
 Short runs of the shear cell, a Lees–Edwards box and the particles scenario (with and
 without an area for the stress) through the CLI (WETDEM_BINARY; skipped without it):
-  - no column of timeseries.csv or cycles.csv is NaN in every row;
+  - no column of timeseries.csv, cycles.csv or alpha_bins.csv is NaN in every row;
   - summary.json["units"] names a unit for every column of every file, and
     wetdem.read_run puts them into each DataFrame's attrs["units"];
   - Lees–Edwards: cycles.csv has mu_eff, shear_rate, inertial_number, cohesion_number and
@@ -48,10 +48,10 @@ def check_columns_and_units(d):
     import wetdem
     run = wetdem.read_run(d)
     units = run.summary["units"]
-    for name in ("timeseries.csv", "cycles.csv", "final_state.csv"):
+    for name in ("timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv"):
         df = getattr(run, name.split(".")[0])
         if df is None:
-            assert name == "cycles.csv", f"{d}: no {name}"
+            assert name in ("cycles.csv", "alpha_bins.csv"), f"{d}: no {name}"
             continue
         assert len(df) > 0, f"{d}/{name} has no rows"
         if name != "final_state.csv":
