@@ -56,13 +56,24 @@ def figure(res):
     the unconfined wet pack's level and the crossing P*."""
     import matplotlib.pyplot as plt
     ST.apply()
+    from wetdem_plot import fits as F
     fig, ax = plt.subplots(figsize=ST.size(2.8))
-    ax.loglog(res["p_dry"], res["e_el_dry_per_particle"], "s-", color=ST.DRY_COLOR, label="dry pack at rest")
-    ax.axhline(res["e_el_wet_unconfined_mean"], color=ST.WET_COLOR,
-               label=f"unconfined wet pack ($P_{{\\rm init}}$ = {res['p_init_unconfined_wet']:g})")
+    n = len(res.get("seeds", [])) or None
+    mean_of = f"mean of {n} seeds ± standard error" if n and n > 1 else "one seed"
+    ax.errorbar(res["p_dry"], res["e_el_dry_per_particle"], yerr=res.get("e_el_dry_per_particle_stderr"),
+                marker="s", ms=4, capsize=2, color=ST.DRY_COLOR, label=f"dry pack at rest ({mean_of})")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ew, ew_se = res["e_el_wet_unconfined_mean"], res.get("e_el_wet_unconfined_stderr")
+    ax.axhline(ew, color=ST.WET_COLOR,
+               label=f"wet pack at $P_{{\\rm init}}$ = {res['p_init_unconfined_wet']:g} (unconfined): "
+                     f"({F.pm_round(ew * 1e3, ew_se * 1e3 if ew_se is not None else None)})" + r"$\times 10^{-3}$")
+    if ew_se is not None and np.isfinite(ew_se) and ew_se > 0:
+        ax.axhspan(ew - ew_se, ew + ew_se, color=ST.WET_COLOR, alpha=0.2, lw=0)
     pstar = res["p_star"]
     if pstar is not None and np.isfinite(pstar):
-        ax.axvline(pstar, color=ST.CROSS_COLOR, ls=":", label=f"$P^*$ = {pstar:.3g}")
+        ax.axvline(pstar, color=ST.CROSS_COLOR, ls=":",
+                   label=f"they cross at $P^*$ = {F.pm_round(pstar, res.get('p_star_stderr'))} {ST.P_UNIT}")
     ax.set_xlabel(ST.label(r"P_{\rm init}", ST.P_UNIT, "confining pressure"))
     ax.set_ylabel(ST.label(r"E_{\rm el}/N", ST.E_UNIT, "elastic energy per particle"))
     ax.set_title("internal cohesion as a confining pressure")
@@ -89,16 +100,30 @@ def main():
     ns = wet[0][1]
     e_wet = np.array([w[0] for w in wet]) / ns
     # 2. dry packs at rest
-    e_dry = []
+    e_dry, e_dry_se = [], []
     for p in pdry:
-        v = [rest_state(a.wetdem, os.path.join(out, f"dry_p{p}_s{s}"), False, p, s) for s in seeds]
-        e_dry.append(np.mean([x[0] for x in v]) / ns)
+        v = np.array([rest_state(a.wetdem, os.path.join(out, f"dry_p{p}_s{s}"), False, p, s)[0] for s in seeds]) / ns
+        e_dry.append(float(v.mean()))
+        e_dry_se.append(float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else float("nan"))
     e_dry = np.array(e_dry)
     ew = float(np.mean(e_wet))
+    ew_se = float(np.std(e_wet, ddof=1) / np.sqrt(len(e_wet))) if len(e_wet) > 1 else float("nan")
     # E_el grows with P (faster than linearly): interpolate log E against log P
     order = np.argsort(pdry)
     lp, le = np.log(np.array(pdry)[order]), np.log(e_dry[order])
-    pstar = float(np.exp(np.interp(np.log(ew), le, lp))) if le[0] <= np.log(ew) <= le[-1] else float("nan")
+
+    def crossing(e):
+        return float(np.exp(np.interp(np.log(e), le, lp))) if e > 0 and le[0] <= np.log(e) <= le[-1] else float("nan")
+
+    pstar = crossing(ew)
+    # its error: the relative errors of the wet level and of the dry curve at P* (between
+    # the seeds), through the local slope of log E_el against log P (≈ 2)
+    pstar_se = float("nan")
+    if np.isfinite(pstar) and np.isfinite(ew_se):
+        rel_dry = np.array(e_dry_se)[order] / e_dry[order]
+        k = float(np.interp(np.log(pstar), lp, np.gradient(le, lp)))
+        r = float(np.interp(np.log(pstar), lp, rel_dry))
+        pstar_se = pstar * float(np.hypot(ew_se / ew, r)) / k if k > 0 and np.isfinite(r) else float("nan")
 
     # 3. the sweep: E_l(P_cf) of the dry runs (linear fit) and E_bb of the wet runs
     rows = list(csv.DictReader(open(os.path.join(a.sweep, "sweep.csv"))))
@@ -123,9 +148,13 @@ def main():
         "p_init_unconfined_wet": a.p_free,
         "e_el_wet_unconfined_per_particle": e_wet.tolist(),
         "e_el_wet_unconfined_mean": ew,
+        "e_el_wet_unconfined_stderr": ew_se,
+        "seeds": seeds,
         "p_dry": pdry,
         "e_el_dry_per_particle": e_dry.tolist(),
+        "e_el_dry_per_particle_stderr": e_dry_se,
         "p_star": pstar,
+        "p_star_stderr": pstar_se,
         "dry_fit_e_l_vs_p_cf": {"slope": float(slope), "intercept": float(icpt), "n": int(ok.sum())},
         "e_l_dry_at_p_star_per_particle_cycle": el_at_pstar,
         "wet_lowest_p_init": f(low, "protocol.p_init") if low else float("nan"),

@@ -16,6 +16,8 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 import numpy as np  # noqa: E402
 
+from wetdem_plot import fits as F  # noqa: E402
+from wetdem_plot import stats as S  # noqa: E402
 from wetdem_plot import style as ST  # noqa: E402
 
 COLUMNS = ["t", "driven_fx", "fixed_fx", "driven_work", "e_l_direct", "e_bb"]
@@ -26,25 +28,37 @@ def figure(t):
     import matplotlib.pyplot as plt
     ST.apply()
     c = {k: np.asarray(t[k], dtype=float) for k in COLUMNS}
-    fig, (ax, bx) = plt.subplots(2, 1, figsize=ST.size(4.6))
-    ax.plot(c["t"], c["driven_fx"], lw=0.8, color=ST.DRIVEN_COLOR, label="driven (top row)")
-    ax.plot(c["t"], c["fixed_fx"], lw=0.8, color=ST.FIXED_COLOR, label="fixed (bottom row)")
-    ax.plot(c["t"], c["driven_fx"] + c["fixed_fx"], lw=0.6, color=ST.SUM_COLOR, label="sum")
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=ST.size(5.4))
+    # the mean over the second half of the run ± its standard error (the samples are
+    # correlated: stats.series_stats corrects for it, docs/statistics.md)
+    late = c["t"] > 0.5 * np.nanmax(c["t"])
+    t_half = 0.5 * float(np.nanmax(c["t"]))
+
+    def mean_pm(y):
+        r = S.series_stats(y[late])
+        return F.pm_round(r["mean"], r["se"], 2)
+
+    ax.plot(c["t"], c["driven_fx"], lw=0.8, color=ST.DRIVEN_COLOR,
+            label=f"driven (top row): {mean_pm(c['driven_fx'])}")
+    ax.plot(c["t"], c["fixed_fx"], lw=0.8, color=ST.FIXED_COLOR,
+            label=f"fixed (bottom row): {mean_pm(c['fixed_fx'])}")
+    ax.plot(c["t"], c["driven_fx"] + c["fixed_fx"], lw=0.6, color=ST.SUM_COLOR,
+            label=f"sum: {mean_pm(c['driven_fx'] + c['fixed_fx'])}")
     ax.axhline(0, color="k", lw=0.4)
     ax.set_xlabel(ST.label("t", ST.T_UNIT, "time"))
     ax.set_ylabel(ST.label("F_x", ST.F_UNIT, "force of the pack\non the row,"))
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=3, borderaxespad=0.0)
-    late = c["t"] > 0.5 * np.nanmax(c["t"])
-    ax.set_title(f"(a) shear force; mean over the second half: driven {np.mean(c['driven_fx'][late]):.3f}, "
-                 f"fixed {np.mean(c['fixed_fx'][late]):.3f}", fontsize=7)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=1, borderaxespad=0.0,
+              title=rf"mean over $t$ > {t_half:.0f} $\tau_c$ ± standard error ({ST.F_UNIT})",
+              title_fontsize=7)
+    ax.set_title("(a) the x force of the pack on the walls' rows")
     bx.plot(c["t"], c["driven_work"], lw=1.0, color=ST.DRIVEN_COLOR, label=r"work of the driven row $W$")
     bx.plot(c["t"], c["e_l_direct"] + c["e_bb"], lw=1.0, ls="--", color=ST.E_L_COLOR,
             label=r"losses $E_{\rm l} + E_{\rm bb}$")
     bx.set_xlabel(ST.label("t", ST.T_UNIT, "time"))
     bx.set_ylabel(ST.label("", ST.E_UNIT, "cumulative energy"))
     bx.legend(loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=2, borderaxespad=0.0)
-    bx.set_title("(b) the driven row's work and where it went", fontsize=7)
-    fig.subplots_adjust(hspace=0.95)
+    bx.set_title("(b) the driven row's work and where it went")
+    fig.subplots_adjust(hspace=1.05)
     ST.fold_offsets(fig)
     return fig
 

@@ -24,6 +24,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from wetdem_plot import fits as F  # noqa: E402
 from wetdem_plot import stats as S  # noqa: E402
 from wetdem_plot import style as ST  # noqa: E402
 
@@ -108,14 +109,14 @@ def figure(result):
                 label=r"wetdem, dry, $\mu_p$ = 0.29")
     xs = np.logspace(np.log10(I.min() * 0.8), np.log10(I.max() * 1.2), 50)
     ax.plot(xs, fit["intercept"] + fit["slope"] * xs, ls=ST.FIT_LS, color=ST.DRY_COLOR, lw=1,
-            label=(rf"fit $\mu_0 + b\,I$: $\mu_0$ = {fit['intercept']:.3f} ± {fit['intercept_stderr']:.1g}," "\n"
-                   rf"$b$ = {fit['slope']:.2f} ± {fit['slope_stderr']:.1g}, $\chi^2$/dof = {fit['chi2_dof']:.2g}"))
+            label=(rf"fit $\mu_0 + b\,I$: $\mu_0$ = {F.pm_round(fit['intercept'], fit['intercept_stderr'])}," "\n"
+                   rf"$b$ = {F.pm_round(fit['slope'], fit['slope_stderr'])}, $\chi^2$/dof = {fit['chi2_dof']:.2g}"))
     ax.set_xscale("log")
     ax.set_xlabel(r"inertial number $I = |\dot\gamma|\,\bar d\,\sqrt{\rho/p}$ (dimensionless)")
     ax.set_ylabel(r"$\mu_{\rm eff} = -\sigma_{xy}/\sigma_{yy}$ (dimensionless)")
     ax.legend(loc="upper left")
     p = r.get("p", float("nan"))
-    ax.set_title(rf"(a) steady dry shear at $p$ = {p:.2g} {ST.P_UNIT}")
+    ax.set_title(("(a) " if coh else "") + rf"steady dry shear at $p$ = {p:.2g} {ST.P_UNIT}")
     if coh:
         ax = axes[1][0]
         for c in coh:

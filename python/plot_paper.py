@@ -45,6 +45,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import numpy as np  # noqa: E402
 
 from wetdem_plot import figures as FIG  # noqa: E402
+from wetdem_plot import fits as F  # noqa: E402
 from wetdem_plot import pooled as POOL  # noqa: E402
 from wetdem_plot import scenario_figures as SCEN  # noqa: E402
 from wetdem_plot import stats as STATS  # noqa: E402
@@ -58,12 +59,19 @@ def _num(t, col, default=np.nan):
     return t[col].astype(float) if col in t else np.full(len(t), default)
 
 
+def pressures(kind, p_init, pcf, pcf_se):
+    """A panel title: 'wet: P_init = 0.2, P_cf = 0.1910 ± 0.0016 (m̄/τc²)', P_cf the
+    mean over the measured cycles ± its standard error."""
+    s = f"{kind}: $P_{{\\rm init}}$ = {p_init:g}"
+    if np.isfinite(pcf):
+        s += f", $P_{{\\rm cf}}$ = {F.pm_round(pcf, pcf_se)}"
+    return s + f" ({FIG.P_UNIT})"
+
+
 def _label(t, k):
     wet = truthy(t["capillary.enabled"][k:k + 1])[0] if "capillary.enabled" in t else True
-    p = _num(t, "protocol.p_init")[k]
-    pcf = _num(t, "p_cf_mean")[k]
-    s = f"{'wet' if wet else 'dry'}, $P_{{\\rm init}}$ = {p:g}"
-    return s + (f" ($P_{{\\rm cf}}$ = {pcf:.3g})" if np.isfinite(pcf) else "")
+    return pressures("wet" if wet else "dry", _num(t, "protocol.p_init")[k], _num(t, "p_cf_mean")[k],
+                     _num(t, "p_cf_stderr")[k])
 
 
 def choose_fig3_run(sweep, name):
@@ -124,11 +132,12 @@ def fig6_groups(sweep, t):
         for val in sorted({float(np.nanmin(pv)), float(np.nanmax(pv))}):
             m = (p == val) & vm
             ks = np.flatnonzero(m)
-            pcf = float(np.nanmean(_num(sub, "p_cf_mean")[m]))
+            # P_cf of the panel: pooled over its runs like a sweep point (error across the
+            # runs when ≥ 2, else the run's own)
+            pp = STATS.pool_seeds(_num(sub, "p_cf_mean")[m], _num(sub, "p_cf_stderr")[m])
             kind = "wet" if wet.any() else "dry"
             vtag = f" {var}" if len(variants) > 1 else ""
-            title = (f"{kind}{(', ' + var) if vtag else ''}, $P_{{\\rm init}}$ = {val:g}" +
-                     (f" ($P_{{\\rm cf}}$ = {pcf:.3g})" if np.isfinite(pcf) else ""))
+            title = pressures(f"{kind}{(', ' + var) if vtag else ''}", val, pp["mean"], pp["se"])
             groups.append((f"{kind}{vtag} p_init={val:g}", title, [sweep.run(sub["dir"][k]) for k in ks]))
     return groups
 

@@ -3,7 +3,8 @@
 
 Why: a figure in the docs must show what the current plot code draws from data anyone
 can check. Each figure here is drawn by the project's own plotting code (wetdem_plot,
-lees_edwards_plot.py, group_forces_plot.py) from a small result table kept in docs/data/
+lees_edwards_plot.py, group_forces_plot.py, cohesion.py, render.py) from a small result
+table or a kept snapshot in docs/data/
 (docs/data/README.md says which run or sweep made each table and the command that
 remakes it). tests/python/test_doc_figures.py redraws every figure into a temporary
 folder and fails when a committed PNG differs (a stale image), and when a PNG under
@@ -13,7 +14,8 @@ docs/images is neither made here nor listed in NOT_MADE with the reason.
   /usr/bin/python3 scripts/make_doc_figures.py --out DIR    # redraw into DIR (same layout)
   /usr/bin/python3 scripts/make_doc_figures.py --check      # exit 1 when a committed PNG is stale
   /usr/bin/python3 scripts/make_doc_figures.py --collect quick_sweep=SWEEP_DIR
-        couette=RUN_DIR le_mu_i=SWEEP_DIR                   # refresh docs/data from fresh outputs
+        couette=RUN_DIR le_mu_i=SWEEP_DIR cohesion=DIR snapshot=RUN_DIR
+                                                            # refresh docs/data from fresh outputs
 
 Deterministic: Agg backend, fixed fonts (wetdem_plot.style), PNGs without metadata.
 """
@@ -36,20 +38,23 @@ sys.path.insert(0, PY)
 # other PNG to be drawn here)
 NOT_MADE = {
     "reproduction/fig3_paper_protocol_wet.png":
-        "the paper's full protocol at P_init = 0.2 (examples/paper_wet.toml, 78.9M steps, ≈ 24 min on one core); "
-        "its outputs are not in the repository",
+        "the paper's full protocol at P_init = 0.2 (78.9M steps, ≈ 24 min on one core); its outputs are not kept. "
+        "Made by: wetdem run examples/paper_wet.toml --out paper_wet && wetdem plot paper_wet",
     "reproduction/model_study_fig5_distance_net.png":
-        "the model study (examples/model_study_sweep.toml, 180 runs, ≈ 40 min on 2 free cores); not in the repository",
+        "the model study (180 runs, ≈ 40 min on 2 free cores); its outputs are not kept. Made by: wetdem sweep "
+        "examples/model_study_sweep.toml --jobs 2 --out model_study && wetdem plot model_study "
+        "(figures/variant=distance_net/fig5_ebb_el_vs_pcf.png)",
     "reproduction/model_study_fig6_distance_net.png":
-        "the model study (examples/model_study_sweep.toml, 180 runs); not in the repository",
+        "the model study (180 runs, ≈ 40 min on 2 free cores); its outputs are not kept. Made by: wetdem sweep "
+        "examples/model_study_sweep.toml --jobs 2 --out model_study && wetdem plot model_study "
+        "(figures/variant=distance_net/fig6_alpha.png)",
     "reproduction/model_study_fig6_paper.png":
-        "the model study (examples/model_study_sweep.toml, 180 runs); not in the repository",
+        "the model study (180 runs, ≈ 40 min on 2 free cores); its outputs are not kept. Made by: wetdem sweep "
+        "examples/model_study_sweep.toml --jobs 2 --out model_study && wetdem plot model_study "
+        "(figures/variant=paper/fig6_alpha.png)",
     "reproduction/fig_shear_rate.png":
-        "the shear-rate study (examples/shear_rate_sweep.toml, 18 runs up to T = 10000); not in the repository",
-    "reproduction/cohesion.png":
-        "python/cohesion.py's 24 compression runs (cohesion.json); not in the repository",
-    "experiments/packing_cell.png":
-        "a picture of the model study's final_state.csv in a fresh cell (wetdem render); not in the repository",
+        "the shear-rate study (18 runs up to T = 10000, ≈ 78M steps, ≈ 45 core-minutes); its outputs are not kept. "
+        "Made by: wetdem sweep examples/shear_rate_sweep.toml --jobs 2 --out sweep_rate && wetdem plot sweep_rate",
 }
 
 QUICK = os.path.join(DATA, "quick_sweep")
@@ -116,22 +121,43 @@ def _lees_edwards(outdir):
     return {"experiments/lees_edwards.png": dst}
 
 
+COHESION = os.path.join(DATA, "cohesion.json")
+
+
+def _cohesion(outdir):
+    """python/cohesion.py's figure from its cohesion.json (the rest states of 24 short
+    compression runs and the quick sweep's E_l and E_bb)."""
+    import cohesion as CO
+    from wetdem_plot import style as ST
+    if not os.path.isfile(COHESION):
+        return {}
+    with open(COHESION) as f:
+        res = json.load(f)
+    dst = os.path.join(outdir, "reproduction", "cohesion.png")
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    ST.save(CO.figure(res), dst)
+    return {"reproduction/cohesion.png": dst}
+
+
 # pictures of one snapshot (wetdem render): docs/data/snapshots/NAME/ holds the run's
 # config.toml, summary.json, cycles.csv, step and phase of timeseries.csv,
 # snapshots/index.csv (that snapshot's row) and its two .vtp files gzipped; unpacked into a temporary NAME/ (the picture names the run by its folder)
+# NAME: (the picture, render's options, which snapshot of the run --collect keeps)
 PICTURES = {
-    "couette": ("experiments/couette_picture.png", []),  # wetdem render couette --out ...
-    "default_run": ("default_run.png", ["--dpi", "130", "--palette"]),  # docs/visualization.md
+    "couette": ("experiments/couette_picture.png", [], "last"),  # wetdem render couette --out ...
+    "default_run": ("default_run.png", ["--dpi", "130", "--palette"], "last"),  # docs/visualization.md
+    # a finished run's pack placed in a fresh cell (shear_cell.packing), at step 0: docs/extend.md
+    "packing_cell": ("experiments/packing_cell.png", ["--dpi", "130", "--palette"], "first"),
 }
 SNAPSHOTS = os.path.join(DATA, "snapshots")
-PENDING.update({rel: f"docs/data/snapshots/{name}" for name, (rel, _) in PICTURES.items()})
+PENDING.update({rel: f"docs/data/snapshots/{name}" for name, (rel, _, _) in PICTURES.items()})
 
 
 def _pictures(outdir):
     import gzip
     import render
     out = {}
-    for name, (rel, args) in PICTURES.items():
+    for name, (rel, args, _) in PICTURES.items():
         src = os.path.join(SNAPSHOTS, name)
         if not os.path.isdir(src):
             continue
@@ -161,7 +187,7 @@ def _pictures(outdir):
     return out
 
 
-MAKERS = [_sweep_figures, _couette, _lees_edwards, _pictures]
+MAKERS = [_sweep_figures, _couette, _lees_edwards, _cohesion, _pictures]
 
 
 def make_all(outdir):
@@ -249,11 +275,32 @@ def _copy_csv(src, dst, columns=None, every=1, digits=None):
             w.writerow([_short(r[i], digits) for i in idx])
 
 
+def _copy_config(src, dst):
+    """A resolved config.toml without its comment lines (the first line, which wetdem
+    and git version wrote it, kept): the values alone, a fifth of the size."""
+    with open(src) as f:
+        lines = f.read().splitlines()
+    keep = lines[:1] + [x for x in lines[1:] if x.strip() and not x.lstrip().startswith("#")]
+    with open(dst, "w") as f:
+        f.write("\n".join(keep) + "\n")
+
+
+def _copy_rows(src, dst, column, value):
+    """src CSV into dst, only the rows whose `column` is `value`."""
+    with open(src) as f:
+        rows = list(csv.reader(f))
+    k = rows[0].index(column)
+    with open(dst, "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(rows[0])
+        w.writerows(r for r in rows[1:] if r[k] == value)
+
+
 def collect_quick_sweep(src):
     """sweep.csv and what each figure reads from the runs: summary.json and cycles.csv of
-    every run (the seed pooling), config.toml, alpha_bins.csv of the wet runs at the
-    lowest and highest P_init (Fig. 6), and step + p_cf of the timeseries of the run Fig. 3
-    shows."""
+    every run (the seed pooling), config.toml (without its comments), the measured
+    cycles' rows of alpha_bins.csv of the wet runs at the lowest and highest P_init
+    (Fig. 6), and step + p_cf of the timeseries of the run Fig. 3 shows."""
     import plot_paper as PP
     from wetdem_plot.data import Sweep
     if os.path.isdir(QUICK):
@@ -268,10 +315,11 @@ def collect_quick_sweep(src):
     for d in t["dir"]:
         s, o = os.path.join(src, d), os.path.join(QUICK, d)
         os.makedirs(o)
-        for f in ("summary.json", "config.toml", "cycles.csv"):
+        for f in ("summary.json", "cycles.csv"):
             shutil.copy(os.path.join(s, f), o)
+        _copy_config(os.path.join(s, "config.toml"), os.path.join(o, "config.toml"))
         if d in fig6:
-            shutil.copy(os.path.join(s, "alpha_bins.csv"), o)
+            _copy_rows(os.path.join(s, "alpha_bins.csv"), os.path.join(o, "alpha_bins.csv"), "phase", "measure")
         if d == fig3_dir:
             _copy_csv(os.path.join(s, "timeseries.csv"), os.path.join(o, "timeseries.csv"), ["step", "p_cf"],
                       digits=6)
@@ -292,8 +340,8 @@ def collect_le(src):
 
 
 def collect_snapshot(src):
-    """The last snapshot of a run (and what render reads besides) into
-    docs/data/snapshots/NAME, NAME the run folder's name (one of PICTURES)."""
+    """The last snapshot of a run (the first for PICTURES' "first") and what render reads
+    besides into docs/data/snapshots/NAME, NAME the run folder's name (one of PICTURES)."""
     import gzip
     name = os.path.basename(os.path.normpath(src))
     if name not in PICTURES:
@@ -309,15 +357,22 @@ def collect_snapshot(src):
         _copy_csv(os.path.join(src, "timeseries.csv"), os.path.join(o, "timeseries.csv"), ["step", "phase"])
     with open(os.path.join(src, "snapshots", "index.csv")) as f:
         rows = f.read().splitlines()
+    row = rows[1] if PICTURES[name][2] == "first" else rows[-1]
     with open(os.path.join(o, "snapshots", "index.csv"), "w") as f:
-        f.write(rows[0] + "\n" + rows[-1] + "\n")
-    for rel in rows[-1].split(",")[2:4]:
+        f.write(rows[0] + "\n" + row + "\n")
+    for rel in row.split(",")[2:4]:
         with open(os.path.join(src, rel), "rb") as fi, gzip.GzipFile(os.path.join(o, rel + ".gz"), "wb", mtime=0) as fo:
             fo.write(fi.read())
 
 
+def collect_cohesion(src):
+    """cohesion.json of `python/cohesion.py --out DIR` (what its figure draws)."""
+    os.makedirs(DATA, exist_ok=True)
+    shutil.copy(os.path.join(src, "cohesion.json"), COHESION)
+
+
 COLLECT = {"quick_sweep": collect_quick_sweep, "couette": collect_couette, "le_mu_i": collect_le,
-           "snapshot": collect_snapshot}
+           "cohesion": collect_cohesion, "snapshot": collect_snapshot}
 
 
 def main(argv=None):

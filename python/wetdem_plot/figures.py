@@ -244,7 +244,11 @@ def fig5_ebb_el_vs_pcf(t, ctx):
         for ax in (ax_l, ax_bb):
             if xc_se is not None and np.isfinite(xc_se) and ax is ax_bb:
                 ax.axvspan(xc - xc_se, xc + xc_se, color="0.85", lw=0, zorder=0)
-            ax.axvline(xc, color="0.5", ls=":", lw=1, label=f"fits cross at $P_{{\\rm cf}}$ = {F.pm(xc, xc_se)}" if ax is ax_bb else None)
+            ax.axvline(xc, color="0.5", ls=":", lw=1, label=f"fits cross at $P_{{\\rm cf}}$ = {F.pm_round(xc, xc_se, 2)}" if ax is ax_bb else None)
+    else:  # say so in the figure: no crossover among the measured pressures
+        why = ("the fits do not cross (parallel)" if xc is None or not np.isfinite(xc) else
+               f"no crossover (the fits cross at $P_{{\\rm cf}}$ = {F.pm_round(xc, xc_se)})")
+        ax_bb.plot([], [], ls="none", label=why)
     ctx.fits[name] = rec
     ax_bb.set_xlabel(rf"$P_{{\rm cf}}$ ({P_UNIT})")
     ax_bb.set_xlim(left=0)
@@ -322,10 +326,12 @@ def alpha_profile(runs, totals=False):
 
 
 def _alpha_panel(ax, prof, ctx, title):
-    ax.errorbar(prof["alpha"], prof["e_bb"], yerr=prof["e_bb_se"], color="tab:blue", marker="o", ms=4, capsize=2, label=r"$E_{\rm bb}$")
+    rate = prof.get("per_time", False)
+    ax.errorbar(prof["alpha"], prof["e_bb"], yerr=prof["e_bb_se"], color="tab:blue", marker="o", ms=4, capsize=2,
+                label=r"$E_{\rm bb}$ rate" if rate else r"$E_{\rm bb}$")
     ax.set_xlabel(r"shear angle $\alpha$ (degrees)")
     who = "" if ctx.totals else " per particle"
-    if prof.get("per_time", False):
+    if rate:
         ax.set_ylabel(r"$E_{\rm bb}$ rate" + who + f" ({E_RATE_UNIT})", color="tab:blue")
     else:
         ax.set_ylabel(r"$E_{\rm bb}$ per cycle" + who + f"\nin the α bin ({E_UNIT})", color="tab:blue")
@@ -352,7 +358,7 @@ def fig6_alpha(groups, ctx):
         if prof is None:
             ctx.log(f"{name}: {key}: no measure cycles in alpha_bins.csv")
             continue
-        panels.append((key, f"{title}  ({prof['cycles']} cycles)", prof))
+        panels.append((key, f"{title}\n{prof['cycles']} measured cycles", prof))
     if not panels:
         return ctx.skip(name, "no run with measure cycles in alpha_bins.csv")
     fig, axes = plt.subplots(len(panels), 1, figsize=(COLUMN_IN, 2.9 * len(panels)), squeeze=False)
@@ -444,8 +450,10 @@ def fig_budget_channels(t, ctx):
     for c, (lab, sub) in enumerate(panels):
         ax, axf = axes[0][c], axes[1][c]
         rows = _grouped(sub, ctx)
-        x = np.array([r["x"] for r in rows])
-        width = 0.6 * (float(np.min(np.diff(x))) if len(x) > 1 and np.min(np.diff(x)) > 0 else 0.05)
+        # one bar per pressure, evenly spaced and labelled with its P_cf: on a P_cf axis
+        # the bars of the close low pressures are too thin to read at one column width
+        x = np.arange(len(rows), dtype=float)
+        width = 0.7
         vals = {col: np.nan_to_num(np.array([r[col] for r in rows])) for col, _, _ in CHANNELS}
         total = sum(vals.values())
         bottom, fbottom = np.zeros(len(rows)), np.zeros(len(rows))
@@ -463,16 +471,18 @@ def fig_budget_channels(t, ctx):
         handles.setdefault(m.get_label(), m)
         ax.set_title(lab)
         axf.set_ylim(0, 1)
+        axf.set_xticks(x, [f"{r['x']:.2g}" for r in rows])
         axf.set_xlabel(rf"$P_{{\rm cf}}$ ({P_UNIT})")
-        axf.tick_params(axis="x", labelrotation=45)
+        axf.tick_params(axis="x", labelrotation=90)
     axes[0][0].set_ylabel(ctx.elabel("energy"))
     axes[1][0].set_ylabel("fraction of the losses")
-    fig.legend(list(handles.values()), list(handles.keys()), loc="upper center", bbox_to_anchor=(0.5, 0.02), ncol=2,
+    fig.legend(list(handles.values()), list(handles.keys()), loc="upper center", bbox_to_anchor=(0.5, -0.045), ncol=2,
                fontsize=7, frameon=False)
     fig.suptitle("dissipation per channel", fontsize=8)
     fig.subplots_adjust(hspace=0.3, wspace=0.15)
     ctx.caption(name, "Energy dissipated per cycle" + ("" if ctx.totals else " per particle") + " in each channel "
-                      "(bridge rupture E_bb, normal and tangential damping, Coulomb slip), stacked, against P_cf "
+                      "(bridge rupture E_bb, normal and tangential damping, Coulomb slip), stacked, one bar per P_init "
+                      "(labelled with its P_cf, evenly spaced) "
                       "(top; black bars: E_diss from the energy balance), and each channel's fraction of their sum "
                       "(bottom); means over the seed-pooled points at each P_init. No error bars: see Fig. 4 for the spread.")
     return ctx.save(fig, name)

@@ -74,17 +74,37 @@ def pm(v, e):
     return f"{fmt(v)} ± {e:.2g}"
 
 
+def pm_round(v, e, digits=1):
+    """'v ± e' for a figure: e to `digits` significant digits and v to the same decimal
+    place (0.2410 ± 0.0004, not 0.241 ± 0.0004; −0.000666 ± 0.000060, not −0.000666 ±
+    6e-05), with a typographic minus; pm() when e is unknown or 0."""
+    if v is None or e is None or not np.isfinite(v) or not np.isfinite(e) or e <= 0:
+        out = pm(v, e)
+    else:
+        place = digits - 1 - int(math.floor(math.log10(e)))
+        if place <= 0:
+            out = f"{round(v, place):.0f} ± {round(e, place):.0f}"
+        else:
+            out = f"{v:.{place}f} ± {e:.{place}f}"
+    return out.replace("-", "\u2212")
+
+
+def chi2_text(c):
+    """χ²/dof for a legend: 2 significant digits, no exponent (84, 101, 3.2, 0.41)."""
+    return f"{c:.0f}" if c >= 10 else f"{c:.2g}"
+
+
 def label(name, f):
     """A fit's legend entry: slope and intercept with their standard errors, r², and
-    χ²/dof for a weighted fit ("OLS" for the unweighted fallback), on two lines (one
+    χ²/dof for a weighted fit ("OLS" for the unweighted fallback), on three lines (one
     column wide)."""
     if not f:
         return name
-    s = (f"{name}: slope {pm(f['slope'], f['slope_stderr'])}, "
-         f"intercept {pm(f['intercept'], f['intercept_stderr'])},\nr² = {f['r2']:.3f}")
+    s = (f"{name}: slope {pm_round(f['slope'], f['slope_stderr'], 2)},\n"
+         f"intercept {pm_round(f['intercept'], f['intercept_stderr'], 2)},\nr² = {f['r2']:.3f}")
     if f.get("weighted"):
         c = f.get("chi2_dof")
-        s += f", χ²/dof = {c:.2g}" if c is not None and np.isfinite(c) else ""
+        s += f", χ²/dof = {chi2_text(c)}" if c is not None and np.isfinite(c) else ""
     else:
         s += " (OLS)"
     return s
