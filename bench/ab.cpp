@@ -3,7 +3,8 @@
 // comparisons mean something). Developer tool: edit the two ForceParams to compare other
 // variants. `ab_force [dry|wet]` compares the scalar reference loop with the best SIMD
 // loop of this CPU, `ab_force [dry|wet] avx2` (or avx512, neon) with that one, and
-// `ab_force [dry|wet] ledger` the cost of the energy ledger inside the SIMD loop.
+// `ab_force [dry|wet] ledger` the cost of the energy ledger inside the SIMD loop, and
+// `ab_force wet events` that of keeping each pair's bridge event (output.events).
 // (Against the previous build: bench/ab_builds.py.)
 #include <algorithm>
 #include <chrono>
@@ -25,8 +26,11 @@ int main(int argc, char** argv) {
   ForceScratch sc;
   ForceParams a = sim.force_params(), b = sim.force_params();
   const std::string what = argc > 2 ? argv[2] : "";
-  const bool ledger_ab = what == "ledger";
-  if (ledger_ab) {
+  const bool ledger_ab = what == "ledger", events_ab = what == "events";
+  if (events_ab) {
+    a.record_events = false;  // variant A: the loop stores no per-pair event
+    b.record_events = true;   // variant B: it does (output.events)
+  } else if (ledger_ab) {
     a.ledger = false;  // variant A: the SIMD loop without the loss sums
     b.ledger = true;   // variant B: with them (what runs)
   } else {
@@ -39,7 +43,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const char* b_name = ledger_ab ? "with ledger" : (b.kernel ? b.kernel->name : simd_kernel_name());
+  const char* b_name = events_ab   ? "events kept"
+                       : ledger_ab ? "with ledger"
+                                   : (b.kernel ? b.kernel->name : simd_kernel_name());
   std::vector<double> ta, tb;
   for (int round = 0; round < 200; ++round) {
     for (int v = 0; v < 2; ++v) {
@@ -57,6 +63,9 @@ int main(int argc, char** argv) {
   const auto [amin, amed] = stat(ta);
   const auto [bmin, bmed] = stat(tb);
   std::printf("%s force pass: A (%s) min %.2f median %.2f us | B (%s) min %.2f median %.2f us | B/A median %.3f\n",
-              wet ? "wet" : "dry", ledger_ab ? "no ledger" : "scalar loop", amin, amed, b_name, bmin, bmed,
-              bmed / amed);
+              wet ? "wet" : "dry",
+              events_ab   ? "no events"
+              : ledger_ab ? "no ledger"
+                          : "scalar loop",
+              amin, amed, b_name, bmin, bmed, bmed / amed);
 }

@@ -21,7 +21,7 @@ except ImportError:  # pragma: no cover - Python < 3.11
 __all__ = ["ReadError", "Run", "Sweep", "read_run", "read_sweep", "read_csv", "stream_path", "is_run_dir",
            "is_sweep_dir", "read_vtp", "read_snapshot", "read_trajectory"]
 
-RUN_CSVS = ("timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv")
+RUN_CSVS = ("timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv", "events.csv")
 
 
 class ReadError(RuntimeError):
@@ -209,8 +209,9 @@ def is_sweep_dir(d):
 class Run:
     """One run directory (`wetdem run --out DIR`).
 
-    .timeseries, .cycles, .alpha_bins, .final_state: DataFrames (None when absent), each
-    with its columns' units in .attrs["units"] (column -> unit, from summary.json);
+    .timeseries, .cycles, .alpha_bins, .final_state, .events: DataFrames (None when absent),
+    each with its columns' units in .attrs["units"] (column -> unit, from summary.json);
+    .events is events.csv (output.events): one row per bridge formation and rupture;
     .summary: dict of summary.json; .config: dict of config.toml ({section: {key: value}});
     .path, .name; .cfg(section, key, default)."""
 
@@ -255,6 +256,26 @@ class Run:
     @property
     def final_state(self):
         return self._csv("final_state.csv")
+
+    @property
+    def events(self):
+        """events.csv (output.events; docs/outputs.md): one row per bridge formation
+        (`kind` form_contact, form_distance) and rupture, with the energy the ledger booked
+        for it; None when the run wrote none."""
+        return self._csv("events.csv")
+
+    def events_ledger(self):
+        """The events summed as the ledger sums them: {"n_formed", "n_ruptured", "e_bb",
+        "e_bf"} (equal to summary.json "ledger" up to rounding in the last digits), or None
+        without events.csv."""
+        ev = self.events
+        if ev is None:
+            return None
+        if len(ev.columns) == 0:
+            return {"n_formed": 0, "n_ruptured": 0, "e_bb": 0.0, "e_bf": 0.0}
+        rup = ev["kind"] == "rupture"
+        return {"n_formed": int((~rup).sum()), "n_ruptured": int(rup.sum()),
+                "e_bb": float(ev.loc[rup, "energy"].sum()), "e_bf": float(ev.loc[~rup, "energy"].sum())}
 
     @property
     def summary(self):
@@ -316,7 +337,7 @@ class Sweep:
 
     .table: sweep.csv (one row per run, docs/sweeps.md); .plan: runs.csv; .runs: {dir: Run}
     in plan order; .run(dir); .complete(): the rows of complete runs. .timeseries, .cycles,
-    .alpha_bins, .final_state: those of every run, concatenated, with the run's `run` and
+    .alpha_bins, .final_state, .events: those of every run, concatenated, with the run's `run` and
     `dir` as the first two columns; .summary and .config: {dir: dict}."""
 
     def __init__(self, path):
@@ -406,6 +427,10 @@ class Sweep:
     @property
     def final_state(self):
         return self._concat("final_state")
+
+    @property
+    def events(self):
+        return self._concat("events")
 
     @property
     def summary(self):

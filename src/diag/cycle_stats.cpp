@@ -9,9 +9,10 @@
 
 namespace wetdem {
 
-void CycleStats::configure(int nbins, double alpha_max_rad) {
+void CycleStats::configure(int nbins, double alpha_max_rad, double ec_ref) {
   nbins_ = nbins;
   alpha_m_ = alpha_max_rad;
+  ec_ref_ = ec_ref;
   bins_.assign(static_cast<std::size_t>(2 * nbins_), Acc{});
 }
 
@@ -28,6 +29,7 @@ void CycleStats::begin_cycle(std::int64_t cycle, Phase phase, std::int64_t step,
   st_.phase = phase;
   st_.start_step = step;
   st_.start = s;
+  st_.nb_last = s.n_bridges;
   std::fill(bins_.begin(), bins_.end(), Acc{});
 }
 
@@ -60,6 +62,8 @@ void CycleStats::add_sample(const Sample& s, double alpha, bool rising) {
   st_.sum.gap += s.gap;
   st_.nc_sum += static_cast<double>(s.n_contacts);
   st_.nb_sum += static_cast<double>(s.n_bridges);
+  st_.nb_drops += std::max<std::int64_t>(0, st_.nb_last - s.n_bridges);
+  st_.nb_last = s.n_bridges;
   ++st_.n_samples;
   Acc& a = bins_[static_cast<std::size_t>((rising ? 0 : 1) * nbins_ + bin_of(alpha))];
   a.pcf_sum += s.p_cf;
@@ -115,6 +119,8 @@ CycleRow CycleStats::end_cycle(std::int64_t step, const Stored& s, std::vector<B
   r.n_formed = st_.formed;
   r.n_ruptured = st_.ruptured;
   r.d2min_mean = st_.d2_n ? st_.d2_sum / static_cast<double>(st_.d2_n) : nan;
+  // the end of the cycle is the last point (0 more when it was a sample)
+  r.e_bb_count = ec_ref_ * static_cast<double>(st_.nb_drops + std::max<std::int64_t>(0, st_.nb_last - s.n_bridges));
 
   rows.clear();
   const double deg = 180.0 / std::numbers::pi;

@@ -31,6 +31,9 @@ struct CycleRow {
   double de_el_n = 0, de_el_t = 0, de_kin_rot = 0;
   std::int64_t n_formed = 0, n_ruptured = 0;
   double mean_bridges = 0, mean_contacts = 0, d2min_mean = 0;
+  /// The paper's estimate of e_bb: E_c(S_max) of two disks of the mean diameter times the
+  /// decreases of N_b between consecutive samples (the cycle's start and end included).
+  double e_bb_count = 0;
   /// A sheared periodic box's observables (the run layer fills them; NaN otherwise).
   double strain = std::numeric_limits<double>::quiet_NaN(), shear_rate = std::numeric_limits<double>::quiet_NaN();
   double mu_eff = std::numeric_limits<double>::quiet_NaN(), inertial_number = std::numeric_limits<double>::quiet_NaN();
@@ -51,7 +54,8 @@ struct BinRow {
 
 class CycleStats {
  public:
-  void configure(int nbins, double alpha_max_rad);
+  /// `ec_ref`: E_c(S_max) of two disks of the mean diameter (0 dry), for e_bb_count.
+  void configure(int nbins, double alpha_max_rad, double ec_ref = 0.0);
   void begin_cycle(std::int64_t cycle, Phase phase, std::int64_t step, const Stored& s);
   bool active() const { return st_.active; }
   void add_step(const StepTotals& t, double ew, double alpha, bool rising);
@@ -81,6 +85,8 @@ class CycleStats {
     std::int64_t n_samples = 0;
     double d2_sum = 0;
     std::int64_t d2_n = 0;
+    std::int64_t nb_last = 0;   ///< N_b at the last sample (at the cycle's start: its bridges)
+    std::int64_t nb_drops = 0;  ///< Σ max(0, decrease of N_b) between consecutive samples
   };
   State& state() { return st_; }
   const State& state() const { return st_; }
@@ -91,6 +97,7 @@ class CycleStats {
  private:
   int nbins_ = 9;
   double alpha_m_ = 0;
+  double ec_ref_ = 0;
   State st_;
   std::vector<Acc> bins_;  ///< [branch * nbins + bin], branch 0 = up, 1 = down
 };

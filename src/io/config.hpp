@@ -48,6 +48,8 @@ KeyDef real_derived(std::string key, double lo, double hi, bool lo_open, bool hi
                     std::string doc, std::string derived);
 KeyDef integer(std::string key, std::int64_t def, double lo, double hi, std::string unit, std::string doc);
 KeyDef boolean(std::string key, bool def, std::string doc);
+/// A yes/no whose default is derived (`derived` says how; resolve() sets it).
+KeyDef boolean_derived(std::string key, std::string doc, std::string derived);
 /// A string, one of `choices` (empty: any).
 KeyDef string(std::string key, std::string def, std::vector<std::string> choices, std::string doc);
 }  // namespace key

@@ -60,6 +60,12 @@ KeyDef boolean(std::string key, bool def, std::string doc) {
   k.doc = std::move(doc);
   return k;
 }
+KeyDef boolean_derived(std::string key, std::string doc, std::string derived) {
+  KeyDef k = boolean(std::move(key), false, std::move(doc));
+  k.def = std::monostate{};
+  k.derived = std::move(derived);
+  return k;
+}
 KeyDef string(std::string key, std::string def, std::vector<std::string> choices, std::string doc) {
   KeyDef k;
   k.key = std::move(key);
@@ -155,6 +161,11 @@ std::vector<KeyDef> base_keys() {
                      "data encoding of the .vtp snapshots: ascii text (default), or base64 (VTK inline binary: exact "
                      "bits, about 25% smaller and much faster to read for large packs)"));
   r.push_back(boolean("output.progress", true, "progress lines on the terminal (also --quiet)"));
+  r.push_back(boolean_derived("output.events",
+                              "write OUT/events.csv: one row per bridge formation and rupture, with the energy the "
+                              "ledger booked for it (docs/outputs.md)",
+                              "true for the scenario types whose bridge events are rare (shear_cell, lees_edwards), "
+                              "false otherwise (particles)"));
   // [neighbor]
   r.push_back(
       real("neighbor.skin", 0.3, 0.0, 10.0, true, false, "d̄", "Verlet skin: rebuild after a particle moved skin/2"));

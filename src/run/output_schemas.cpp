@@ -301,6 +301,74 @@ Schema<CR> make_cycles() {
           needing(cm("cohesion_number", "–", "Lees–Edwards: cohesion number of the cycle",
                      "F_c(0) / (p d̄), p = `syy` (cycle mean); 0 dry", &CR::cohesion_number),
                   kShearBox, kBoxScope),
+          cm("e_bb_count", E,
+             "the paper's estimate of the rupture loss `e_bb` from the bridge count: one E_c(S_max) per net "
+             "decrease of N_b between consecutive samples (compare with the exact `e_bb`)",
+             "E_c(S_max; d = 1) × Σ max(0, N_b,k−1 − N_b,k) over the cycle's samples, its start and end the first "
+             "and last points; E_c(S_max; d = 1): two disks of the mean diameter d̄ (reduced diameter 1), the "
+             "value config.toml lists as \"E_c(S_max) for d = 1\"; 0 dry",
+             &CR::e_bb_count, "E_bb (eq. 12: E_c(S_max) × ruptures)"),
+      });
+}
+
+using EV = BridgeEvent;
+Column<EV> evm(std::string name, std::string unit, std::string meaning, std::string how, double EV::*m) {
+  return member<EV>(std::move(name), std::move(unit), std::move(meaning), std::move(how), m);
+}
+Column<EV> evm(std::string name, std::string unit, std::string meaning, std::string how, std::int64_t EV::*m) {
+  return member<EV>(std::move(name), std::move(unit), std::move(meaning), std::move(how), m);
+}
+
+BridgeEventKind kind_from_name(const std::string& s) {
+  for (auto k : {BridgeEventKind::form_contact, BridgeEventKind::form_distance, BridgeEventKind::rupture})
+    if (s == bridge_event_kind_name(k)) return k;
+  return BridgeEventKind::form_contact;
+}
+
+Schema<EV> make_events() {
+  auto phase = computed<EV>("phase", "–",
+                            "the phase of the step (as in `timeseries.csv`, but the phase the step "
+                            "ran in: a run's last step is not `done`)",
+                            "", [](const EV& r) { return std::string(phase_name(r.phase)); });
+  phase.set = [](EV& r, const std::string& s) { r.phase = phase_from_name(s); };
+  auto kind = computed<EV>("kind", "–",
+                           "`form_contact` (formed between touching disks), `form_distance` (formed between disks "
+                           "apart: capillary.formation = \"distance\") or `rupture`",
+                           "", [](const EV& r) { return std::string(bridge_event_kind_name(r.kind)); });
+  kind.set = [](EV& r, const std::string& s) { r.kind = kind_from_name(s); };
+  return Schema<EV>(
+      "events.csv",
+      {
+          evm("step", "–",
+              "the step whose force pass saw the event (0: the initial pass, bridges of pairs touching "
+              "at the start)",
+              "", &EV::step),
+          evm("t", "τc", "time", "step × dt", &EV::t),
+          phase,
+          evm("cycle", "–", "shear cycle of the step (1-based; 0 before shearing)", "", &EV::cycle),
+          evm("alpha", "degree", "shear angle α at the step", "", &EV::alpha),
+          kind,
+          evm("id_i", "–", "the smaller stable id of the pair (final_state.csv `id`)", "", &EV::id_i),
+          evm("id_j", "–", "the larger stable id", "", &EV::id_j),
+          evm("x", "d̄",
+              "x of the point halfway between the two surfaces on the line of centres (the contact "
+              "point of touching disks), in the box",
+              "", &EV::x),
+          evm("y", "d̄", "its y", "", &EV::y),
+          evm("gap", "d̄", "surface separation S at the event (< 0: overlap)",
+              "r − (d_i + d_j)/2, r the minimum-image distance", &EV::gap),
+          evm("energy", "energy", "the energy the ledger booked for the event",
+              "rupture: E_c(S_max) of the pair (Σ over ruptures = `e_bb`); form_distance: E_c(S) − ½ F_c(S) v_n dt "
+              "(Σ = `e_bf`); form_contact: 0",
+              &EV::energy),
+          evm("age", "τc",
+              "rupture: the bridge's life (from the step it formed; from the start of a run `--from` "
+              "for the bridges it started with); formations: 0",
+              "(step − birth step) × dt", &EV::age),
+          evm("wall", "–",
+              "1 when one of the two is not a system particle (a wall of the shear cell, a fixed or "
+              "driven particle), else 0",
+              "", &EV::wall),
       });
 }
 
@@ -403,6 +471,10 @@ const Schema<BinRow>& alpha_bins_schema() {
   static const Schema<BinRow> s = make_alpha_bins();
   return s;
 }
+const Schema<BridgeEvent>& events_schema() {
+  static const Schema<BridgeEvent> s = make_events();
+  return s;
+}
 const Schema<ParticleRow>& final_state_schema() {
   static const Schema<ParticleRow> s = make_final_state();
   return s;
@@ -421,6 +493,7 @@ std::string final_state_csv(const Particles& p) {
 std::string outputs_markdown() {
   return generated_block(timeseries_schema()) + "\n" + generated_block(cycles_schema()) + "\n" +
          generated_block(alpha_bins_schema()) + "\n" + generated_block(final_state_schema()) + "\n" +
+         generated_block(events_schema()) + "\n" +
          "<!-- BEGIN GENERATED COLUMNS: summary.json (scripts/gen_outputs_doc.sh) -->\n" + summary_markdown() +
          "<!-- END GENERATED COLUMNS: summary.json -->\n";
 }

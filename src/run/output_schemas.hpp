@@ -1,10 +1,11 @@
 #pragma once
-// The columns of timeseries.csv, cycles.csv, alpha_bins.csv and final_state.csv, one
+// The columns of timeseries.csv, cycles.csv, alpha_bins.csv, final_state.csv and events.csv, one
 // table per file (see schema.hpp). Names, order and number formatting are a contract
 // (docs/outputs.md): tests and the plot scripts rely on them.
 #include <cstddef>
 #include <string>
 
+#include "diag/bridge_events.hpp"
 #include "diag/cycle_stats.hpp"
 #include "diag/energy.hpp"
 #include "diag/phase.hpp"
@@ -57,6 +58,8 @@ const Schema<TimeseriesRow>& timeseries_schema();
 const Schema<CycleRow>& cycles_schema();
 const Schema<BinRow>& alpha_bins_schema();
 const Schema<ParticleRow>& final_state_schema();
+/// events.csv (output.events): one row per bridge formation and rupture.
+const Schema<BridgeEvent>& events_schema();
 
 /// final_state.csv: every particle, rows sorted by id.
 std::string final_state_csv(const Particles& p);

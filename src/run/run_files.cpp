@@ -16,15 +16,15 @@ RunFiles::RunFiles(const std::string& out, const SimConfig& cfg, bool cycles)
     : cycles_(cycles),
       snapshots_on_(cfg.snapshot_every > 0 || cfg.final_snapshot),
       trajectory_(cfg.h5md || cfg.gsd),
+      events_on_(cfg.events),
       out_(out),
       snaps_(out, cfg.snapshot_format, cfg.vtk_encoding, cfg.h5md, cfg.gsd) {}
 
 void check_stream_lengths(const std::string& out, const RunnerState& rs) {
-  const std::pair<std::string, std::uint64_t> streams[] = {{timeseries_schema().file(), rs.off_timeseries},
-                                                           {cycles_schema().file(), rs.off_cycles},
-                                                           {alpha_bins_schema().file(), rs.off_bins},
-                                                           {"snapshots/index.csv", rs.off_snap_index},
-                                                           {"snapshots/dump.lammpstrj", rs.off_dump}};
+  const std::pair<std::string, std::uint64_t> streams[] = {
+      {timeseries_schema().file(), rs.off_timeseries}, {cycles_schema().file(), rs.off_cycles},
+      {alpha_bins_schema().file(), rs.off_bins},       {events_schema().file(), rs.off_events},
+      {"snapshots/index.csv", rs.off_snap_index},      {"snapshots/dump.lammpstrj", rs.off_dump}};
   for (const auto& [name, offset] : streams) {
     if (offset == 0) continue;
     const std::string f = out + "/" + name, part = f + ".partial";
@@ -72,7 +72,16 @@ void RunFiles::open(bool resume, const RunnerState& rs, const Simulation& sim) {
       bins_.write(alpha_bins_schema().header());
     }
   }
+  if (events_on_) {
+    ev_.open(out_ + "/" + events_schema().file(), resume ? rs.off_events : 0);
+    if (!resume) ev_.write(events_schema().header());
+  }
   if (snapshots_on_) snaps_.open(resume, rs.snapshot_count, rs.off_snap_index, rs.off_dump);
+}
+
+void RunFiles::events(const Simulation& sim) {
+  if (!events_on_) return;
+  for (const BridgeEvent& e : sim.bridge_events().fresh()) ev_.write(events_schema().row(e));
 }
 
 void RunFiles::snapshot(const Simulation& sim) {
@@ -104,6 +113,8 @@ void RunFiles::flush(RunnerState& rs) {
   rs.off_timeseries = ts_.offset();
   rs.off_cycles = cycles_ ? cyc_.offset() : 0;
   rs.off_bins = cycles_ ? bins_.offset() : 0;
+  if (events_on_) ev_.flush();
+  rs.off_events = events_on_ ? ev_.offset() : 0;
   snaps_.flush();
   rs.snapshot_count = snaps_.count();
   rs.off_snap_index = snaps_.index_offset();
@@ -116,6 +127,7 @@ void RunFiles::finish() {
     cyc_.finish();
     bins_.finish();
   }
+  if (events_on_) ev_.finish();
   snaps_.finish();
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The files a run streams while it steps: timeseries.csv, cycles.csv and alpha_bins.csv
+// The files a run streams while it steps: timeseries.csv, cycles.csv, alpha_bins.csv, events.csv
 // (as NAME.partial until the end, io::StreamFile) and the snapshots, with the lengths a
 // checkpoint records so that a resumed run continues them byte for byte.
 #include <string>
@@ -31,6 +31,8 @@ class RunFiles {
   const Schema<CycleRow>& cycles_columns() const { return cyc_schema_; }
   /// A cycle ended: its cycles.csv row and alpha_bins.csv rows.
   void cycle(const StepEvents& ev);
+  /// output.events: the bridge events of the last force pass (events.csv).
+  void events(const Simulation& sim);
   /// A snapshot; with a trajectory file (output.h5md, output.gsd) its frame carries the
   /// ledger and stored energies (timeseries.csv's energy columns) as observables.
   void snapshot(const Simulation& sim);
@@ -41,9 +43,9 @@ class RunFiles {
   void finish();
 
  private:
-  bool cycles_, snapshots_on_, trajectory_;
+  bool cycles_, snapshots_on_, trajectory_, events_on_;
   std::string out_;
-  io::StreamFile ts_, cyc_, bins_;
+  io::StreamFile ts_, cyc_, bins_, ev_;
   Schema<TimeseriesRow> ts_schema_ = timeseries_schema();
   Schema<CycleRow> cyc_schema_ = cycles_schema();
   SnapshotWriter snaps_;

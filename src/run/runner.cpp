@@ -354,8 +354,8 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
   // the mark without the old config. The streams are cut to those lengths when they are
   // opened.
   if (extended) {
-    for (const char* name :
-         {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "snapshots/index.csv", "snapshots/dump.lammpstrj"}) {
+    for (const char* name : {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "events.csv", "snapshots/index.csv",
+                             "snapshots/dump.lammpstrj"}) {
       const std::string f = out + "/" + name, part = f + ".partial";
       std::error_code ec;
       if (!std::filesystem::exists(part, ec) && std::filesystem::is_regular_file(f, ec)) {
@@ -381,6 +381,7 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
     rs.off_bins = rs.end_off_bins;
     rs.off_snap_index = rs.end_off_snap_index;
     rs.off_dump = rs.end_off_dump;
+    rs.off_events = rs.end_off_events;
     rs.snapshot_count = rs.end_snapshot_count;
     rs.end_rows_pending = true;
   }
@@ -536,6 +537,7 @@ int run_simulation(const config::Tree& given, const RunOptions& opt) {
     try {
       io::write_atomic(out + "/config.toml", run.rs.config_text);
       run.files.timeseries(*sim, sim->make_sample(sim->last_totals()));
+      run.files.events(*sim);  // the bridges formed by the initial pass (step 0)
       if (cfg.snapshot_every > 0) run.files.snapshot(*sim);
     } catch (const RuntimeError& e) {
       // a file size limit or a full disk at the very start (found by Fault.*): the summary

@@ -114,6 +114,7 @@ int step_loop(RunContext& run) {
     const std::int64_t s = sim.step_count();
     {
       StageScope sc(sim.timers(), Stage::output);
+      run.files.events(sim);  // the step's own rows: before the lengths an extension continues from
       if (ev.cycle_ended) {
         if (const ShearBoxState* b = shear_box(sim)) add_box_observables(ev.cycle_row, *b);
         run.files.cycle(ev);
@@ -132,6 +133,7 @@ int step_loop(RunContext& run) {
         run.rs.end_off_bins = grid.off_bins;
         run.rs.end_off_snap_index = grid.off_snap_index;
         run.rs.end_off_dump = grid.off_dump;
+        run.rs.end_off_events = grid.off_events;
         run.rs.end_snapshot_count = grid.snapshot_count;
       }
       if (s % cfg.output_every == 0 || done)

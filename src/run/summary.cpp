@@ -289,6 +289,7 @@ JsonDoc units_of_files(const Simulation& sim) {
     add(alpha_bins_schema());
   }
   add(final_state_schema());
+  if (sim.config().events) add(events_schema());
   return u;
 }
 

@@ -454,6 +454,7 @@ ScenarioType lees_edwards_scenario_type() {
   // config must build a pack of the same disks for the checkpoint to fit it
   st.from_fixed_keys = {"lees_edwards.n_particles", "lees_edwards.d_min", "lees_edwards.d_max", "lees_edwards.phi_init",
                         "lees_edwards.aspect"};
+  st.events_by_default = true;  // bridge events are rare: output.events on
   return st;
 }
 

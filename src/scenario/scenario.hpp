@@ -252,6 +252,9 @@ struct ScenarioType {
   std::vector<std::string> resume_keys;
   /// The keys that make its particles, which a run `--from` another may not change.
   std::vector<std::string> from_fixed_keys;
+  /// output.events' default for it (true where bridge events are rare enough to log them
+  /// all: the shear cell, the Lees–Edwards box).
+  bool events_by_default = false;
 };
 
 /// The registered scenario types, in registration order (the built-in ones first).

@@ -387,6 +387,7 @@ ScenarioType shear_cell_scenario_type() {
   st.from_fixed_keys = {"shear_cell.lx",           "shear_cell.ly",          "shear_cell.d_min",
                         "shear_cell.d_max",        "shear_cell.wall_d",      "shear_cell.wall_spacing",
                         "shear_cell.grid_spacing", "shear_cell.n_particles", "shear_cell.packing"};
+  st.events_by_default = true;  // bridge events are rare: output.events on
   return st;
 }
 

@@ -89,6 +89,8 @@ void cycle_state_fields(A& a, S& s) {
   a.field("n_samples", s.n_samples);
   a.field("d2_sum", s.d2_sum);
   a.field("d2_n", s.d2_n);
+  a.field("nb_last", s.nb_last);
+  a.field("nb_drops", s.nb_drops);
 }
 
 template <class A, class S>
@@ -212,6 +214,12 @@ struct CheckpointIO {
     w.field("x0", s.d2_.x0);
     w.field("y0", s.d2_.y0);
     w.field("last", s.d2_last_);
+    w.section("bridge_events");
+    std::vector<std::uint64_t> keys;
+    std::vector<std::int64_t> births;
+    s.events_.births(keys, births);
+    w.field("pairs", keys);
+    w.field("births", births);
   }
 
   /// The particle arrays (after the step counters), checked for consistency.
@@ -323,8 +331,13 @@ struct CheckpointIO {
     r.field("x0", d2.x0);
     r.field("y0", d2.y0);
     r.field("last", d2last);
+    std::vector<std::uint64_t> ev_keys;
+    std::vector<std::int64_t> ev_births;
+    r.section("bridge_events");
+    r.field("pairs", ev_keys);
+    r.field("births", ev_births);
     if (r.raw().left() != 0) throw InputError("checkpoint: unexpected data after the state (corrupted)");
-    if (rx.size() != n || ry.size() != n || d2.x0.size() != d2.y0.size())
+    if (rx.size() != n || ry.size() != n || d2.x0.size() != d2.y0.size() || ev_keys.size() != ev_births.size())
       throw InputError("checkpoint: inconsistent array sizes (corrupted)");
     if (step < 0 || last_sample_step < 0 || last_sample_step > step)
       throw InputError("checkpoint: corrupted step counters");
@@ -355,6 +368,8 @@ struct CheckpointIO {
     s.rng_.set_state({rngv[0], rngv[1], rngv[2], rngv[3]});
     s.d2_ = std::move(d2);
     s.d2_last_ = std::move(d2last);
+    s.events_.set_births(ev_keys, ev_births);
+    s.events_.clear_fresh();
     s.scratch_.resize(s.pl_);
   }
 };
@@ -371,6 +386,7 @@ void runner_fields(A& a, R& rs) {
   a.field("off_bins", rs.off_bins);
   a.field("off_snap_index", rs.off_snap_index);
   a.field("off_dump", rs.off_dump);
+  a.field("off_events", rs.off_events);
   a.field("snapshot_count", rs.snapshot_count);
   a.field("wall_seconds", rs.wall_seconds);
   a.field("at_end", rs.at_end);
@@ -379,6 +395,7 @@ void runner_fields(A& a, R& rs) {
   a.field("end_off_bins", rs.end_off_bins);
   a.field("end_off_snap_index", rs.end_off_snap_index);
   a.field("end_off_dump", rs.end_off_dump);
+  a.field("end_off_events", rs.end_off_events);
   a.field("end_snapshot_count", rs.end_snapshot_count);
   a.field("end_rows_pending", rs.end_rows_pending);
 }

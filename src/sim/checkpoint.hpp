@@ -23,16 +23,18 @@ namespace wetdem {
 class Simulation;
 
 inline constexpr std::uint32_t kCheckpointVersion =
-    7;  // 2: pair rupture energies, spill pairs, header checksum; 3: block_rows;
+    8;  // 2: pair rupture energies, spill pairs, header checksum; 3: block_rows;
         // 4: named, typed fields (io/binio.hpp FieldWriter); 5: run_id;
         // 6: e_bf (bridges formed apart), Lees–Edwards; 7: at_end and the stream
-        // lengths before the end-only rows (extension), driven_work
+        // lengths before the end-only rows (extension), driven_work; 8: bridge events
+        // (events.csv's lengths, the bridges' births), the cycle's N_b decreases
 
 /// What the runner stores next to the simulation state.
 struct RunnerState {
   std::string config_text;  ///< resolved config of the run
   std::string run_id;       ///< the run's id (OUT/.wetdem-run): binds the checkpoint to its directory
   std::uint64_t off_timeseries = 0, off_cycles = 0, off_bins = 0, off_snap_index = 0, off_dump = 0;
+  std::uint64_t off_events = 0;  ///< events.csv (output.events)
   std::int64_t snapshot_count = 0;
   double wall_seconds = 0;  ///< wall time spent before this checkpoint
   /// The run reached its end (the final checkpoint, or one written after the last step).
@@ -41,6 +43,7 @@ struct RunnerState {
   /// (`--resume DIR --set protocol.measure_cycles=N`, docs/extend.md) continues.
   bool at_end = false;
   std::uint64_t end_off_timeseries = 0, end_off_cycles = 0, end_off_bins = 0, end_off_snap_index = 0, end_off_dump = 0;
+  std::uint64_t end_off_events = 0;
   std::int64_t end_snapshot_count = 0;
   /// The streams end before the rows of the current step (an extension has just cut them):
   /// the resume writes that step's rows on the output grid first.

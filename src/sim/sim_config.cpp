@@ -157,6 +157,8 @@ SimConfig resolve(const config::Tree& t) {
     throw InputError(fmt::format("{} = \"{}\" is not a scenario: allowed {}", where("scenario.type"), c.scenario,
                                  scenario_type_list()));
   if (type->resolve) c.scenario_config = type->resolve(t);
+  c.events_derived = !t.is_set("output.events");
+  c.events = c.events_derived ? type->events_by_default : t.get_bool("output.events");
   refuse_other_scenarios_keys(t, c.scenario);
 
   // ---- derived ----
@@ -174,6 +176,9 @@ config::Resolved resolved_extras(const SimConfig& c) {
   if (c.mu_derived)
     r.derived["material.mu"] = {
         c.mu, c.capillary ? "capillary.enabled = true -> μ_wet = 0.25" : "capillary.enabled = false -> μ_dry = 0.29"};
+  if (c.events_derived)
+    r.derived["output.events"] = {c.events,
+                                  fmt::format("scenario.type = \"{}\" -> {}", c.scenario, c.events ? "true" : "false")};
   auto f = [](double v) { return fmt::format("{:.10g}", v); };
   r.info.push_back({"kn_sim (simulation units)", f(c.law.normal.kn)});
   r.info.push_back({"kt_sim", f(c.law.tangential.kt)});

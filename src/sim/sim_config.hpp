@@ -45,6 +45,7 @@ struct SimConfig {
   std::string vtk_encoding = "ascii";  ///< output.vtk_encoding: ascii or base64
   bool h5md = false;                   ///< output.h5md: OUT/trajectory.h5
   bool gsd = false;                    ///< output.gsd: OUT/trajectory.gsd
+  bool events = false;                 ///< output.events: OUT/events.csv (its default: the scenario type's)
   bool final_snapshot = true;
   bool progress = true;
   // [neighbor]
@@ -66,6 +67,7 @@ struct SimConfig {
   double tau_c_s = 0;    ///< τc in seconds
   double mass_kg = 0;    ///< m̄ in kg
   bool mu_derived = false;
+  bool events_derived = false;  ///< output.events not set: the scenario type's default
 
   /// Paper protocol values used to say whether a run is shortened.
   static double paper_period();

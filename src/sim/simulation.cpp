@@ -69,6 +69,7 @@ void Simulation::setup() {
   // forces
   fp_.law = cfg_.law;
   fp_.gravity = cfg_.g_sim;
+  fp_.record_events = cfg_.events;
 
   // bridges: the list must reach the largest rupture distance of any pair
   bs_ = contact::make_bridge_setup(p_, cfg_.capillary, cfg_.wall_bridges, cfg_.law.bridge);
@@ -103,7 +104,10 @@ void Simulation::setup() {
   nb_ = NeighborBuilder(cfg_.skin, cfg_.sort);
   scen_->attach(p_);
   if (const CycleClock* clk = clock()) {
-    stats_.configure(static_cast<int>(cfg_.alpha_bins), clk->amplitude());
+    // e_bb_count's E_c(S_max): two disks of the mean diameter (reduced diameter 1)
+    const double ec_ref =
+        cfg_.capillary ? capillary::energy(capillary::s_max(1.0, cfg_.law.bridge), 1.0, cfg_.law.bridge) : 0.0;
+    stats_.configure(static_cast<int>(cfg_.alpha_bins), clk->amplitude(), ec_ref);
     d2_steps_ =
         std::max<std::int64_t>(1, std::llround(cfg_.d2min_interval * static_cast<double>(clk->steps_per_cycle())));
   }
@@ -134,7 +138,16 @@ void Simulation::initial_forces() {
   // F(0) for the first half kick; bridges of pairs touching at t = 0 form here.
   const StepTotals t = force_pass(p_, pl_, dom_, fp_, scratch_, false, threads_);
   ledger_.formed += t.formed;
+  collect_events(step_, false);  // the ledger books no e_bf here: the start's stored energy holds it
   (void)scen_->ledger(p_, dom_, t, true);
+}
+
+void Simulation::collect_events(std::int64_t step, bool booked) {
+  if (!fp_.record_events) return;
+  StageScope sc(timers_, Stage::diagnostics);
+  events_.clear_fresh();
+  const EventClock at{step, cfg_.dt, scen_->phase(), clock()};
+  events_.collect(at, p_, pl_, dom_, scratch_, cfg_.law.bridge.formation == capillary::Formation::distance, booked);
 }
 
 void Simulation::state_changed() {
@@ -199,6 +212,7 @@ std::string Simulation::start_as_new_run() {
   for (std::size_t q = 0; q < pl_.size(); ++q)  // e.g. a wall pair under capillary.wall_bridges = false
     if ((pl_.flags[q] & pairflag::bridge) && !(pl_.flags[q] & pairflag::bridge_allowed))
       pl_.flags[q] = static_cast<std::uint8_t>(pl_.flags[q] & ~pairflag::bridge);
+  if (fp_.record_events) events_.adopt(0, p_, pl_);  // the bridges it starts with: their age counts from here
   initial_forces();
   stored0_ = stored();
   return {};
@@ -253,6 +267,7 @@ StepEvents Simulation::step() {
     // a rebuild reorders the particles: their records are packed again
     tot = force_pass(p_, pl_, dom_, fp_, scratch_, sample || scen_->needs_virial(n), threads_, !far);
   }
+  collect_events(n + 1, true);  // at the positions of the pass, in the phase the step ran in
   {
     StageScope sc(timers_, Stage::kick);
     half_kick(p_, dt, threads_);

@@ -29,6 +29,7 @@
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "core/timer.hpp"
+#include "diag/bridge_events.hpp"
 #include "diag/cycle_stats.hpp"
 #include "diag/energy.hpp"
 #include "neighbor/domain.hpp"
@@ -117,6 +118,9 @@ class Simulation {
   NeighborBuilder& neighbor() { return nb_; }
   Rng& rng() { return rng_; }
   const StepTotals& last_totals() const { return last_tot_; }
+  /// output.events: the bridge events of the last force pass (the last step, or the
+  /// initial pass at the start), with the births of the live bridges.
+  const BridgeEventLog& bridge_events() const { return events_; }
   Phase phase() const { return scen_->phase(); }
   double alpha() const { return clock() ? clock()->alpha_at(step_) : 0.0; }
   /// Cycle (1-based) of the step just completed (0 while compressing, or without cycles).
@@ -157,6 +161,7 @@ class Simulation {
  private:
   void setup();
   void initial_forces();
+  void collect_events(std::int64_t step, bool booked);
   bool want_sample(std::int64_t step) const;
   void check_dynamics(double t) const;
   void diagnostics(StepEvents& ev, const StepTotals& tot, double ew, bool sample);
@@ -174,6 +179,7 @@ class Simulation {
   Ledger ledger_;
   Stored stored0_;
   StepTotals last_tot_;
+  BridgeEventLog events_;  ///< output.events (fp_.record_events)
   Rng rng_;
   StageTimers timers_;
   std::int64_t step_ = 0;

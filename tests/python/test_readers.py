@@ -61,6 +61,16 @@ def test_pure_python_run(tmp):
     assert run.config["protocol"]["period"] == 100.0 and run.cfg("protocol", "measure_cycles") == 1
     assert run.cycles["phase"].tolist() == ["shear_servo", "shear_fixed", "measure"]
     assert run.final_state["group"].isin(["system", "fixed", "driven"]).all()
+    # events.csv (on by default in the shear cell): its rows add up to the ledger
+    ev = run.events
+    assert list(ev.columns) == header(os.path.join(out, "events.csv"))
+    assert ev.attrs["units"]["energy"] == "energy" and ev.attrs["units"]["gap"] == "d̄", ev.attrs
+    assert set(ev["kind"]) <= {"form_contact", "form_distance", "rupture"}
+    led, tot = run.summary["ledger"], run.events_ledger()
+    assert tot["n_formed"] == led["n_formed"] and tot["n_ruptured"] == led["n_ruptured"] > 0, (tot, led)
+    assert abs(tot["e_bb"] - led["e_bb"]) <= 1e-12 * max(1.0, led["e_bb"]), (tot, led)
+    assert abs(tot["e_bf"] - led["e_bf"]) <= 1e-12, (tot, led)
+    assert "e_bb_count" in run.cycles.columns
     # a stream being written: NAME.partial, the half-written last line left out
     part = os.path.join(tmp, "partial")
     os.makedirs(part)

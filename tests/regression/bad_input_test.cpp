@@ -943,8 +943,10 @@ TEST(BadInputRuntime, FileSizeLimitFailsTheRunWithCannotWrite) {
   const std::string dir = temp_dir("bad_fsize");
   const std::string out = dir + "/out";
   std::string msg;
+  // (output.events off: its rows, many in a compression, would reach the limit first)
   const int rc = std::system(fmt::format("bash -c \"trap '' XFSZ; ulimit -f 100; exec {} run -q {} "
-                                         "--set output.final_snapshot=false --out {}\" > {}/log 2>&1",
+                                         "--set output.final_snapshot=false --set output.events=false --out {}\" > "
+                                         "{}/log 2>&1",
                                          WETDEM_BINARY, kShort, out, dir)
                                  .c_str());
   msg = read_text(dir + "/log");
@@ -969,8 +971,8 @@ TEST(BadInputRuntime, FullDiskFailsTheRunWithCannotWrite) {
                  << "): covered by FileSizeLimitFailsTheRunWithCannotWrite";
   const std::string out = mnt + "/out";
   std::string msg;
-  const int rc =
-      wetdem::test::run_cli(fmt::format("run -q {} --set checkpoint.every=2000 --out {}", kShort, out), &msg);
+  const int rc = wetdem::test::run_cli(
+      fmt::format("run -q {} --set checkpoint.every=2000 --set output.events=false --out {}", kShort, out), &msg);
   EXPECT_EQ(rc, 1) << msg;
   EXPECT_NE(msg.find("runtime error: cannot write '" + out + "/checkpoint.new.bin': No space left on device"),
             std::string::npos)

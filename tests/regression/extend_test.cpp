@@ -109,9 +109,9 @@ TEST(Extend, FinishedRunResumedWithMoreMeasureCyclesEqualsAFreshRunByteForByte) 
   ASSERT_TRUE(fs::exists(a + "/checkpoint.bin"));
   std::string out;
   ASSERT_EQ(run_cli("run -q --resume " + a + " --set protocol.measure_cycles=5", &out), 0) << out;
-  expect_same_outputs(
-      b, a,
-      {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv", "snapshots/index.csv", "particles.pvd"});
+  expect_same_outputs(b, a,
+                      {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "events.csv", "final_state.csv",
+                       "snapshots/index.csv", "particles.pvd"});
   EXPECT_NE(
       read_text(a + "/config.toml").find("# changed by wetdem run --resume --set: protocol.measure_cycles: 3 -> 5"),
       std::string::npos);
@@ -169,12 +169,14 @@ TEST(Extend, ParticlesRunResumedWithALaterTEndEqualsAFreshRunByteForByte) {
   write_text(base + "/cell.csv", two_wall_cell());
   const std::string sets = "--set scenario.type=particles --set particles.file=" + base +
                            "/cell.csv --set domain.periodic_x=true --set domain.xhi=12 --set output.every=200 "
-                           "--set output.snapshot_every=700 --set checkpoint.every=300 --set domain.area=60";
+                           "--set output.snapshot_every=700 --set checkpoint.every=300 --set domain.area=60 "
+                           "--set output.events=true";
   ASSERT_EQ(run_cli("run -q --out " + base + "/a " + sets + " --set time.t_end=30"), 0);
   ASSERT_EQ(run_cli("run -q --out " + base + "/b " + sets + " --set time.t_end=50"), 0);
   std::string out;
   ASSERT_EQ(run_cli("run -q --resume " + base + "/a --set time.t_end=50", &out), 0) << out;
-  expect_same_outputs(base + "/b", base + "/a", {"timeseries.csv", "final_state.csv", "snapshots/index.csv"});
+  expect_same_outputs(base + "/b", base + "/a",
+                      {"timeseries.csv", "events.csv", "final_state.csv", "snapshots/index.csv"});
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
 
@@ -460,7 +462,7 @@ TEST(Extend, LeesEdwardsRunResumedWithMoreMeasureWindowsEqualsAFreshRunByteForBy
   ASSERT_EQ(run_cli("run -q --out " + b + " " + le(3)), 0);
   std::string out;
   ASSERT_EQ(run_cli("run -q --resume " + a + " --set lees_edwards.measure_cycles=3", &out), 0) << out;
-  expect_same_outputs(b, a, {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv"});
+  expect_same_outputs(b, a, {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "events.csv", "final_state.csv"});
   // fewer than done: refused, exit 2
   EXPECT_EQ(run_cli("run -q --resume " + a + " --set lees_edwards.measure_cycles=1", &out), 2) << out;
   EXPECT_NE(out.find("allowed lees_edwards.measure_cycles ≥ 3"), std::string::npos) << out;

@@ -218,7 +218,7 @@ std::vector<std::string> particles_sets(const std::string& dir) {
   const std::string file = dir + "/gas.csv";
   write_text(file, csv);
   return {"scenario.type=particles", "particles.file=" + file, "time.t_end=1000", "domain.periodic_x=true",
-          "domain.periodic_y=true",  "domain.xhi=24",          "domain.yhi=24"};
+          "domain.periodic_y=true",  "domain.xhi=24",          "domain.yhi=24",   "output.events=true"};
 }
 
 /// A wet Lees–Edwards box: compression by the box-height servo, then steady shear across

@@ -90,7 +90,8 @@ TEST(OutputSchema, RowsAndHeadersAreTheFilesFormat) {
                                            "shear_rate",
                                            "mu_eff",
                                            "inertial_number",
-                                           "cohesion_number"};
+                                           "cohesion_number",
+                                           "e_bb_count"};
   EXPECT_EQ(run::cycles_schema().names(), cycles);
   const CycleRow r = sample_cycle_row(1);
   const std::string row = run::cycles_schema().row(r);
@@ -114,6 +115,31 @@ TEST(OutputSchema, RowsAndHeadersAreTheFilesFormat) {
   b.steps = 12;
   EXPECT_EQ(run::alpha_bins_schema().row(b),
             "2,shear_fixed,down,4,-0.4444444444444444,0.4444444444444444,1e-09,0,0,0,0,nan,0,0.2,0,12\n");
+  // events.csv (output.events): its columns, a row, and the row read back
+  EXPECT_EQ(run::events_schema().header(), "step,t,phase,cycle,alpha,kind,id_i,id_j,x,y,gap,energy,age,wall\n");
+  BridgeEvent e;
+  e.step = 1234;
+  e.t = 24.68;
+  e.phase = Phase::measure;
+  e.cycle = 7;
+  e.alpha = -1.25;
+  e.kind = BridgeEventKind::rupture;
+  e.id_i = 3;
+  e.id_j = 410;
+  e.x = 0.5;
+  e.y = -2.0;
+  e.gap = 0.1875;
+  e.energy = 0.006;
+  e.age = 12.5;
+  e.wall = 1;
+  const std::string erow = run::events_schema().row(e);
+  EXPECT_EQ(erow, "1234,24.68,measure,7,-1.25,rupture,3,410,0.5,-2,0.1875,0.006,12.5,1\n");
+  const auto back = run::events_schema().read(run::events_schema().header() + erow);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].kind, BridgeEventKind::rupture);
+  EXPECT_EQ(back[0].phase, Phase::measure);
+  EXPECT_EQ(back[0].id_j, 410);
+  EXPECT_EQ(back[0].energy, 0.006);
   // timeseries.csv keeps the columns it has, in their order: a new column is appended to
   // the schema (then docs/outputs.md is regenerated), never renamed, moved or removed, so
   // that a reader of an older run finds each column where it was
