@@ -100,10 +100,9 @@ void BridgeEventLog::collect(const EventClock& at, const Particles& p, const Pai
       fresh_.push_back(e);
     }
   }
-  std::sort(fresh_.begin() + static_cast<std::ptrdiff_t>(first), fresh_.end(),
-            [](const BridgeEvent& a, const BridgeEvent& b) {
-              return a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j;
-            });
+  std::sort(
+      fresh_.begin() + static_cast<std::ptrdiff_t>(first), fresh_.end(),
+      [](const BridgeEvent& a, const BridgeEvent& b) { return a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j; });
 }
 
 void BridgeEventLog::adopt(std::int64_t step, const Particles& p, const PairList& pl) {

@@ -62,8 +62,8 @@ class BridgeEventLog {
   /// "distance" (a formation with the disks apart is form_distance). `booked`: the ledger
   /// books the pass's e_bf (a step; not the initial pass, whose bridges are part of the
   /// stored energy at the start: their rows have energy 0).
-  void collect(const EventClock& at, const Particles& p, const PairList& pl, const Domain& dom,
-               const ForceScratch& sc, bool distance, bool booked = true);
+  void collect(const EventClock& at, const Particles& p, const PairList& pl, const Domain& dom, const ForceScratch& sc,
+               bool distance, bool booked = true);
   /// The rows collected since clear_fresh().
   const std::vector<BridgeEvent>& fresh() const { return fresh_; }
   void clear_fresh() { fresh_.clear(); }

@@ -110,7 +110,8 @@ TEST(BridgeEventsFile, SameBytesAfterAKillAndResume) {
   for (const int delay_ms : {0, 40, 120}) {
     SCOPED_TRACE(fmt::format("killed {} ms after the first checkpoint", delay_ms));
     const std::string dir = fmt::format("{}/k{}", base, delay_ms);
-    const pid_t pid = spawn_sh(fmt::format("{} run -q --out {} {} > /dev/null 2>&1", WETDEM_BINARY, dir, small_cell(1)));
+    const pid_t pid =
+        spawn_sh(fmt::format("{} run -q --out {} {} > /dev/null 2>&1", WETDEM_BINARY, dir, small_cell(1)));
     for (int k = 0; k < 200000 && !fs::exists(dir + "/checkpoint.bin"); ++k)
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));

@@ -78,7 +78,9 @@ void expect_matches_ledger(const Simulation& s, const Log& log) {
   for (const BridgeEvent& e : log.rows) {
     // ordered by step, then by ids
     ASSERT_GE(e.step, last_step);
-    if (e.step == last_step) { ASSERT_LT(last_ids, std::make_pair(e.id_i, e.id_j)); }
+    if (e.step == last_step) {
+      ASSERT_LT(last_ids, std::make_pair(e.id_i, e.id_j));
+    }
     last_step = e.step;
     last_ids = {e.id_i, e.id_j};
     ASSERT_LT(e.id_i, e.id_j);
@@ -124,7 +126,9 @@ void expect_matches_ledger(const Simulation& s, const Log& log) {
   // the same terms, summed in another order
   EXPECT_NEAR(e_bb, L.e_bb, 1e-12 * std::max(1.0, L.e_bb));
   EXPECT_NEAR(e_bf, L.e_bf, 1e-12 * std::max(1.0, std::fabs(L.e_bf)));
-  if (distance) { EXPECT_NE(L.e_bf, 0.0); }
+  if (distance) {
+    EXPECT_NE(L.e_bf, 0.0);
+  }
   // the live bridges are exactly those formed and not ruptured
   std::int64_t bridges = 0;
   for (std::uint8_t f : s.pairs().flags) bridges += (f & pairflag::bridge) ? 1 : 0;
@@ -157,14 +161,9 @@ std::vector<std::string> small_cell(const std::string& rule, const std::string& 
 }
 
 std::vector<std::string> small_box(const std::string& rule, const std::string& formation) {
-  return {"scenario.type=lees_edwards",
-          "lees_edwards.n_particles=120",
-          "lees_edwards.window=0.05",
-          "lees_edwards.shear_rate=2e-3",
-          "lees_edwards.compress_max_time=100",
-          "lees_edwards.measure_cycles=2",
-          "material.slip_rule=" + rule,
-          "capillary.formation=" + formation};
+  return {"scenario.type=lees_edwards",   "lees_edwards.n_particles=120",       "lees_edwards.window=0.05",
+          "lees_edwards.shear_rate=2e-3", "lees_edwards.compress_max_time=100", "lees_edwards.measure_cycles=2",
+          "material.slip_rule=" + rule,   "capillary.formation=" + formation};
 }
 
 /// A periodic wet gas with four fixed disks (walls of the particles scenario: bridges to
@@ -332,16 +331,18 @@ TEST(BridgeEvents, BirthsSurviveACheckpointAndANewRunStartsTheirAge) {
   flog.take(from);
   run(from, flog, 3000);
   for (const BridgeEvent& e : flog.rows)
-    if (e.kind == BridgeEventKind::rupture) { EXPECT_LE(e.age, e.t); }
+    if (e.kind == BridgeEventKind::rupture) {
+      EXPECT_LE(e.age, e.t);
+    }
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
 
 TEST(BridgeEvents, CountEstimateIsOneEcPerNetDecreaseOfTheBridgeCount) {
   // monodisperse box (every pair's E_c(S_max) the reference one), a sample every step
-  const SimConfig c = resolve(test::tree({"scenario.type=lees_edwards", "lees_edwards.n_particles=120",
-                                          "lees_edwards.d_min=1", "lees_edwards.d_max=1", "lees_edwards.window=0.05",
-                                          "lees_edwards.shear_rate=4e-3", "lees_edwards.compress_max_time=100",
-                                          "lees_edwards.measure_cycles=3", "analysis.sample_every=1"}));
+  const SimConfig c = resolve(
+      test::tree({"scenario.type=lees_edwards", "lees_edwards.n_particles=120", "lees_edwards.d_min=1",
+                  "lees_edwards.d_max=1", "lees_edwards.window=0.05", "lees_edwards.shear_rate=4e-3",
+                  "lees_edwards.compress_max_time=100", "lees_edwards.measure_cycles=3", "analysis.sample_every=1"}));
   const double ec = capillary::energy(capillary::s_max(1.0, c.law.bridge), 1.0, c.law.bridge);
   Simulation s(c);
   double drops = 0, e_bb = 0;
@@ -367,16 +368,20 @@ TEST(BridgeEvents, CountEstimateIsOneEcPerNetDecreaseOfTheBridgeCount) {
   }
   ASSERT_GE(cycles, 3);
   EXPECT_GT(sum_bb, 0.0);
-  if (!both) { EXPECT_NEAR(sum_count, sum_bb, 1e-12); }
+  if (!both) {
+    EXPECT_NEAR(sum_count, sum_bb, 1e-12);
+  }
   // dry: no bridges, no estimate
-  SimConfig dry = resolve(test::tree({"scenario.type=lees_edwards", "lees_edwards.n_particles=60",
-                                      "lees_edwards.window=0.05", "lees_edwards.shear_rate=4e-3",
-                                      "lees_edwards.compress_max_time=50", "lees_edwards.measure_cycles=1",
-                                      "capillary.enabled=false"}));
+  SimConfig dry =
+      resolve(test::tree({"scenario.type=lees_edwards", "lees_edwards.n_particles=60", "lees_edwards.window=0.05",
+                          "lees_edwards.shear_rate=4e-3", "lees_edwards.compress_max_time=50",
+                          "lees_edwards.measure_cycles=1", "capillary.enabled=false"}));
   Simulation d(dry);
   while (!d.finished()) {
     const StepEvents ev = d.step();
-    if (ev.cycle_ended) { EXPECT_EQ(ev.cycle_row.e_bb_count, 0.0); }
+    if (ev.cycle_ended) {
+      EXPECT_EQ(ev.cycle_row.e_bb_count, 0.0);
+    }
   }
 }
 
