@@ -359,7 +359,8 @@ Schema<EV> make_events() {
               "r − (d_i + d_j)/2, r the minimum-image distance", &EV::gap),
           evm("energy", "energy", "the energy the ledger booked for the event",
               "rupture: E_c(S_max) of the pair (Σ over ruptures = `e_bb`); form_distance: E_c(S) − ½ F_c(S) v_n dt "
-              "(Σ = `e_bf`); form_contact: 0",
+              "(Σ = `e_bf`); form_contact: 0; the initial pass (step 0): 0, its bridges are in the stored energy at "
+              "the start",
               &EV::energy),
           evm("age", "τc",
               "rupture: the bridge's life (from the step it formed; from the start of a run `--from` "
