@@ -34,11 +34,12 @@ struct ForceParams {
   /// best one (`simd`) or the reference.
   const contact::KernelTable* kernel = nullptr;
   bool ledger = true;  ///< sum the losses (false only to measure their cost: bench/ab_force)
-  /// Keep each pair's bridge event of the pass and its energy (ForceScratch::rec: event,
-  /// e_bb, e_bf), for the bridge events (output.events). Off, the loop stores nothing more.
+  /// Keep each pair's bridge event of the pass (ForceScratch::rec: event, and e_bf when
+  /// bridges form apart; a rupture books the pair's ec_smax), for the bridge events
+  /// (output.events). Off, the loop stores nothing more.
   bool record_events = false;
-  /// Keep each pair's losses of the pass too (rec: damp_n, damp_t, slip, with the event
-  /// arrays), for the per-particle shares of the losses (output.dissipation).
+  /// Keep each pair's losses of the pass too (rec: damp_n, damp_t, slip, e_bb, e_bf with
+  /// the events), for the per-particle shares of the losses (output.dissipation).
   bool record_losses = false;
   /// From this many particles the SIMD loop prefetches pair data and j records ahead: the
   /// 64-byte records (N of them) no longer fit in a 1–2 MiB L2 (docs/performance.md). It

@@ -2,6 +2,7 @@
 #include "contact/force_pass.hpp"
 
 #include "contact/kernel_table.hpp"
+#include "contact/laws/law_models.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,9 +24,10 @@ void ForceScratch::resize(const PairList& pl) {
   block_totals.assign(pl.n_blocks(), StepTotals{});
 }
 
-void PairRecord::resize(std::size_t n_pairs, bool losses) {
-  for (auto* v : {&event, &e_bb, &e_bf}) v->resize(n_pairs);
-  for (auto* v : {&damp_n, &damp_t, &slip}) v->resize(losses ? n_pairs : 0);
+void PairRecord::resize(std::size_t n_pairs, bool losses, bool with_e_bf) {
+  event.resize(n_pairs);
+  e_bf.resize(losses || with_e_bf ? n_pairs : 0);
+  for (auto* v : {&damp_n, &damp_t, &slip, &e_bb}) v->resize(losses ? n_pairs : 0);
 }
 
 namespace contact {
@@ -121,12 +123,16 @@ contact::KernelArgs kernel_args(Particles& p, PairList& pl, const Domain& dom, c
   a.ledger = fp.ledger;
   a.prefetch = p.size() >= fp.prefetch_min_particles;
   if (fp.record_events || fp.record_losses) {
-    if (sc.rec.size() != pl.size() || sc.rec.damp_n.size() != (fp.record_losses ? pl.size() : 0))
-      sc.rec.resize(pl.size(), fp.record_losses);
+    // e_bf is 0 unless bridges form apart: then only the losses' record keeps it
+    const bool with_e_bf = fp.law.wet && fp.law.bridge.formation == capillary::Formation::distance;
+    const std::size_t n_loss = fp.record_losses ? pl.size() : 0;
+    const std::size_t n_bf = fp.record_losses || with_e_bf ? pl.size() : 0;
+    if (sc.rec.size() != pl.size() || sc.rec.damp_n.size() != n_loss || sc.rec.e_bf.size() != n_bf)
+      sc.rec.resize(pl.size(), fp.record_losses, with_e_bf);
     a.rec_event = sc.rec.event.data();
-    a.rec_e_bb = sc.rec.e_bb.data();
-    a.rec_e_bf = sc.rec.e_bf.data();
+    if (n_bf) a.rec_e_bf = sc.rec.e_bf.data();
     if (fp.record_losses) {
+      a.rec_e_bb = sc.rec.e_bb.data();
       a.rec_damp_n = sc.rec.damp_n.data();
       a.rec_damp_t = sc.rec.damp_t.data();
       a.rec_slip = sc.rec.slip.data();

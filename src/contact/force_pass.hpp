@@ -31,9 +31,10 @@ const char* simd_kernel_name();
 /// Every SIMD pair loop compiled in that runs on this CPU, best first.
 std::vector<const contact::KernelTable*> simd_kernels_here();
 
-/// What each listed pair did in the last force pass: its bridge event and energies
-/// (ForceParams::record_events) and its losses in each channel of the ledger
-/// (record_losses); exactly the terms the pass's StepTotals sum (docs/model.md §5).
+/// What each listed pair did in the last force pass: its bridge event, and e_bf when
+/// bridges form apart (ForceParams::record_events; a rupture's e_bb is the pair's
+/// PairList::ec_smax, the very number the pass books), and its losses in each channel of
+/// the ledger (record_losses); exactly the terms the pass's StepTotals sum (docs/model.md §5).
 /// Indexed like the pair list of that pass (valid until the next rebuild); arrays not
 /// asked for stay empty. The event is a double so that the SIMD loops store it as they
 /// store the losses.
@@ -43,7 +44,7 @@ struct PairRecord {
   std::vector<double> damp_n, damp_t, slip;  ///< dashpots and Coulomb slip (with the turn terms)
   std::vector<double> e_bb, e_bf;            ///< rupture E_c(S_max); energy of a bridge formed apart
   std::vector<double> event;                 ///< 0, kFormed, kRuptured (or their sum)
-  void resize(std::size_t n_pairs, bool losses);
+  void resize(std::size_t n_pairs, bool losses, bool e_bf);
   std::size_t size() const { return event.size(); }
 };
 

@@ -84,14 +84,14 @@ void BridgeEventLog::collect(const EventClock& at, const Particles& p, const Pai
       const std::uint64_t k = key(p.id[i], p.id[j]);
       if (ev == PairRecord::kRuptured) {
         e.kind = BridgeEventKind::rupture;
-        e.energy = rec.e_bb[q];
+        e.energy = pl.ec_smax[q];  // what the pass booked: select(ruptured, ec_smax, 0)
         const auto it = birth_.find(k);
         e.age = it == birth_.end() ? nan : static_cast<double>(at.step - it->second) * at.dt;
         if (it != birth_.end()) birth_.erase(it);
       } else if (ev == PairRecord::kFormed) {
         // the evaluator's test for a bridge formed apart is overlap < 0, i.e. gap > 0
         e.kind = distance && e.gap > 0.0 ? BridgeEventKind::form_distance : BridgeEventKind::form_contact;
-        e.energy = booked ? rec.e_bf[q] : 0.0;
+        e.energy = booked && !rec.e_bf.empty() ? rec.e_bf[q] : 0.0;  // e_bf kept when bridges form apart
         e.age = 0.0;
         birth_[k] = at.step;
       } else {
