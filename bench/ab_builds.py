@@ -8,6 +8,10 @@ and the state hashes of A and B (equal when a change must not alter the trajecto
 
   bench/ab_builds.py OLD/wetdem_bench NEW/wetdem_bench [--rounds 7] [--steps 3000]
                      [--scenario cell --scenario cell_dry] [--scale 1] [--threads 1]
+                     [--b-set key=value ...] [--a-set key=value ...]
+
+--a-set / --b-set give A or B config overrides (wetdem_bench's key=value arguments): the same
+binary twice with `--b-set output.dissipation=true` measures what an output costs.
 """
 import argparse
 import re
@@ -16,8 +20,8 @@ import subprocess
 import sys
 
 
-def run(binary, scenario, scale, steps, threads):
-    out = subprocess.run([binary, scenario, str(scale), str(steps), str(threads)], check=True,
+def run(binary, scenario, scale, steps, threads, sets=()):
+    out = subprocess.run([binary, scenario, str(scale), str(steps), str(threads)] + list(sets), check=True,
                          capture_output=True, text=True).stdout
     vals = {"step": float(re.search(r"ns/particle-step=([0-9.]+)", out).group(1))}
     for name, ms in re.findall(r" ([a-z_]+)=([0-9.]+)ms", out):
@@ -34,6 +38,8 @@ def main():
     ap.add_argument("--scale", type=float, default=1.0)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--scenario", action="append")
+    ap.add_argument("--a-set", action="append", default=[])
+    ap.add_argument("--b-set", action="append", default=[])
     args = ap.parse_args()
     scenarios = args.scenario or ["cell", "cell_dry"]
     ok = True
@@ -41,8 +47,8 @@ def main():
         ratios, hashes = {}, set()
         a_abs, b_abs = [], []
         for _ in range(args.rounds):
-            va, ha = run(args.a, sc, args.scale, args.steps, args.threads)
-            vb, hb = run(args.b, sc, args.scale, args.steps, args.threads)
+            va, ha = run(args.a, sc, args.scale, args.steps, args.threads, args.a_set)
+            vb, hb = run(args.b, sc, args.scale, args.steps, args.threads, args.b_set)
             hashes.add((ha, hb))
             a_abs.append(va["step"])
             b_abs.append(vb["step"])

@@ -411,6 +411,18 @@ py::dict particles_dict(PySimulation& self, const py::handle& owner) {
   d["fx"] = view(p.fx, n, owner);
   d["fy"] = view(p.fy, n, owner);
   d["torque"] = view(p.tq, n, owner);
+  // output.dissipation: each particle's share of the losses (kept by id: read-only copies in
+  // the views' particle order)
+  const LossShares& sh = self.sim().loss_shares();
+  const std::vector<double> now = sh.on ? self.sim().loss_shares_now() : std::vector<double>{};
+  if (sh.on)
+    for (std::size_t c = 0; c < LossShares::kChannels; ++c) {
+      py::array_t<double> a(static_cast<py::ssize_t>(n));
+      for (std::size_t k = 0; k < n; ++k)
+        a.mutable_at(static_cast<py::ssize_t>(k)) = now[LossShares::kChannels * static_cast<std::size_t>(p.id[k]) + c];
+      a.attr("flags").attr("writeable") = false;
+      d[LossShares::kNames[c]] = a;
+    }
   return d;
 }
 
@@ -450,6 +462,16 @@ py::dict contacts_dict(PySimulation& self) {
   d["dy"] = dy;
   d["contact"] = contact;
   d["bridge"] = bridge;
+  if (s.loss_shares().on) {  // output.dissipation: each contact's own losses since it formed
+    const auto own = own_loss_arrays(s.pairs());
+    for (std::size_t c = 0; c < LossShares::kOwnChannels; ++c) {
+      py::array_t<double> a(n);
+      for (py::ssize_t k = 0; k < n; ++k)
+        a.mutable_at(k) = (*own[c])[static_cast<std::size_t>(recs[static_cast<std::size_t>(k)].q)];
+      a.attr("flags").attr("writeable") = false;
+      d[LossShares::kNames[c]] = a;
+    }
+  }
   return d;
 }
 
@@ -588,7 +610,9 @@ way and is raised again from run().)doc")
       .def_property_readonly(
           "particles", [](py::object self) { return particles_dict(self.cast<PySimulation&>(), self); },
           "dict of NumPy views over the particle arrays (x, y, vx, vy, omega writeable, d, m, id, "
-          "group, wall, fx, fy, torque read-only), no copies; valid until the next step(). A write is "
+          "group, wall, fx, fy, torque read-only), no copies; with output.dissipation also d_damp_n, d_damp_t, "
+          "d_slip, d_bb (each particle's share of the losses; read-only copies); valid until the next step(). A write "
+          "is "
           "checked at the next use (or sync()) and undone with InputError when refused")
       .def("_buffer_addresses",
            [](PySimulation& s) {
@@ -614,7 +638,8 @@ way and is raised again from run().)doc")
       .def_property_readonly(
           "contacts", &contacts_dict,
           "the touching or bridged pairs now: dict of arrays i, j (particle indices), id_i, id_j, fn, "
-          "ft, fcap, S (surface separation), dx, dy, contact, bridge")
+          "ft, fcap, S (surface separation), dx, dy, contact, bridge; with output.dissipation also d_damp_n, "
+          "d_damp_t, d_slip (each contact's own losses since it formed)")
       .def_property_readonly(
           "ledger", [](PySimulation& s) { return ledger_dict(s.sim().ledger()); },
           "cumulative energy ledger (timeseries.csv names)")

@@ -155,6 +155,11 @@ std::vector<KeyDef> base_keys() {
                      "data encoding of the .vtp snapshots: ascii text (default), or base64 (VTK inline binary: exact "
                      "bits, about 25% smaller and much faster to read for large packs)"));
   r.push_back(boolean("output.progress", true, "progress lines on the terminal (also --quiet)"));
+  r.push_back(boolean("output.dissipation", false,
+                      "each particle's share of every loss (half of each pair's, per ledger channel, cumulative "
+                      "from the run's start: d_damp_n, d_damp_t, d_slip, d_bb in final_state.csv, the snapshots "
+                      "and the Python views) and each current contact's own losses in the contact tables "
+                      "(docs/outputs.md)"));
   // [neighbor]
   r.push_back(
       real("neighbor.skin", 0.3, 0.0, 10.0, true, false, "d̄", "Verlet skin: rebuild after a particle moved skin/2"));

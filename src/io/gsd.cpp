@@ -157,6 +157,12 @@ std::vector<Chunk> frame_chunks(const SnapshotFrame& f, const std::string& path)
   c.push_back(chunk("log/wetdem/box_origin", f64, 2, 1, std::vector<double>{cx, cy}));
   for (const auto& o : f.observables)
     c.push_back(chunk("log/wetdem/" + o.name, f64, 1, 1, std::vector<double>{o.value}));
+  if (f.data.losses)  // output.dissipation: the particles' shares of the losses, in id order
+    for (std::size_t l = 0; l < kLossColumns.size(); ++l) {
+      std::vector<double> v(n);
+      for (std::size_t k = 0; k < n; ++k) v[static_cast<std::size_t>(p.id[k])] = f.data.loss[l][k];
+      c.push_back(chunk(std::string("log/particles/") + kLossColumns[l], f64, n, 1, v));
+    }
   return c;
 }
 

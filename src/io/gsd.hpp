@@ -20,6 +20,8 @@
 //   log/wetdem/<name>         double       the frame's observables (SnapshotFrame::observables:
 //                                          the ledger and stored energies, timeseries.csv's
 //                                          energy columns, same names and values)
+//   log/particles/d_damp_n, d_damp_t, d_slip, d_bb   double[N]   output.dissipation: each
+//                                          particle's share of the losses (docs/outputs.md)
 // The box is the periodic extent along a periodic direction and the particles' bounding
 // box (with their radii) along a walled one, as in trajectory.h5.
 //

@@ -118,6 +118,7 @@ constexpr const char* kTime = "tau_c";
 constexpr const char* kVelocity = "d_bar tau_c-1";
 constexpr const char* kForce = "m_bar d_bar tau_c-2";
 constexpr const char* kSpin = "tau_c-1";
+constexpr const char* kEnergy = "m_bar d_bar+2 tau_c-2";
 
 /// The unit string of a timeseries.csv unit word (docs/outputs.md); empty: dimensionless.
 std::string unit_string(const std::string& word) {
@@ -166,7 +167,8 @@ struct H5mdWriter::Impl {
   bool created = false;  ///< the layout exists (made at the first frame of a new file)
   std::int64_t frames = 0;
   hid_t step = -1, time = -1, pos = -1, vel = -1, force = -1, spin = -1, edges = -1, offset = -1;
-  std::vector<hid_t> obs;  ///< /observables/NAME/value, in the order of the frames' observables
+  std::vector<hid_t> loss;  ///< output.dissipation: /particles/all/d_damp_n ... (kLossColumns), else empty
+  std::vector<hid_t> obs;   ///< /observables/NAME/value, in the order of the frames' observables
   std::vector<std::string> obs_names;
   dev_t dev = 0;  ///< the file written (device, inode): it must still be the one at `path`
   ino_t ino = 0;
@@ -252,6 +254,8 @@ struct H5mdWriter::Impl {
     element(all, "velocity", {n, 2}, kVelocity);
     element(all, "force", {n, 2}, kForce);
     element(all, "spin", {n}, kSpin);
+    if (f.data.losses)
+      for (const char* name : kLossColumns) element(all, name, {n}, kEnergy);
     // the box moves with the walls (and the Lees–Edwards servo): edges and the lower
     // corner (offset, not an H5MD element: positions are offset + [0, edges)) per frame
     const hid_t box2 = H5Gopen2(all, "box", H5P_DEFAULT);
@@ -270,7 +274,22 @@ struct H5mdWriter::Impl {
       H5Gclose(og);
     }
     open_series();
+    open_losses(f);
     created = true;
+  }
+
+  /// output.dissipation: the datasets of the losses' shares (a file without them, a run
+  /// without the output: none).
+  void open_losses(const SnapshotFrame& f) {
+    if (!f.data.losses) return;
+    for (const char* name : kLossColumns) {
+      const hid_t d = H5Dopen2(file, (std::string("/particles/all/") + name + "/value").c_str(), H5P_DEFAULT);
+      if (d < 0)
+        throw RuntimeError(fmt::format(
+            "{}: not the H5MD trajectory of this run ({} is missing); remove it to start it again", path, name));
+      cut(d, frames);
+      loss.push_back(d);
+    }
   }
 
   /// The observables' datasets, opened at the first frame written (a resumed file: cut
@@ -296,6 +315,8 @@ struct H5mdWriter::Impl {
       }
     for (hid_t d : obs) H5Dclose(d);
     obs.clear();
+    for (hid_t d : loss) H5Dclose(d);
+    loss.clear();
     obs_names.clear();
   }
 };
@@ -345,6 +366,7 @@ void H5mdWriter::write(const SnapshotFrame& f) {
   if (m.file < 0) return;
   if (!m.created) m.create_layout(f);
   if (m.obs.size() != f.observables.size()) m.open_observables(f);
+  if (f.data.losses && m.loss.empty()) m.open_losses(f);
   const Particles& p = f.p;
   const std::size_t n = p.size();
   std::vector<double> pos(2 * n), vel(2 * n), force(2 * n), spin(n);
@@ -369,6 +391,11 @@ void H5mdWriter::write(const SnapshotFrame& f) {
   append(m.vel, H5T_NATIVE_DOUBLE, m.frames, vel.data(), m.path);
   append(m.force, H5T_NATIVE_DOUBLE, m.frames, force.data(), m.path);
   append(m.spin, H5T_NATIVE_DOUBLE, m.frames, spin.data(), m.path);
+  for (std::size_t c = 0; c < m.loss.size(); ++c) {
+    std::vector<double> v(n);
+    for (std::size_t k = 0; k < n; ++k) v[static_cast<std::size_t>(p.id[k])] = f.data.loss[c][k];
+    append(m.loss[c], H5T_NATIVE_DOUBLE, m.frames, v.data(), m.path);
+  }
   const FrameBox b = frame_box(p, f.dom);
   const double edges[2] = {b.xhi - b.xlo, b.yhi - b.ylo}, offset[2] = {b.xlo, b.ylo};
   append(m.edges, H5T_NATIVE_DOUBLE, m.frames, edges, m.path);

@@ -14,6 +14,8 @@
 //   /particles/all/force           step, time, value [T][N][2] (the last force pass)
 //   /particles/all/spin            step, time, value [T][N] (ω, counter-clockwise)
 //   /particles/all/id, species, diameter   fixed [N]: id, group (0 system, 1 fixed, 2 driven), d
+//   /particles/all/d_damp_n, d_damp_t, d_slip, d_bb   output.dissipation: step, time, value [T][N]
+//                                  (each particle's share of the losses, docs/outputs.md)
 //   /observables/NAME              step, time, value [T]: the ledger and stored energies
 //                                  (timeseries.csv's energy columns, same names)
 // Every `value` with a dimension, every `time` and `diameter` carry a `unit` attribute

@@ -189,6 +189,9 @@ std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding) {
                          }),
              b);
   data_array(s, "Float64", "torque", 1, scalar(p.tq), b);
+  if (d.losses)
+    for (std::size_t c = 0; c < kLossColumns.size(); ++c)
+      data_array(s, "Float64", kLossColumns[c], 1, scalar(d.loss[c]), b);
   s += "      </PointData>\n      <Verts>\n";
   data_array(s, "Int64", "connectivity", 1,
              per<I64>(n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(k)); }), b);
@@ -249,6 +252,9 @@ std::string contacts_vtp(const SnapshotFrame& f, const std::string& encoding) {
   data_array(s, "Int32", "bridge", 1, iedge([](const auto& x) { return x.bridge ? 1 : 0; }), b);
   data_array(s, "Int32", "id_i", 1, iedge([&](const auto& x) { return p.id[static_cast<std::size_t>(x.i)]; }), b);
   data_array(s, "Int32", "id_j", 1, iedge([&](const auto& x) { return p.id[static_cast<std::size_t>(x.j)]; }), b);
+  if (d.losses)
+    for (std::size_t c = 0; c < 3; ++c)
+      data_array(s, "Float64", kLossColumns[c], 1, edge([c](const auto& x) { return x.loss[c]; }), b);
   s += "      </CellData>\n      <Lines>\n";
   data_array(s, "Int64", "connectivity", 1,
              per<I64>(m, 2,
@@ -306,17 +312,36 @@ std::string lammps_box(const Particles& p, const Domain& dom) {
 
 const char* const contacts_csv_header = "id_i,id_j,x,y,nx,ny,fn,ft,fcap,fx,fy,overlap,S,contact,bridge\n";
 
+namespace {
+/// The names of the contacts' own losses (kLossColumns but d_bb), each preceded by `sep`;
+/// empty when off.
+std::string loss_names(const SnapshotData& d, char sep) {
+  std::string s;
+  if (d.losses)
+    for (std::size_t c = 0; c < 3; ++c) (s += sep) += kLossColumns[c];
+  return s;
+}
+/// An edge's own losses, each preceded by `sep`; empty when off.
+std::string loss_values(const SnapshotData& d, const SnapshotData::Edge& e, char sep) {
+  std::string s;
+  if (d.losses)
+    for (double v : e.loss) (s += sep) += fmt::format("{}", v);
+  return s;
+}
+}  // namespace
+
 std::string contacts_csv(const SnapshotFrame& f) {
   std::string s = contacts_csv_header;
+  if (f.data.losses) s.insert(s.size() - 1, loss_names(f.data, ','));
   for (const auto& e : f.data.edges) {
     const ContactGeom g = contact_geom(f.p, e);
     // the total pair force on i: normal (repulsive) minus the bridge's attraction along n,
     // tangential along t
     const double fnet = e.fn - e.fcap;
     const double fx = fnet * g.nx - e.ft * g.ny, fy = fnet * g.ny + e.ft * g.nx;
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", f.p.id[static_cast<std::size_t>(e.i)],
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}{}\n", f.p.id[static_cast<std::size_t>(e.i)],
                      f.p.id[static_cast<std::size_t>(e.j)], g.x, g.y, g.nx, g.ny, e.fn, e.ft, e.fcap, fx, fy, e.overlap,
-                     -e.overlap, e.contact ? 1 : 0, e.bridge ? 1 : 0);
+                     -e.overlap, e.contact ? 1 : 0, e.bridge ? 1 : 0, loss_values(f.data, e, ','));
   }
   return s;
 }
@@ -325,12 +350,12 @@ std::string contacts_dump_local(const SnapshotFrame& f) {
   std::string s = fmt::format("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF BONDS\n{}\n", f.step, f.data.edges.size());
   s += lammps_box(f.p, f.dom);
   // ids as in dump.lammpstrj (id + 1): map batom1/batom2 to Particle Identifiers.1/.2 in OVITO
-  s += "ITEM: BONDS batom1 batom2 btype fn ft fcap overlap S contact bridge cx cy\n";
+  s += "ITEM: BONDS batom1 batom2 btype fn ft fcap overlap S contact bridge cx cy" + loss_names(f.data, ' ') + "\n";
   for (const auto& e : f.data.edges) {
     const ContactGeom g = contact_geom(f.p, e);
-    s += fmt::format("{} {} {} {} {} {} {} {} {} {} {} {}\n", f.p.id[static_cast<std::size_t>(e.i)] + 1,
+    s += fmt::format("{} {} {} {} {} {} {} {} {} {} {} {}{}\n", f.p.id[static_cast<std::size_t>(e.i)] + 1,
                      f.p.id[static_cast<std::size_t>(e.j)] + 1, e.contact ? 1 : 2, e.fn, e.ft, e.fcap, e.overlap,
-                     -e.overlap, e.contact ? 1 : 0, e.bridge ? 1 : 0, g.x, g.y);
+                     -e.overlap, e.contact ? 1 : 0, e.bridge ? 1 : 0, g.x, g.y, loss_values(f.data, e, ' '));
   }
   return s;
 }
@@ -340,12 +365,19 @@ std::string lammps_dump(const SnapshotFrame& f) {
   const SnapshotData& d = f.data;
   std::string s =
       fmt::format("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", f.step, p.size()) + lammps_box(p, f.dom);
-  s += "ITEM: ATOMS id type x y z vx vy vz radius omegaz fn_total fn_norm n_contacts n_bridges d2min fx fy fz tqz\n";
-  for (std::size_t k = 0; k < p.size(); ++k)
-    s += fmt::format("{} {} {} {} 0 {} {} 0 {} {} {} {} {} {} {} {} {} 0 {}\n", p.id[k] + 1,
+  s += "ITEM: ATOMS id type x y z vx vy vz radius omegaz fn_total fn_norm n_contacts n_bridges d2min fx fy fz tqz";
+  if (d.losses)
+    for (const char* n : kLossColumns) (s += ' ') += n;
+  s += '\n';
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    s += fmt::format("{} {} {} {} 0 {} {} 0 {} {} {} {} {} {} {} {} {} 0 {}", p.id[k] + 1,
                      static_cast<int>(p.group[k]) + 1, p.x[k], p.y[k], p.vx[k], p.vy[k], 0.5 * p.d[k], p.omega[k],
                      d.fn_total[k], d.fn_norm[k], d.n_contacts[k], d.n_bridges[k], num(d.d2min[k]), p.fx[k], p.fy[k],
                      p.tq[k]);
+    if (d.losses)
+      for (const auto& v : d.loss) s += fmt::format(" {}", v[k]);
+    s += '\n';
+  }
   return s;
 }
 

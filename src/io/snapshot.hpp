@@ -19,10 +19,14 @@
 //       format "lammps"/"both": OVITO's Load trajectory modifier reads it as bonds
 //       (force chains), one file per snapshot so that a resumed run never repeats a frame.
 // Per-particle forces and torques (force, torque) are in the .vtp and the dump.
+// output.dissipation: the particles' shares of the losses (kLossColumns) in the particles'
+// .vtp, the dump, trajectory.h5 and trajectory.gsd; each contact's own losses in the
+// contacts' .vtp, .csv and .dump (docs/outputs.md).
 // output.vtk_encoding: "ascii" (default, the text wetdem always wrote) or "base64" (VTK inline
 // binary: exact bits, about 25% smaller, much faster to read for large packs).
 // Every snapshot file is written atomically; the index and the dump are streams whose
 // lengths the checkpoint records, so a resumed run continues them without duplicates.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -35,6 +39,11 @@
 
 namespace wetdem {
 
+/// The columns of the losses (output.dissipation, diag/dissipation.hpp): per particle its
+/// cumulative share of each channel, per contact its own losses since it formed (the first
+/// three: a rupture ends a bridge, no current contact has one).
+inline constexpr std::array<const char*, 4> kLossColumns = {"d_damp_n", "d_damp_t", "d_slip", "d_bb"};
+
 /// Per-particle and per-contact quantities of a snapshot (also used by tests).
 struct SnapshotData {
   std::vector<double> fn_total, fn_norm, d2min;
@@ -44,8 +53,13 @@ struct SnapshotData {
     double fn, ft, fcap;
     bool contact, bridge;
     double dx = 0, dy = 0, overlap = 0;  ///< r_i − r_j (minimum image), (di + dj)/2 − r
+    std::array<double, 3> loss{};        ///< output.dissipation: the pair's own losses (kLossColumns[0..2])
   };
   std::vector<Edge> edges;
+  /// output.dissipation: the particles' shares of the losses, loss[c][k] for particle index
+  /// k (kLossColumns); `losses` false (and loss empty) when off: no such columns written.
+  bool losses = false;
+  std::array<std::vector<double>, 4> loss;
 };
 /// From the touching or bridged pairs (the contact table, contact/contact_table.hpp, as
 /// edges: sim/snapshot_frame.cpp) and the last D²min per particle index (empty: none yet).

@@ -3,6 +3,7 @@
 #include "core/parallel.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -14,10 +15,18 @@
 
 namespace wetdem {
 
+std::array<std::vector<double>*, 3> own_loss_arrays(PairList& pl) {
+  return {&pl.own_damp_n, &pl.own_damp_t, &pl.own_slip};
+}
+std::array<const std::vector<double>*, 3> own_loss_arrays(const PairList& pl) {
+  return {&pl.own_damp_n, &pl.own_damp_t, &pl.own_slip};
+}
+
 void PairList::clear() {
   for (auto* v : {&i, &j}) v->clear();
   for (auto* v : {&dsum_half, &m_red, &cap_d, &cap_f0, &cap_k, &s_max, &ec_smax, &xi, &fdn, &fdt}) v->clear();
   flags.clear();
+  for (auto* v : {&own_damp_n, &own_damp_t, &own_slip}) v->clear();
   block_pair_begin.clear();
   spill_slot.clear();
   spill_order.clear();
@@ -112,6 +121,7 @@ struct OldState {
   std::int64_t key;
   double xi, fdn, fdt;
   std::uint8_t flags;
+  double own[3];  ///< PairList::own_* (zero unless own_losses)
 };
 
 inline std::int64_t pair_key(std::int32_t a, std::int32_t b) {
@@ -124,9 +134,15 @@ std::vector<OldState> remember_history(const Particles& p, const PairList& pl) {
   std::vector<OldState> carried;
   for (std::size_t q = 0; q < pl.size(); ++q) {
     const std::uint8_t f = pl.flags[q];
-    if (f & (pairflag::contact | pairflag::bridge))
-      carried.push_back({pair_key(p.id[pl.i[q]], p.id[pl.j[q]]), pl.xi[q], pl.fdn[q], pl.fdt[q],
-                         static_cast<std::uint8_t>(f & (pairflag::contact | pairflag::bridge))});
+    if (!(f & (pairflag::contact | pairflag::bridge))) continue;
+    carried.push_back({pair_key(p.id[pl.i[q]], p.id[pl.j[q]]),
+                       pl.xi[q],
+                       pl.fdn[q],
+                       pl.fdt[q],
+                       static_cast<std::uint8_t>(f & (pairflag::contact | pairflag::bridge)),
+                       {0.0, 0.0, 0.0}});
+    if (pl.own_losses)
+      for (int c = 0; c < 3; ++c) carried.back().own[c] = (*own_loss_arrays(pl)[c])[q];
   }
   return carried;
 }
@@ -259,6 +275,8 @@ void set_pair_constants(const Particles& p, PairList& nl) {
   for (auto* v : {&nl.cap_d, &nl.cap_f0, &nl.cap_k, &nl.s_max, &nl.ec_smax, &nl.xi, &nl.fdn, &nl.fdt})
     v->assign(np, 0.0);
   nl.flags.assign(np, 0);
+  if (nl.own_losses)
+    for (auto* v : own_loss_arrays(nl)) v->assign(np, 0.0);
   for (std::size_t q = 0; q < np; ++q) {
     const std::int32_t a = nl.i[q], b = nl.j[q];
     nl.dsum_half[q] = 0.5 * (p.d[a] + p.d[b]);
@@ -289,6 +307,8 @@ void carry_history(const Particles& p, std::vector<OldState>& carried, PairList&
       nl.fdn[q] = c.fdn;
       nl.fdt[q] = c.fdt;
       nl.flags[q] |= c.flags;
+      if (nl.own_losses)
+        for (int k = 0; k < 3; ++k) (*own_loss_arrays(nl)[k])[q] = c.own[k];
     } else {
       ++lost;
     }
@@ -345,6 +365,7 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, double reach, PairL
   for (std::size_t k = 0; k < n; ++k) cell_id[k] = grid.cell_of(p.x[k], p.y[k]);
   sort_by_cell(p, cell_id, perm);
   PairList nl;
+  nl.own_losses = pl.own_losses;
   list_rows(p, dom, grid, cell_id, extra, nl);
   set_pair_constants(p, nl);
   carry_history(p, carried, nl);

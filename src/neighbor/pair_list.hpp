@@ -19,6 +19,7 @@
 // contribution to a j outside the block goes to a spill slot and is added afterwards, in pair order. The sum seen by
 // every particle therefore has one fixed order, whatever the number of threads: 1 and N threads give bit-identical
 // trajectories.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -50,6 +51,12 @@ struct PairList {
   std::vector<double> fdn;  ///< normal dashpot force of the last step
   std::vector<double> fdt;  ///< tangential dashpot force of the last step
   std::vector<std::uint8_t> flags;
+  /// output.dissipation (diag/dissipation.hpp): each pair's own losses since it began to
+  /// interact, per channel (normal and tangential dashpot, Coulomb slip; a rupture ends the
+  /// interaction, so it has none), carried at rebuilds with the history; empty unless
+  /// `own_losses`, which the builder keeps.
+  bool own_losses = false;
+  std::vector<double> own_damp_n, own_damp_t, own_slip;
 
   // deterministic block scatter
   std::vector<std::int32_t> block_pair_begin;   ///< size n_blocks + 1
@@ -64,6 +71,10 @@ struct PairList {
   std::size_t n_blocks() const { return block_pair_begin.empty() ? 0 : block_pair_begin.size() - 1; }
   void clear();
 };
+
+/// PairList::own_damp_n, own_damp_t, own_slip, in that order.
+std::array<std::vector<double>*, 3> own_loss_arrays(PairList& pl);
+std::array<const std::vector<double>*, 3> own_loss_arrays(const PairList& pl);
 
 /// What the rebuild check compares: the positions against those of the last build
 /// (rx, ry), each particle allowed a displacement² up to `lim`. `always`: rebuild whatever

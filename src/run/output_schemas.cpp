@@ -341,6 +341,20 @@ Column<PR> pc(std::string name, std::string unit, std::string meaning, F get) {
   return computed<PR>(std::move(name), std::move(unit), std::move(meaning), "", get);
 }
 
+/// The particle's share of a loss channel (diag/dissipation.hpp), output.dissipation only.
+Column<PR> share(std::size_t c, const std::string& what, const std::string& ledger) {
+  return needing(computed<PR>(LossShares::kNames[c], "energy",
+                              "the particle's share of the " + what +
+                                  " since the run's start; Σ over all particles "
+                                  "(walls included) = `" +
+                                  ledger + "` of timeseries.csv",
+                              "Σ over the steps and the particle's pairs of half the pair's loss",
+                              [c](const PR& r) {
+                                return (*r.shares)[LossShares::kChannels * static_cast<std::size_t>(r.p->id[r.k]) + c];
+                              }),
+                 kDissipation, "runs with `output.dissipation = true`");
+}
+
 Schema<PR> make_final_state() {
   return Schema<PR>("final_state.csv",
                     {
@@ -354,6 +368,10 @@ Schema<PR> make_final_state() {
                         pc("d", "d̄", "diameter", [](const PR& r) { return r.p->d[r.k]; }),
                         pc("group", "–", "`system`, `fixed` or `driven`",
                            [](const PR& r) { return std::string(group_name(r.p->group[r.k])); }),
+                        share(0, "normal dashpot loss", "e_damp_n"),
+                        share(1, "tangential dashpot loss", "e_damp_t"),
+                        share(2, "Coulomb slip loss (with the spring's turn terms)", "e_slip"),
+                        share(3, "bridge rupture loss E_c(S_max)", "e_bb"),
                     });
 }
 
@@ -380,6 +398,7 @@ unsigned capabilities(const Simulation& sim) {
   if (std::isfinite(sim.scenario().fill_sample(probe, sim.domain()))) c |= kStressArea;
   if (std::isfinite(sim.scenario().driven_work())) c |= kDrivenWork;
   if (!sim.domain().periodic()) c |= kD2min;
+  if (sim.loss_shares().on) c |= kDissipation;
   return c;
 }
 
@@ -408,13 +427,13 @@ const Schema<ParticleRow>& final_state_schema() {
   return s;
 }
 
-std::string final_state_csv(const Particles& p) {
+std::string final_state_csv(const Particles& p, const std::vector<double>* shares) {
   std::vector<std::size_t> order(p.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
-  const auto& s = final_state_schema();
+  const auto s = final_state_schema().subset(shares ? kDissipation : 0u);
   std::string out = s.header();
-  for (std::size_t k : order) out += s.row(ParticleRow{&p, k});
+  for (std::size_t k : order) out += s.row(ParticleRow{&p, k, shares});
   return out;
 }
 

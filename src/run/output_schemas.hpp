@@ -6,6 +6,7 @@
 #include <string>
 
 #include "diag/cycle_stats.hpp"
+#include "diag/dissipation.hpp"
 #include "diag/energy.hpp"
 #include "diag/phase.hpp"
 #include "run/schema.hpp"
@@ -30,21 +31,24 @@ struct TimeseriesRow {
   TimeseriesRow(const Simulation& s, const Sample& smp);
 };
 
-/// One particle of final_state.csv: slot k of p.
+/// One particle of final_state.csv: slot k of p (`shares`: output.dissipation, the
+/// particles' shares as LossShares::share_now gives them, else null).
 struct ParticleRow {
   const Particles* p = nullptr;
   std::size_t k = 0;
+  const std::vector<double>* shares = nullptr;
 };
 
 /// What a run has that some columns need (Column::needs): its files have only the
 /// columns of its capabilities, none that is NaN by construction.
 enum Capability : unsigned {
-  kWalls = 1u << 0,       ///< walls (p1, p2, p_cf, gap, the wall columns)
-  kShearBox = 1u << 1,    ///< a sheared periodic box (strain, shear_rate, mu_eff, ...)
-  kStressArea = 1u << 2,  ///< an area for the stress tensor (p_stress, sxx, sxy, syy)
-  kDrivenWork = 1u << 3,  ///< the work of the driven particles is measured (driven_work)
-  kD2min = 1u << 4,       ///< D²min, measured in open coordinates only (cycles.csv d2min_mean)
-  kAllCapabilities = kWalls | kShearBox | kStressArea | kDrivenWork | kD2min,
+  kWalls = 1u << 0,        ///< walls (p1, p2, p_cf, gap, the wall columns)
+  kShearBox = 1u << 1,     ///< a sheared periodic box (strain, shear_rate, mu_eff, ...)
+  kStressArea = 1u << 2,   ///< an area for the stress tensor (p_stress, sxx, sxy, syy)
+  kDrivenWork = 1u << 3,   ///< the work of the driven particles is measured (driven_work)
+  kD2min = 1u << 4,        ///< D²min, measured in open coordinates only (cycles.csv d2min_mean)
+  kDissipation = 1u << 5,  ///< output.dissipation: the losses' shares (final_state.csv d_damp_n ...)
+  kAllCapabilities = kWalls | kShearBox | kStressArea | kDrivenWork | kD2min | kDissipation,
 };
 /// The capabilities of the run's scenario (fixed for the run: its state does not change them).
 unsigned capabilities(const Simulation& sim);
@@ -58,8 +62,9 @@ const Schema<CycleRow>& cycles_schema();
 const Schema<BinRow>& alpha_bins_schema();
 const Schema<ParticleRow>& final_state_schema();
 
-/// final_state.csv: every particle, rows sorted by id.
-std::string final_state_csv(const Particles& p);
+/// final_state.csv: every particle, rows sorted by id; with the losses' shares when
+/// `shares` is given (output.dissipation).
+std::string final_state_csv(const Particles& p, const std::vector<double>* shares = nullptr);
 
 /// The column tables of docs/outputs.md, each between its marker comments
 /// (`<!-- BEGIN GENERATED COLUMNS: FILE -->` ... `<!-- END GENERATED COLUMNS: FILE -->`);

@@ -288,7 +288,7 @@ JsonDoc units_of_files(const Simulation& sim) {
     add(cycles_schema().subset(caps));
     add(alpha_bins_schema());
   }
-  add(final_state_schema());
+  add(final_state_schema().subset(caps));
   return u;
 }
 

@@ -212,6 +212,34 @@ struct CheckpointIO {
     w.field("x0", s.d2_.x0);
     w.field("y0", s.d2_.y0);
     w.field("last", s.d2_last_);
+    if (s.shares_.on) save_shares(w, s.shares_, s.pl_);
+  }
+
+  /// output.dissipation (diag/dissipation.hpp): the shares by id and each pair's own losses,
+  /// a last section written only when on (a checkpoint without it is the one of before).
+  static void save_shares(io::FieldWriter& w, const LossShares& sh, const PairList& pl) {
+    w.section("dissipation");
+    w.field("flushed", sh.flushed);
+    const auto own = own_loss_arrays(pl);
+    for (std::size_t c = 0; c < LossShares::kOwnChannels; ++c)
+      w.field(std::string("own_") + LossShares::kNames[c], *own[c]);
+  }
+
+  static constexpr std::size_t kAnySize = static_cast<std::size_t>(-1);
+  /// The section of save_shares, when the checkpoint has one (false: none), checked against
+  /// `n_ids` particle ids (kAnySize: not checked) and `n_pairs` pairs.
+  static bool load_shares(io::FieldReader& r, LossShares& sh, std::array<std::vector<double>, 3>& own,
+                          std::size_t n_ids, std::size_t n_pairs) {
+    if (r.raw().left() == 0) return false;
+    r.section("dissipation");
+    r.field("flushed", sh.flushed);
+    for (std::size_t c = 0; c < LossShares::kOwnChannels; ++c)
+      r.field(std::string("own_") + LossShares::kNames[c], own[c]);
+    bool bad = sh.flushed.size() % LossShares::kChannels != 0 || (n_ids != kAnySize && sh.n_ids() != n_ids);
+    for (const auto& v : own) bad = bad || v.size() != n_pairs;
+    if (bad) throw InputError("checkpoint: inconsistent dissipation arrays (corrupted)");
+    sh.on = true;
+    return true;
   }
 
   /// The particle arrays (after the step counters), checked for consistency.
@@ -323,6 +351,15 @@ struct CheckpointIO {
     r.field("x0", d2.x0);
     r.field("y0", d2.y0);
     r.field("last", d2last);
+    LossShares shares;
+    std::array<std::vector<double>, 3> own;
+    const bool has_shares =
+        load_shares(r, shares, own, !new_run && s.shares_.on ? s.shares_.n_ids() : kAnySize, l.size());
+    if (!new_run && has_shares != s.shares_.on)
+      throw InputError(
+          fmt::format("checkpoint: it was written with output.dissipation = {}, the run's config has {}: "
+                      "it belongs to another run",
+                      has_shares, s.shares_.on));
     if (r.raw().left() != 0) throw InputError("checkpoint: unexpected data after the state (corrupted)");
     if (rx.size() != n || ry.size() != n || d2.x0.size() != d2.y0.size())
       throw InputError("checkpoint: inconsistent array sizes (corrupted)");
@@ -355,6 +392,12 @@ struct CheckpointIO {
     s.rng_.set_state({rngv[0], rngv[1], rngv[2], rngv[3]});
     s.d2_ = std::move(d2);
     s.d2_last_ = std::move(d2last);
+    if (has_shares) {
+      s.shares_ = std::move(shares);
+      s.pl_.own_losses = true;
+      const auto dst = own_loss_arrays(s.pl_);
+      for (std::size_t c = 0; c < LossShares::kOwnChannels; ++c) *dst[c] = std::move(own[c]);
+    }
     s.scratch_.resize(s.pl_);
   }
 };

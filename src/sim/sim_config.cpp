@@ -136,6 +136,7 @@ SimConfig resolve(const config::Tree& t) {
   c.gsd = t.get_bool("output.gsd");
   c.final_snapshot = t.get_bool("output.final_snapshot");
   c.progress = t.get_bool("output.progress");
+  c.dissipation = t.get_bool("output.dissipation");
   c.skin = t.get_real("neighbor.skin");
   c.sort = t.get_bool("neighbor.sort");
   c.checkpoint_every = t.get_int("checkpoint.every");

@@ -47,6 +47,7 @@ struct SimConfig {
   bool gsd = false;                    ///< output.gsd: OUT/trajectory.gsd
   bool final_snapshot = true;
   bool progress = true;
+  bool dissipation = false;  ///< output.dissipation: per-particle shares of the losses (diag/dissipation.hpp)
   // [neighbor]
   double skin = 0.3;
   bool sort = true;

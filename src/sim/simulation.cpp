@@ -119,6 +119,10 @@ void Simulation::setup() {
   for (std::size_t s = 0; s < ids.size(); ++s)
     slot_of_id_[static_cast<std::size_t>(ids[s])] = static_cast<std::int32_t>(s);
 
+  if (cfg_.dissipation) {  // each pair's losses kept by the pass, shared out after it (diag/dissipation.hpp)
+    fp_.record_losses = true;
+    shares_.enable(p_.size() ? static_cast<std::size_t>(maxid) + 1 : 0, pl_);
+  }
   rebuild();
   initial_forces();
   stored0_ = stored();
@@ -142,6 +146,7 @@ void Simulation::state_changed() {
   const std::vector<double> xi = pl_.xi;
   initial_forces();
   pl_.xi = xi;
+  if (shares_.on) shares_.settle(p_, pl_);  // pairs the new state parted keep their losses
 }
 
 bool Simulation::want_sample(std::int64_t step) const {
@@ -182,6 +187,7 @@ std::string Simulation::start_as_new_run() {
   d2_last_.clear();
   rng_ = Rng(cfg_.seed);
   nb_.stats() = NeighborBuilder::Stats{};
+  shares_.reset(pl_);
   // the bridge reach of the loaded particles (a scenario that builds its own pack, as the
   // Lees–Edwards box does, set it from the pack its seed made)
   bs_ = contact::make_bridge_setup(p_, cfg_.capillary, cfg_.wall_bridges, cfg_.law.bridge);
@@ -262,6 +268,7 @@ StepEvents Simulation::step() {
     StageScope sc(timers_, Stage::ledger);
     ew = scen_->ledger(p_, dom_, tot, false);
     ledger_.add(tot, ew);
+    if (shares_.on) shares_.add(scratch_.rec, p_, pl_);
   }
   last_tot_ = tot;
   step_ = n + 1;

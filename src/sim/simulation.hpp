@@ -30,6 +30,7 @@
 #include "core/rng.hpp"
 #include "core/timer.hpp"
 #include "diag/cycle_stats.hpp"
+#include "diag/dissipation.hpp"
 #include "diag/energy.hpp"
 #include "neighbor/domain.hpp"
 #include "neighbor/pair_list.hpp"
@@ -117,6 +118,10 @@ class Simulation {
   NeighborBuilder& neighbor() { return nb_; }
   Rng& rng() { return rng_; }
   const StepTotals& last_totals() const { return last_tot_; }
+  /// output.dissipation: each particle's cumulative share of every loss (off: `on` false).
+  const LossShares& loss_shares() const { return shares_; }
+  /// Every particle's share now, [LossShares::kChannels id + c] (empty when off).
+  std::vector<double> loss_shares_now() const { return shares_.share_now(p_, pl_); }
   Phase phase() const { return scen_->phase(); }
   double alpha() const { return clock() ? clock()->alpha_at(step_) : 0.0; }
   /// Cycle (1-based) of the step just completed (0 while compressing, or without cycles).
@@ -174,6 +179,7 @@ class Simulation {
   Ledger ledger_;
   Stored stored0_;
   StepTotals last_tot_;
+  LossShares shares_;
   Rng rng_;
   StageTimers timers_;
   std::int64_t step_ = 0;

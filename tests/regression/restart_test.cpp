@@ -356,6 +356,14 @@ TEST(Restart, WetShearCellKilledOrStoppedAndResumedIsByteIdentical) {
   check_scenario("wet", shear_sets(true), 20240601);
 }
 
+TEST(Restart, DissipationSharesKilledOrStoppedAndResumedOnTwoThreadsAreByteIdentical) {
+  // output.dissipation: the shares and each contact's own losses are checkpointed (final_state.csv,
+  // the snapshots' columns and the contact tables equal the reference's)
+  auto sets = shear_sets(true);
+  sets.push_back("output.dissipation=true");
+  check_scenario("dissipation", sets, 2929, {"--threads", "2"});
+}
+
 TEST(Restart, DryShearCellKilledOrStoppedAndResumedIsByteIdentical) {
   check_scenario("dry", shear_sets(false), 777);
 }

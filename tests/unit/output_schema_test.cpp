@@ -129,7 +129,10 @@ TEST(OutputSchema, RowsAndHeadersAreTheFilesFormat) {
     head += (head.empty() ? "" : ",") + n;
   }
   EXPECT_EQ(head, kept);
-  EXPECT_EQ(run::final_state_schema().header(), "id,x,y,vx,vy,omega,d,group\n");
+  EXPECT_EQ(run::final_state_schema().subset(0).header(), "id,x,y,vx,vy,omega,d,group\n");
+  // output.dissipation: the particles' shares of the losses follow
+  EXPECT_EQ(run::final_state_schema().subset(run::kDissipation).header(),
+            "id,x,y,vx,vy,omega,d,group,d_damp_n,d_damp_t,d_slip,d_bb\n");
 }
 
 TEST(OutputSchema, EachRunWritesOnlyTheColumnsOfItsCapabilities) {
