@@ -121,7 +121,12 @@ struct OldState {
   std::int64_t key;
   double xi, fdn, fdt;
   std::uint8_t flags;
-  double own[3];  ///< PairList::own_* (zero unless own_losses)
+};
+/// PairList::own_* of a touching or bridged pair (only when own_losses: off, the rebuild
+/// does nothing more)
+struct OldOwn {
+  std::int64_t key;
+  double own[3];
 };
 
 inline std::int64_t pair_key(std::int32_t a, std::int32_t b) {
@@ -135,15 +140,19 @@ std::vector<OldState> remember_history(const Particles& p, const PairList& pl) {
   for (std::size_t q = 0; q < pl.size(); ++q) {
     const std::uint8_t f = pl.flags[q];
     if (!(f & (pairflag::contact | pairflag::bridge))) continue;
-    carried.push_back({pair_key(p.id[pl.i[q]], p.id[pl.j[q]]),
-                       pl.xi[q],
-                       pl.fdn[q],
-                       pl.fdt[q],
-                       static_cast<std::uint8_t>(f & (pairflag::contact | pairflag::bridge)),
-                       {0.0, 0.0, 0.0}});
-    if (pl.own_losses)
-      for (int c = 0; c < 3; ++c) carried.back().own[c] = (*own_loss_arrays(pl)[c])[q];
+    carried.push_back({pair_key(p.id[pl.i[q]], p.id[pl.j[q]]), pl.xi[q], pl.fdn[q], pl.fdt[q],
+                       static_cast<std::uint8_t>(f & (pairflag::contact | pairflag::bridge))});
   }
+  return carried;
+}
+
+// 1b. their own losses (PairList::own_losses), keyed alike
+std::vector<OldOwn> remember_own(const Particles& p, const PairList& pl) {
+  std::vector<OldOwn> carried;
+  if (!pl.own_losses) return carried;
+  for (std::size_t q = 0; q < pl.size(); ++q)
+    if (pl.flags[q] & (pairflag::contact | pairflag::bridge))
+      carried.push_back({pair_key(p.id[pl.i[q]], p.id[pl.j[q]]), {pl.own_damp_n[q], pl.own_damp_t[q], pl.own_slip[q]}});
   return carried;
 }
 
@@ -285,10 +294,10 @@ void set_pair_constants(const Particles& p, PairList& nl) {
   }
 }
 
-// 8. carry the history: ids -> new indices, then merge with the (sorted) new list
-void carry_history(const Particles& p, std::vector<OldState>& carried, PairList& nl) {
-  if (carried.empty()) return;
-  const std::size_t n = p.size(), np = nl.size();
+/// The keys of `carried` from particle ids to the new indices, sorted.
+template <class Old>
+void keys_to_indices(const Particles& p, std::vector<Old>& carried) {
+  const std::size_t n = p.size();
   std::int32_t maxid = 0;
   for (std::size_t k = 0; k < n; ++k) maxid = std::max(maxid, p.id[k]);
   std::vector<std::int32_t> index_of_id(static_cast<std::size_t>(maxid) + 1, -1);
@@ -298,7 +307,14 @@ void carry_history(const Particles& p, std::vector<OldState>& carried, PairList&
     const auto idb = static_cast<std::int32_t>(c.key & 0xffffffff);
     c.key = pair_key(index_of_id[static_cast<std::size_t>(ida)], index_of_id[static_cast<std::size_t>(idb)]);
   }
-  std::sort(carried.begin(), carried.end(), [](const OldState& a, const OldState& b) { return a.key < b.key; });
+  std::sort(carried.begin(), carried.end(), [](const Old& a, const Old& b) { return a.key < b.key; });
+}
+
+// 8. carry the history: ids -> new indices, then merge with the (sorted) new list
+void carry_history(const Particles& p, std::vector<OldState>& carried, PairList& nl) {
+  if (carried.empty()) return;
+  const std::size_t np = nl.size();
+  keys_to_indices(p, carried);
   std::size_t q = 0, lost = 0;
   for (const auto& c : carried) {
     while (q < np && pair_key(nl.i[q], nl.j[q]) < c.key) ++q;
@@ -307,8 +323,6 @@ void carry_history(const Particles& p, std::vector<OldState>& carried, PairList&
       nl.fdn[q] = c.fdn;
       nl.fdt[q] = c.fdt;
       nl.flags[q] |= c.flags;
-      if (nl.own_losses)
-        for (int k = 0; k < 3; ++k) (*own_loss_arrays(nl)[k])[q] = c.own[k];
     } else {
       ++lost;
     }
@@ -317,6 +331,22 @@ void carry_history(const Particles& p, std::vector<OldState>& carried, PairList&
     throw RuntimeError("neighbour rebuild lost the history of " + std::to_string(lost) +
                        " touching or bridged pair(s): a particle moved more than the skin in one step "
                        "(reduce time.dt or raise neighbor.skin)");
+}
+
+// 8b. and their own losses (a pair not found was counted as lost by carry_history)
+void carry_own(const Particles& p, std::vector<OldOwn>& carried, PairList& nl) {
+  if (carried.empty()) return;
+  const std::size_t np = nl.size();
+  keys_to_indices(p, carried);
+  std::size_t q = 0;
+  for (const auto& c : carried) {
+    while (q < np && pair_key(nl.i[q], nl.j[q]) < c.key) ++q;
+    if (q < np && pair_key(nl.i[q], nl.j[q]) == c.key) {
+      nl.own_damp_n[q] = c.own[0];
+      nl.own_damp_t[q] = c.own[1];
+      nl.own_slip[q] = c.own[2];
+    }
+  }
 }
 
 }  // namespace
@@ -347,6 +377,7 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, double reach, PairL
   const std::size_t n = p.size();
   perm.clear();
   std::vector<OldState> carried = remember_history(p, pl);
+  std::vector<OldOwn> carried_own = remember_own(p, pl);
   // 2. wrap periodic coordinates
   if (dom.periodic()) {
     for (std::size_t k = 0; k < n; ++k) {
@@ -369,6 +400,7 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, double reach, PairL
   list_rows(p, dom, grid, cell_id, extra, nl);
   set_pair_constants(p, nl);
   carry_history(p, carried, nl);
+  carry_own(p, carried_own, nl);
   build_blocks(nl, n);
   pl = std::move(nl);
   ref_x_ = p.x;

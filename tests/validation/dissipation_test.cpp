@@ -40,13 +40,18 @@ void expect_shares_close_the_ledger(const Simulation& sim) {
 }
 
 std::vector<std::string> shear_cell_sets() {
-  return {"scenario.type=shear_cell",       "shear_cell.lx=16",           "shear_cell.ly=10",
-          "protocol.period=40",             "protocol.compress_max_time=30", "protocol.servo_max_cycles=1",
-          "protocol.fixed_max_cycles=1",    "protocol.measure_cycles=1"};
+  return {"scenario.type=shear_cell",
+          "shear_cell.lx=16",
+          "shear_cell.ly=10",
+          "protocol.period=40",
+          "protocol.compress_max_time=30",
+          "protocol.servo_max_cycles=1",
+          "protocol.fixed_max_cycles=1",
+          "protocol.measure_cycles=1"};
 }
 std::vector<std::string> lees_edwards_sets() {
-  return {"scenario.type=lees_edwards",         "lees_edwards.n_particles=120", "lees_edwards.window=0.05",
-          "lees_edwards.compress_max_time=60",  "lees_edwards.settle_cycles=1", "lees_edwards.measure_cycles=1",
+  return {"scenario.type=lees_edwards",        "lees_edwards.n_particles=120", "lees_edwards.window=0.05",
+          "lees_edwards.compress_max_time=60", "lees_edwards.settle_cycles=1", "lees_edwards.measure_cycles=1",
           "lees_edwards.shear_rate=2e-2"};
 }
 
