@@ -166,6 +166,11 @@ std::vector<KeyDef> base_keys() {
                               "ledger booked for it (docs/outputs.md)",
                               "true for the scenario types whose bridge events are rare (shear_cell, lees_edwards), "
                               "false otherwise (particles)"));
+  r.push_back(boolean("output.dissipation", false,
+                      "each particle's share of every loss (half of each pair's, per ledger channel, cumulative "
+                      "from the run's start: d_damp_n, d_damp_t, d_slip, d_bb in final_state.csv, the snapshots "
+                      "and the Python views) and each current contact's own losses in the contact tables "
+                      "(docs/outputs.md)"));
   // [neighbor]
   r.push_back(
       real("neighbor.skin", 0.3, 0.0, 10.0, true, false, "d̄", "Verlet skin: rebuild after a particle moved skin/2"));

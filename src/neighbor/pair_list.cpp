@@ -3,6 +3,7 @@
 #include "core/parallel.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -14,10 +15,18 @@
 
 namespace wetdem {
 
+std::array<std::vector<double>*, 3> own_loss_arrays(PairList& pl) {
+  return {&pl.own_damp_n, &pl.own_damp_t, &pl.own_slip};
+}
+std::array<const std::vector<double>*, 3> own_loss_arrays(const PairList& pl) {
+  return {&pl.own_damp_n, &pl.own_damp_t, &pl.own_slip};
+}
+
 void PairList::clear() {
   for (auto* v : {&i, &j}) v->clear();
   for (auto* v : {&dsum_half, &m_red, &cap_d, &cap_f0, &cap_k, &s_max, &ec_smax, &xi, &fdn, &fdt}) v->clear();
   flags.clear();
+  for (auto* v : {&own_damp_n, &own_damp_t, &own_slip}) v->clear();
   block_pair_begin.clear();
   spill_slot.clear();
   spill_order.clear();
@@ -113,6 +122,12 @@ struct OldState {
   double xi, fdn, fdt;
   std::uint8_t flags;
 };
+/// PairList::own_* of a touching or bridged pair (only when own_losses: off, the rebuild
+/// does nothing more)
+struct OldOwn {
+  std::int64_t key;
+  double own[3];
+};
 
 inline std::int64_t pair_key(std::int32_t a, std::int32_t b) {
   if (a > b) std::swap(a, b);
@@ -124,10 +139,20 @@ std::vector<OldState> remember_history(const Particles& p, const PairList& pl) {
   std::vector<OldState> carried;
   for (std::size_t q = 0; q < pl.size(); ++q) {
     const std::uint8_t f = pl.flags[q];
-    if (f & (pairflag::contact | pairflag::bridge))
-      carried.push_back({pair_key(p.id[pl.i[q]], p.id[pl.j[q]]), pl.xi[q], pl.fdn[q], pl.fdt[q],
-                         static_cast<std::uint8_t>(f & (pairflag::contact | pairflag::bridge))});
+    if (!(f & (pairflag::contact | pairflag::bridge))) continue;
+    carried.push_back({pair_key(p.id[pl.i[q]], p.id[pl.j[q]]), pl.xi[q], pl.fdn[q], pl.fdt[q],
+                       static_cast<std::uint8_t>(f & (pairflag::contact | pairflag::bridge))});
   }
+  return carried;
+}
+
+// 1b. their own losses (PairList::own_losses), keyed alike
+std::vector<OldOwn> remember_own(const Particles& p, const PairList& pl) {
+  std::vector<OldOwn> carried;
+  if (!pl.own_losses) return carried;
+  for (std::size_t q = 0; q < pl.size(); ++q)
+    if (pl.flags[q] & (pairflag::contact | pairflag::bridge))
+      carried.push_back({pair_key(p.id[pl.i[q]], p.id[pl.j[q]]), {pl.own_damp_n[q], pl.own_damp_t[q], pl.own_slip[q]}});
   return carried;
 }
 
@@ -259,6 +284,8 @@ void set_pair_constants(const Particles& p, PairList& nl) {
   for (auto* v : {&nl.cap_d, &nl.cap_f0, &nl.cap_k, &nl.s_max, &nl.ec_smax, &nl.xi, &nl.fdn, &nl.fdt})
     v->assign(np, 0.0);
   nl.flags.assign(np, 0);
+  if (nl.own_losses)
+    for (auto* v : own_loss_arrays(nl)) v->assign(np, 0.0);
   for (std::size_t q = 0; q < np; ++q) {
     const std::int32_t a = nl.i[q], b = nl.j[q];
     nl.dsum_half[q] = 0.5 * (p.d[a] + p.d[b]);
@@ -267,10 +294,10 @@ void set_pair_constants(const Particles& p, PairList& nl) {
   }
 }
 
-// 8. carry the history: ids -> new indices, then merge with the (sorted) new list
-void carry_history(const Particles& p, std::vector<OldState>& carried, PairList& nl) {
-  if (carried.empty()) return;
-  const std::size_t n = p.size(), np = nl.size();
+/// The keys of `carried` from particle ids to the new indices, sorted.
+template <class Old>
+void keys_to_indices(const Particles& p, std::vector<Old>& carried) {
+  const std::size_t n = p.size();
   std::int32_t maxid = 0;
   for (std::size_t k = 0; k < n; ++k) maxid = std::max(maxid, p.id[k]);
   std::vector<std::int32_t> index_of_id(static_cast<std::size_t>(maxid) + 1, -1);
@@ -280,7 +307,14 @@ void carry_history(const Particles& p, std::vector<OldState>& carried, PairList&
     const auto idb = static_cast<std::int32_t>(c.key & 0xffffffff);
     c.key = pair_key(index_of_id[static_cast<std::size_t>(ida)], index_of_id[static_cast<std::size_t>(idb)]);
   }
-  std::sort(carried.begin(), carried.end(), [](const OldState& a, const OldState& b) { return a.key < b.key; });
+  std::sort(carried.begin(), carried.end(), [](const Old& a, const Old& b) { return a.key < b.key; });
+}
+
+// 8. carry the history: ids -> new indices, then merge with the (sorted) new list
+void carry_history(const Particles& p, std::vector<OldState>& carried, PairList& nl) {
+  if (carried.empty()) return;
+  const std::size_t np = nl.size();
+  keys_to_indices(p, carried);
   std::size_t q = 0, lost = 0;
   for (const auto& c : carried) {
     while (q < np && pair_key(nl.i[q], nl.j[q]) < c.key) ++q;
@@ -297,6 +331,22 @@ void carry_history(const Particles& p, std::vector<OldState>& carried, PairList&
     throw RuntimeError("neighbour rebuild lost the history of " + std::to_string(lost) +
                        " touching or bridged pair(s): a particle moved more than the skin in one step "
                        "(reduce time.dt or raise neighbor.skin)");
+}
+
+// 8b. and their own losses (a pair not found was counted as lost by carry_history)
+void carry_own(const Particles& p, std::vector<OldOwn>& carried, PairList& nl) {
+  if (carried.empty()) return;
+  const std::size_t np = nl.size();
+  keys_to_indices(p, carried);
+  std::size_t q = 0;
+  for (const auto& c : carried) {
+    while (q < np && pair_key(nl.i[q], nl.j[q]) < c.key) ++q;
+    if (q < np && pair_key(nl.i[q], nl.j[q]) == c.key) {
+      nl.own_damp_n[q] = c.own[0];
+      nl.own_damp_t[q] = c.own[1];
+      nl.own_slip[q] = c.own[2];
+    }
+  }
 }
 
 }  // namespace
@@ -327,6 +377,7 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, double reach, PairL
   const std::size_t n = p.size();
   perm.clear();
   std::vector<OldState> carried = remember_history(p, pl);
+  std::vector<OldOwn> carried_own = remember_own(p, pl);
   // 2. wrap periodic coordinates
   if (dom.periodic()) {
     for (std::size_t k = 0; k < n; ++k) {
@@ -345,9 +396,11 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, double reach, PairL
   for (std::size_t k = 0; k < n; ++k) cell_id[k] = grid.cell_of(p.x[k], p.y[k]);
   sort_by_cell(p, cell_id, perm);
   PairList nl;
+  nl.own_losses = pl.own_losses;
   list_rows(p, dom, grid, cell_id, extra, nl);
   set_pair_constants(p, nl);
   carry_history(p, carried, nl);
+  carry_own(p, carried_own, nl);
   build_blocks(nl, n);
   pl = std::move(nl);
   ref_x_ = p.x;

@@ -220,6 +220,44 @@ struct CheckpointIO {
     s.events_.births(keys, births);
     w.field("pairs", keys);
     w.field("births", births);
+    if (s.shares_.on) save_shares(w, s.shares_, s.pl_);
+  }
+
+  /// output.dissipation (diag/dissipation.hpp): the shares by id and each pair's own losses,
+  /// a last section written only when on (a checkpoint without it is the one of before).
+  static void save_shares(io::FieldWriter& w, const LossShares& sh, const PairList& pl) {
+    w.section("dissipation");
+    w.field("flushed", sh.flushed);
+    const auto own = own_loss_arrays(pl);
+    for (std::size_t c = 0; c < LossShares::kOwnChannels; ++c)
+      w.field(std::string("own_") + LossShares::kNames[c], *own[c]);
+  }
+
+  /// Whether the next field is save_shares' section (a look ahead: nothing is consumed).
+  static bool has_shares_section(io::FieldReader& r) {
+    io::BinReader ahead = r.raw();
+    try {
+      return ahead.pod<char>() == io::kSectionTag && ahead.str() == "dissipation";
+    } catch (const InputError&) {
+      return false;
+    }
+  }
+
+  static constexpr std::size_t kAnySize = static_cast<std::size_t>(-1);
+  /// The section of save_shares, when the checkpoint has one (false: none), checked against
+  /// `n_ids` particle ids (kAnySize: not checked) and `n_pairs` pairs.
+  static bool load_shares(io::FieldReader& r, LossShares& sh, std::array<std::vector<double>, 3>& own,
+                          std::size_t n_ids, std::size_t n_pairs) {
+    if (!has_shares_section(r)) return false;
+    r.section("dissipation");
+    r.field("flushed", sh.flushed);
+    for (std::size_t c = 0; c < LossShares::kOwnChannels; ++c)
+      r.field(std::string("own_") + LossShares::kNames[c], own[c]);
+    bool bad = sh.flushed.size() % LossShares::kChannels != 0 || (n_ids != kAnySize && sh.n_ids() != n_ids);
+    for (const auto& v : own) bad = bad || v.size() != n_pairs;
+    if (bad) throw InputError("checkpoint: inconsistent dissipation arrays (corrupted)");
+    sh.on = true;
+    return true;
   }
 
   /// The particle arrays (after the step counters), checked for consistency.
@@ -336,6 +374,15 @@ struct CheckpointIO {
     r.section("bridge_events");
     r.field("pairs", ev_keys);
     r.field("births", ev_births);
+    LossShares shares;
+    std::array<std::vector<double>, 3> own;
+    const bool has_shares =
+        load_shares(r, shares, own, !new_run && s.shares_.on ? s.shares_.n_ids() : kAnySize, l.size());
+    if (!new_run && has_shares != s.shares_.on)
+      throw InputError(
+          fmt::format("checkpoint: it was written with output.dissipation = {}, the run's config has {}: "
+                      "it belongs to another run",
+                      has_shares, s.shares_.on));
     if (r.raw().left() != 0) throw InputError("checkpoint: unexpected data after the state (corrupted)");
     if (rx.size() != n || ry.size() != n || d2.x0.size() != d2.y0.size() || ev_keys.size() != ev_births.size())
       throw InputError("checkpoint: inconsistent array sizes (corrupted)");
@@ -370,6 +417,12 @@ struct CheckpointIO {
     s.d2_last_ = std::move(d2last);
     s.events_.set_births(ev_keys, ev_births);
     s.events_.clear_fresh();
+    if (has_shares) {
+      s.shares_ = std::move(shares);
+      s.pl_.own_losses = true;
+      const auto dst = own_loss_arrays(s.pl_);
+      for (std::size_t c = 0; c < LossShares::kOwnChannels; ++c) *dst[c] = std::move(own[c]);
+    }
     s.scratch_.resize(s.pl_);
   }
 };

@@ -48,6 +48,7 @@ struct SimConfig {
   bool events = false;                 ///< output.events: OUT/events.csv (its default: the scenario type's)
   bool final_snapshot = true;
   bool progress = true;
+  bool dissipation = false;  ///< output.dissipation: per-particle shares of the losses (diag/dissipation.hpp)
   // [neighbor]
   double skin = 0.3;
   bool sort = true;

@@ -31,6 +31,7 @@
 #include "core/timer.hpp"
 #include "diag/bridge_events.hpp"
 #include "diag/cycle_stats.hpp"
+#include "diag/dissipation.hpp"
 #include "diag/energy.hpp"
 #include "neighbor/domain.hpp"
 #include "neighbor/pair_list.hpp"
@@ -121,6 +122,10 @@ class Simulation {
   /// output.events: the bridge events of the last force pass (the last step, or the
   /// initial pass at the start), with the births of the live bridges.
   const BridgeEventLog& bridge_events() const { return events_; }
+  /// output.dissipation: each particle's cumulative share of every loss (off: `on` false).
+  const LossShares& loss_shares() const { return shares_; }
+  /// Every particle's share now, [LossShares::kChannels id + c] (empty when off).
+  std::vector<double> loss_shares_now() const { return shares_.share_now(p_, pl_); }
   Phase phase() const { return scen_->phase(); }
   double alpha() const { return clock() ? clock()->alpha_at(step_) : 0.0; }
   /// Cycle (1-based) of the step just completed (0 while compressing, or without cycles).
@@ -180,6 +185,7 @@ class Simulation {
   Stored stored0_;
   StepTotals last_tot_;
   BridgeEventLog events_;  ///< output.events (fp_.record_events)
+  LossShares shares_;
   Rng rng_;
   StageTimers timers_;
   std::int64_t step_ = 0;
