@@ -43,7 +43,7 @@ if(WETDEM_HDF5)
   set_source_files_properties(io/h5md.cpp PROPERTIES COMPILE_DEFINITIONS WETDEM_HAVE_HDF5=1 INCLUDE_DIRECTORIES "${HDF5_C_INCLUDE_DIRS}")
   target_link_libraries(wd_io PRIVATE ${HDF5_C_LIBRARIES})
 endif()
-wetdem_layer(diag io diag/energy.cpp diag/d2min.cpp diag/cycle_stats.cpp)
+wetdem_layer(diag io diag/energy.cpp diag/d2min.cpp diag/cycle_stats.cpp diag/profiles.cpp)
 wetdem_layer(scenario diag scenario/scenario.cpp scenario/shear_cell.cpp scenario/shear_protocol.cpp
              scenario/shear_cell_scenario.cpp scenario/particle_file_scenario.cpp scenario/lees_edwards_scenario.cpp
              scenario/periodic_box.cpp scenario/packing_check.cpp)

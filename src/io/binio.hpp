@@ -81,6 +81,15 @@ class BinReader {
     return s;
   }
   std::size_t left() const { return left_; }
+  /// The name of the next field (io::FieldReader layout: a tag, then the name as a
+  /// string), read without consuming it; empty when there is none.
+  std::string peek_field_name() const {
+    if (left_ < 1 + sizeof(std::uint64_t)) return {};
+    std::uint64_t n;
+    std::memcpy(&n, p_ + 1, sizeof n);
+    if (n > left_ - 1 - sizeof n) return {};
+    return std::string(p_ + 1 + sizeof n, static_cast<std::size_t>(n));
+  }
 
  private:
   void need(std::size_t n) {
@@ -177,6 +186,9 @@ class FieldReader {
     head(kStringTag, name);
     v = r_.str();
   }
+  /// Whether the next field (or section) is `name`, reading nothing: for the fields that
+  /// only some runs write (an output that is on).
+  bool next_is(std::string_view name) const { return r_.peek_field_name() == name; }
   template <class T>
   T get(std::string_view name) {
     T v{};

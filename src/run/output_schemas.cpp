@@ -338,6 +338,52 @@ Schema<BR> make_alpha_bins() {
       });
 }
 
+using PfR = ProfileRow;
+template <class T>
+Column<PfR> pm(std::string name, std::string unit, std::string meaning, std::string how, T PfR::*m) {
+  return member<PfR>(std::move(name), std::move(unit), std::move(meaning), std::move(how), m);
+}
+
+Schema<PfR> make_profiles() {
+  auto phase = computed<PfR>("phase", "–", "the phase of the cycle", "",
+                             [](const PfR& r) { return std::string(phase_name(r.phase)); });
+  phase.set = [](PfR& r, const std::string& s) { r.phase = phase_from_name(s); };
+  const std::string share = "the bin's share of the cycle's total (cycles.csv `";
+  const std::string kernel =
+      "`): each pair's loss of every booked step at its contact point, spread with the kernel; "
+      "Σ over the bins = the total; ÷ `area` = the density";
+  return Schema<PfR>(
+      "profiles.csv",
+      {
+          identifying(pm("cycle", "–", "cycle number", "", &PfR::cycle)),
+          identifying(phase),
+          identifying(pm("bin", "–", "bin number, 0 at the bottom", "", &PfR::bin)),
+          pm("y_lo", "d̄", "lower bin edge", "bins fixed at the cycle's start", &PfR::y_lo),
+          pm("y_hi", "d̄", "upper bin edge", "", &PfR::y_hi),
+          pm("y", "d̄", "bin centre", "", &PfR::y),
+          pm("area", "d̄²", "the bin's area", "cell width × bin height", &PfR::area),
+          pm("e_damp_n", "energy", "normal dashpot loss in the bin", share + "e_damp_n" + kernel, &PfR::e_damp_n),
+          pm("e_damp_t", "energy", "tangential dashpot loss in the bin", share + "e_damp_t" + kernel, &PfR::e_damp_t),
+          pm("e_slip", "energy", "Coulomb slip loss in the bin", share + "e_slip" + kernel, &PfR::e_slip),
+          pm("e_bb", "energy", "bridge rupture loss in the bin", share + "e_bb" + kernel, &PfR::e_bb),
+          pm("n_ruptured", "–", "ruptures in the bin (a kernel-weighted count)", share + "n_ruptured" + kernel,
+             &PfR::n_ruptured),
+          pm("phi", "–", "packing fraction", "system disks' areas spread with the kernel, ÷ `area`, sample mean",
+             &PfR::phi),
+          pm("vx", "d̄/τc", "velocity x (lab frame)", "mass-weighted over the samples, kernel at the centres", &PfR::vx),
+          pm("vy", "d̄/τc", "velocity y", "as `vx`", &PfR::vy),
+          pm("shear_rate", "1/τc", "dvx/dy", "central differences of `vx`, one-sided in the edge bins",
+             &PfR::shear_rate),
+          pm("sxy", "pressure", "shear stress σxy of the bin (the sign of cycles.csv `sxy`)",
+             "pairs' virial ½(ℓx Fy + ℓy Fx) at their contact points + Σ m (vx − `vx`)(vy − `vy`) at the centres, "
+             "÷ `area`, sample mean",
+             &PfR::sxy),
+          pm("syy", "pressure", "normal stress σyy of the bin (compression > 0)", "as `sxy` with ℓy Fy, m (vy − `vy`)²",
+             &PfR::syy),
+          pm("n_samples", "–", "samples of the cycle (`phi`, `vx`, `vy`, `sxy`, `syy`)", "", &PfR::n_samples),
+      });
+}
+
 using PR = ParticleRow;
 template <class F>
 Column<PR> pc(std::string name, std::string unit, std::string meaning, F get) {
@@ -406,6 +452,10 @@ const Schema<BinRow>& alpha_bins_schema() {
   static const Schema<BinRow> s = make_alpha_bins();
   return s;
 }
+const Schema<ProfileRow>& profiles_schema() {
+  static const Schema<ProfileRow> s = make_profiles();
+  return s;
+}
 const Schema<ParticleRow>& final_state_schema() {
   static const Schema<ParticleRow> s = make_final_state();
   return s;
@@ -423,7 +473,8 @@ std::string final_state_csv(const Particles& p) {
 
 std::string outputs_markdown() {
   return generated_block(timeseries_schema()) + "\n" + generated_block(cycles_schema()) + "\n" +
-         generated_block(alpha_bins_schema()) + "\n" + generated_block(final_state_schema()) + "\n" +
+         generated_block(alpha_bins_schema()) + "\n" + generated_block(profiles_schema()) + "\n" +
+         generated_block(final_state_schema()) + "\n" +
          "<!-- BEGIN GENERATED COLUMNS: summary.json (scripts/gen_outputs_doc.sh) -->\n" + summary_markdown() +
          "<!-- END GENERATED COLUMNS: summary.json -->\n";
 }

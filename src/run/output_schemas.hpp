@@ -8,6 +8,7 @@
 #include "diag/cycle_stats.hpp"
 #include "diag/energy.hpp"
 #include "diag/phase.hpp"
+#include "diag/profiles.hpp"
 #include "run/schema.hpp"
 #include "scenario/shear_protocol.hpp"
 #include "state/particles.hpp"
@@ -56,6 +57,7 @@ void add_box_observables(CycleRow& r, const ShearBoxState& b);
 const Schema<TimeseriesRow>& timeseries_schema();
 const Schema<CycleRow>& cycles_schema();
 const Schema<BinRow>& alpha_bins_schema();
+const Schema<ProfileRow>& profiles_schema();  ///< profiles.csv (output.profiles)
 const Schema<ParticleRow>& final_state_schema();
 
 /// final_state.csv: every particle, rows sorted by id.

@@ -81,11 +81,12 @@ bool ends_with(const std::string& s, const char* suf) {
 }  // namespace
 
 bool is_run_file(const std::string& n) {
-  static const char* const names[] = {
-      "checkpoint.bin", "checkpoint.prev.bin", "checkpoint.new.bin",     "summary.json",       "final_state.csv",
-      "config.toml",    "particles.pvd",       "contacts.pvd",           "trajectory.h5",      "timeseries.csv",
-      "cycles.csv",     "alpha_bins.csv",      "timeseries.csv.partial", "cycles.csv.partial", "alpha_bins.csv.partial",
-      kRunMark};
+  static const char* const names[] = {"checkpoint.bin",         "checkpoint.prev.bin",  "checkpoint.new.bin",
+                                      "summary.json",           "final_state.csv",      "config.toml",
+                                      "particles.pvd",          "contacts.pvd",         "trajectory.h5",
+                                      "timeseries.csv",         "cycles.csv",           "alpha_bins.csv",
+                                      "timeseries.csv.partial", "cycles.csv.partial",   "alpha_bins.csv.partial",
+                                      "profiles.csv",           "profiles.csv.partial", kRunMark};
   for (const char* k : names)
     if (n == k) return true;
   return false;

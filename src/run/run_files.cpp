@@ -16,15 +16,15 @@ RunFiles::RunFiles(const std::string& out, const SimConfig& cfg, bool cycles)
     : cycles_(cycles),
       snapshots_on_(cfg.snapshot_every > 0 || cfg.final_snapshot),
       trajectory_(cfg.h5md || cfg.gsd),
+      profiles_on_(cycles && cfg.profiles),
       out_(out),
       snaps_(out, cfg.snapshot_format, cfg.vtk_encoding, cfg.h5md, cfg.gsd) {}
 
 void check_stream_lengths(const std::string& out, const RunnerState& rs) {
-  const std::pair<std::string, std::uint64_t> streams[] = {{timeseries_schema().file(), rs.off_timeseries},
-                                                           {cycles_schema().file(), rs.off_cycles},
-                                                           {alpha_bins_schema().file(), rs.off_bins},
-                                                           {"snapshots/index.csv", rs.off_snap_index},
-                                                           {"snapshots/dump.lammpstrj", rs.off_dump}};
+  const std::pair<std::string, std::uint64_t> streams[] = {
+      {timeseries_schema().file(), rs.off_timeseries}, {cycles_schema().file(), rs.off_cycles},
+      {alpha_bins_schema().file(), rs.off_bins},       {profiles_schema().file(), rs.off_profiles},
+      {"snapshots/index.csv", rs.off_snap_index},      {"snapshots/dump.lammpstrj", rs.off_dump}};
   for (const auto& [name, offset] : streams) {
     if (offset == 0) continue;
     const std::string f = out + "/" + name, part = f + ".partial";
@@ -74,6 +74,10 @@ void RunFiles::open(bool resume, const RunnerState& rs, const Simulation& sim) {
       bins_.write(bin_schema_.header());
     }
   }
+  if (profiles_on_) {
+    prof_.open(out_ + "/" + profiles_schema().file(), resume ? rs.off_profiles : 0);
+    if (!resume) prof_.write(profiles_schema().header());
+  }
   if (snapshots_on_) snaps_.open(resume, rs.snapshot_count, rs.off_snap_index, rs.off_dump);
 }
 
@@ -95,6 +99,8 @@ void RunFiles::timeseries(const Simulation& sim, const Sample& s) {
 void RunFiles::cycle(const StepEvents& ev) {
   cyc_.write(cyc_schema_.row(ev.cycle_row));
   for (const auto& b : ev.bin_rows) bins_.write(bin_schema_.row(b));
+  if (profiles_on_)
+    for (const auto& r : ev.profile_rows) prof_.write(profiles_schema().row(r));
 }
 
 void RunFiles::flush(RunnerState& rs) {
@@ -106,6 +112,9 @@ void RunFiles::flush(RunnerState& rs) {
   rs.off_timeseries = ts_.offset();
   rs.off_cycles = cycles_ ? cyc_.offset() : 0;
   rs.off_bins = cycles_ ? bins_.offset() : 0;
+  if (profiles_on_) prof_.flush();
+  rs.profiles = profiles_on_;
+  rs.off_profiles = profiles_on_ ? prof_.offset() : 0;
   snaps_.flush();
   rs.snapshot_count = snaps_.count();
   rs.off_snap_index = snaps_.index_offset();
@@ -118,6 +127,7 @@ void RunFiles::finish() {
     cyc_.finish();
     bins_.finish();
   }
+  if (profiles_on_) prof_.finish();
   snaps_.finish();
 }
 

@@ -29,7 +29,7 @@ class RunFiles {
   /// The columns this run writes.
   const Schema<TimeseriesRow>& timeseries_columns() const { return ts_schema_; }
   const Schema<CycleRow>& cycles_columns() const { return cyc_schema_; }
-  /// A cycle ended: its cycles.csv row and alpha_bins.csv rows.
+  /// A cycle ended: its cycles.csv row, alpha_bins.csv rows (and profiles.csv rows).
   void cycle(const StepEvents& ev);
   /// A snapshot; with a trajectory file (output.h5md, output.gsd) its frame carries the
   /// ledger and stored energies (timeseries.csv's energy columns) as observables.
@@ -42,6 +42,8 @@ class RunFiles {
 
  private:
   bool cycles_, snapshots_on_, trajectory_;
+  bool profiles_on_;  ///< output.profiles: profiles.csv
+  io::StreamFile prof_;
   std::string out_;
   io::StreamFile ts_, cyc_, bins_;
   Schema<TimeseriesRow> ts_schema_ = timeseries_schema();

@@ -354,8 +354,8 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
   // the mark without the old config. The streams are cut to those lengths when they are
   // opened.
   if (extended) {
-    for (const char* name :
-         {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "snapshots/index.csv", "snapshots/dump.lammpstrj"}) {
+    for (const char* name : {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "profiles.csv", "snapshots/index.csv",
+                             "snapshots/dump.lammpstrj"}) {
       const std::string f = out + "/" + name, part = f + ".partial";
       std::error_code ec;
       if (!std::filesystem::exists(part, ec) && std::filesystem::is_regular_file(f, ec)) {
@@ -379,6 +379,7 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
     rs.off_timeseries = rs.end_off_timeseries;
     rs.off_cycles = rs.end_off_cycles;
     rs.off_bins = rs.end_off_bins;
+    rs.off_profiles = rs.end_off_profiles;
     rs.off_snap_index = rs.end_off_snap_index;
     rs.off_dump = rs.end_off_dump;
     rs.snapshot_count = rs.end_snapshot_count;

@@ -130,6 +130,7 @@ int step_loop(RunContext& run) {
         run.rs.end_off_timeseries = grid.off_timeseries;
         run.rs.end_off_cycles = grid.off_cycles;
         run.rs.end_off_bins = grid.off_bins;
+        run.rs.end_off_profiles = grid.off_profiles;
         run.rs.end_off_snap_index = grid.off_snap_index;
         run.rs.end_off_dump = grid.off_dump;
         run.rs.end_snapshot_count = grid.snapshot_count;

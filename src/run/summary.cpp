@@ -288,6 +288,7 @@ JsonDoc units_of_files(const Simulation& sim) {
     add(cycles_schema().subset(caps));
     add(alpha_bins_schema().subset(caps));
   }
+  if (sim.profiles()) add(profiles_schema());
   add(final_state_schema());
   return u;
 }

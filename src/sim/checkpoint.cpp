@@ -105,6 +105,30 @@ void bin_fields(A& a, S& s) {
   a.field("n_samples", s.n_samples);
 }
 
+/// The profiles' accumulators (output.profiles; diag/profiles.hpp).
+template <class A, class S>
+void profile_fields(A& a, S& s) {
+  a.field("active", s.active);
+  a.field("periodic", s.periodic);
+  a.field("y0", s.y0);
+  a.field("ly", s.ly);
+  a.field("lx", s.lx);
+  a.field("e_damp_n", s.e_dn);
+  a.field("e_damp_t", s.e_dt);
+  a.field("e_slip", s.e_sl);
+  a.field("e_bb", s.e_bb);
+  a.field("n_ruptured", s.n_rup);
+  a.field("area", s.area);
+  a.field("mass", s.mass);
+  a.field("mvx", s.mvx);
+  a.field("mvy", s.mvy);
+  a.field("mvxvy", s.mvxvy);
+  a.field("mvyvy", s.mvyvy);
+  a.field("vir_xy", s.vir_xy);
+  a.field("vir_yy", s.vir_yy);
+  a.field("n_samples", s.n_samples);
+}
+
 /// The particle arrays.
 template <class A, class P>
 void particle_fields(A& a, P& p) {
@@ -212,6 +236,10 @@ struct CheckpointIO {
     w.field("x0", s.d2_.x0);
     w.field("y0", s.d2_.y0);
     w.field("last", s.d2_last_);
+    if (s.prof_) {  // only with output.profiles: the checkpoint of a run without it is unchanged
+      w.section("profiles");
+      profile_fields(w, s.prof_->state());
+    }
   }
 
   /// The particle arrays (after the step counters), checked for consistency.
@@ -323,6 +351,24 @@ struct CheckpointIO {
     r.field("x0", d2.x0);
     r.field("y0", d2.y0);
     r.field("last", d2last);
+    Profiles::State prof;
+    const bool has_prof = r.next_is("profiles");
+    if (has_prof) {
+      r.section("profiles");
+      profile_fields(r, prof);
+    }
+    if (!new_run && has_prof != s.prof_.has_value())
+      throw InputError(
+          fmt::format("checkpoint: it was written {} output.profiles, the run's config has it {}: it "
+                      "belongs to another run",
+                      has_prof ? "with" : "without", s.prof_ ? "on" : "off"));
+    if (has_prof && prof.active && !new_run)
+      for (const auto* v : {&prof.e_dn, &prof.e_dt, &prof.e_sl, &prof.e_bb, &prof.n_rup, &prof.area, &prof.mass,
+                            &prof.mvx, &prof.mvy, &prof.mvxvy, &prof.mvyvy, &prof.vir_xy, &prof.vir_yy})
+        if (v->size() != static_cast<std::size_t>(s.cfg_.profile.bins))
+          throw InputError(
+              "checkpoint: the profiles' bins differ from the run's profiles.bins: it belongs to another "
+              "run");
     if (r.raw().left() != 0) throw InputError("checkpoint: unexpected data after the state (corrupted)");
     if (rx.size() != n || ry.size() != n || d2.x0.size() != d2.y0.size())
       throw InputError("checkpoint: inconsistent array sizes (corrupted)");
@@ -355,6 +401,7 @@ struct CheckpointIO {
     s.rng_.set_state({rngv[0], rngv[1], rngv[2], rngv[3]});
     s.d2_ = std::move(d2);
     s.d2_last_ = std::move(d2last);
+    if (s.prof_) s.prof_->state() = std::move(prof);
     s.scratch_.resize(s.pl_);
   }
 };
@@ -381,6 +428,11 @@ void runner_fields(A& a, R& rs) {
   a.field("end_off_dump", rs.end_off_dump);
   a.field("end_snapshot_count", rs.end_snapshot_count);
   a.field("end_rows_pending", rs.end_rows_pending);
+  if constexpr (io::reads<A>) rs.profiles = a.next_is("off_profiles");
+  if (rs.profiles) {  // only a run that writes profiles.csv
+    a.field("off_profiles", rs.off_profiles);
+    a.field("end_off_profiles", rs.end_off_profiles);
+  }
 }
 
 constexpr std::size_t kHead = 8 + 4 + 4 + 8;  // magic, version, reserved, payload bytes

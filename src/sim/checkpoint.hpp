@@ -45,6 +45,10 @@ struct RunnerState {
   /// The streams end before the rows of the current step (an extension has just cut them):
   /// the resume writes that step's rows on the output grid first.
   bool end_rows_pending = false;
+  /// The run writes profiles.csv (output.profiles): its lengths are in the checkpoint
+  /// (only then: a run without it has the checkpoint it had before the output existed).
+  bool profiles = false;
+  std::uint64_t off_profiles = 0, end_off_profiles = 0;
 };
 
 /// Serialise the state to `path` atomically.

@@ -136,6 +136,10 @@ SimConfig resolve(const config::Tree& t) {
   c.gsd = t.get_bool("output.gsd");
   c.final_snapshot = t.get_bool("output.final_snapshot");
   c.progress = t.get_bool("output.progress");
+  c.profiles = t.get_bool("output.profiles");
+  c.profile.bins = t.get_int("profiles.bins");
+  c.profile.kernel = t.get_string("profiles.kernel") == "box" ? ProfileKernel::box : ProfileKernel::gaussian;
+  c.profile.width = t.get_real("profiles.width");
   c.skin = t.get_real("neighbor.skin");
   c.sort = t.get_bool("neighbor.sort");
   c.checkpoint_every = t.get_int("checkpoint.every");

@@ -10,6 +10,7 @@
 
 #include "contact/force_params.hpp"
 #include "core/error.hpp"
+#include "diag/profiles.hpp"
 #include "io/config.hpp"
 #include "scenario/scenario_config.hpp"
 #include "state/particles.hpp"
@@ -47,6 +48,9 @@ struct SimConfig {
   bool gsd = false;                    ///< output.gsd: OUT/trajectory.gsd
   bool final_snapshot = true;
   bool progress = true;
+  bool profiles = false;  ///< output.profiles: OUT/profiles.csv (diag/profiles.hpp)
+  // [profiles]
+  ProfileParams profile;  ///< profiles.bins, profiles.kernel, profiles.width
   // [neighbor]
   double skin = 0.3;
   bool sort = true;

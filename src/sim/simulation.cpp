@@ -8,6 +8,7 @@
 #include <numbers>
 #include <numeric>
 
+#include "contact/contact_table.hpp"
 #include "contact/laws/capillary.hpp"
 #include "core/error.hpp"
 #include "core/hash.hpp"
@@ -108,6 +109,15 @@ void Simulation::setup() {
         std::max<std::int64_t>(1, std::llround(cfg_.d2min_interval * static_cast<double>(clk->steps_per_cycle())));
   }
   end_step_ = scen_->end_step();
+  if (cfg_.profiles) {
+    if (!clock())
+      throw InputError(
+          fmt::format("output.profiles = true is not allowed for scenario.type = \"{}\", which has no "
+                      "cycles (profiles.csv has a row per cycle and bin); allowed: false",
+                      cfg_.scenario));
+    prof_.emplace(cfg_.profile);
+    fp_.record_losses = true;  // each pair's losses, deposited where they happened
+  }
   // system slots in id order (D²min, snapshots)
   std::int32_t maxid = 0;
   for (std::size_t k = 0; k < p_.size(); ++k) maxid = std::max(maxid, p_.id[k]);
@@ -161,7 +171,7 @@ bool Simulation::reopen() {
   if (!scen_->finished() || !clock() || !ext || !ext->reopen()) return false;
   // what diagnostics() does at a cycle end that does not end the run
   StepEvents ev;
-  stats_.begin_cycle(stats_.state().cycle + 1, scen_->phase(), step_, stored());
+  begin_cycle(stats_.state().cycle + 1, stored());
   d2min_step(ev);
   return true;
 }
@@ -178,6 +188,7 @@ std::string Simulation::start_as_new_run() {
   last_tot_ = StepTotals{};
   stats_.state() = CycleStats::State{};
   std::fill(stats_.bins().begin(), stats_.bins().end(), CycleStats::Acc{});
+  if (prof_) prof_->state() = Profiles::State{};
   d2_ = D2State{};
   d2_last_.clear();
   rng_ = Rng(cfg_.seed);
@@ -276,15 +287,21 @@ StepEvents Simulation::step() {
 void Simulation::diagnostics(StepEvents& ev, const StepTotals& tot, double ew, bool sample) {
   const CycleClock* clk = clock();
   const bool cycling = clk && stats_.active();
-  if (cycling) stats_.add_step(tot, ew, clk->alpha_at(step_), clk->rising_at(step_));
+  if (cycling) {
+    stats_.add_step(tot, ew, clk->alpha_at(step_), clk->rising_at(step_));
+    if (prof_) prof_->add_losses(p_, pl_, dom_, scratch_.rec);  // the same pass's losses, pair by pair
+  }
   if (sample) {
     ev.sampled = true;
     ev.sample = make_sample(tot);
-    if (cycling) stats_.add_sample(ev.sample, clk->alpha_at(step_), clk->rising_at(step_));
+    if (cycling) {
+      stats_.add_sample(ev.sample, clk->alpha_at(step_), clk->rising_at(step_));
+      if (prof_) prof_->add_sample(p_, contact::contact_table(p_, pl_, dom_, fp_));
+    }
     if (scen_->on_sample(p_, step_, static_cast<double>(step_ - last_sample_step_) * cfg_.dt)) {
       // the scenario's clock started: cycle 1 begins
       ev.phase_changed = true;
-      stats_.begin_cycle(1, scen_->phase(), step_, stored());
+      begin_cycle(1, stored());
       d2_.active = false;
     }
     last_sample_step_ = step_;
@@ -294,6 +311,7 @@ void Simulation::diagnostics(StepEvents& ev, const StepTotals& tot, double ew, b
   if (!clk->is_cycle_end(step_)) return;
   const Stored st = stored();
   ev.cycle_row = stats_.end_cycle(step_, st, ev.bin_rows);
+  if (prof_) prof_->end_cycle(ev.cycle_row.cycle, ev.cycle_row.phase, ev.profile_rows);
   ev.cycle_ended = true;
   const Phase before = scen_->phase();
   const bool done = scen_->cycles()->on_cycle_end(step_, ev.cycle_row);
@@ -301,9 +319,14 @@ void Simulation::diagnostics(StepEvents& ev, const StepTotals& tot, double ew, b
   if (done) {
     ev.done = true;
   } else {
-    stats_.begin_cycle(ev.cycle_row.cycle + 1, scen_->phase(), step_, st);
+    begin_cycle(ev.cycle_row.cycle + 1, st);
     d2min_step(ev);  // start the first interval of the new cycle
   }
+}
+
+void Simulation::begin_cycle(std::int64_t cycle, const Stored& s) {
+  stats_.begin_cycle(cycle, scen_->phase(), step_, s);
+  if (prof_) prof_->begin_cycle(p_, dom_);
 }
 
 void Simulation::d2min_step(StepEvents& ev) {

@@ -31,6 +31,7 @@
 #include "core/timer.hpp"
 #include "diag/cycle_stats.hpp"
 #include "diag/energy.hpp"
+#include "diag/profiles.hpp"
 #include "neighbor/domain.hpp"
 #include "neighbor/pair_list.hpp"
 #include "scenario/scenario.hpp"
@@ -51,6 +52,7 @@ struct StepEvents {
   bool cycle_ended = false;
   CycleRow cycle_row;
   std::vector<BinRow> bin_rows;
+  std::vector<ProfileRow> profile_rows;  ///< output.profiles: the cycle's rows (one per bin)
   bool phase_changed = false;
   bool done = false;
   bool d2min_ready = false;  ///< a D²min interval ended this step (values in last_d2min())
@@ -124,6 +126,8 @@ class Simulation {
 
   /// The current sample (pressures and counts) from the last force pass' virial.
   Sample make_sample(const StepTotals& t) const;
+  /// The profiles across the height (output.profiles; nullptr: off).
+  const Profiles* profiles() const { return prof_ ? &*prof_ : nullptr; }
   /// Per-particle D²min of the last completed interval, indexed by system slot (id order).
   const std::vector<double>& last_d2min() const { return d2_last_; }
   std::int32_t slot_of_id(std::int32_t id) const { return slot_of_id_[static_cast<std::size_t>(id)]; }
@@ -161,6 +165,7 @@ class Simulation {
   void check_dynamics(double t) const;
   void diagnostics(StepEvents& ev, const StepTotals& tot, double ew, bool sample);
   void d2min_step(StepEvents& ev);
+  void begin_cycle(std::int64_t cycle, const Stored& s);
   SimConfig cfg_;
   std::unique_ptr<Scenario> scen_;
   Particles p_;
@@ -187,6 +192,7 @@ class Simulation {
   std::int64_t d2_steps_ = 0;
   D2State d2_;
   std::vector<double> d2_last_;
+  std::optional<Profiles> prof_;  ///< output.profiles
 };
 
 }  // namespace wetdem

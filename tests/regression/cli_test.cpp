@@ -111,7 +111,7 @@ TEST(Cli, OutputsReferenceDocIsUpToDate) {
                                                   << block;
     ++blocks;
   }
-  EXPECT_EQ(blocks, 5);
+  EXPECT_EQ(blocks, 6);
   for (const char* col : {"| `e_l_balance` |", "| `d2min_mean` |", "| `branch` |", "| `omega` |",
                           "| `derived.kn_sim` |", "| `state_hash` |"})
     EXPECT_NE(md.find(col), std::string::npos) << col;

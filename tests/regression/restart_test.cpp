@@ -360,6 +360,39 @@ TEST(Restart, DryShearCellKilledOrStoppedAndResumedIsByteIdentical) {
   check_scenario("dry", shear_sets(false), 777);
 }
 
+TEST(Restart, ProfilesAreByteIdenticalOnTwoThreadsAndAfterAKillAndResume) {
+  // output.profiles: profiles.csv and the profiles' accumulators in the checkpoint
+  std::vector<std::string> sets = shear_sets(true);
+  sets.push_back("output.profiles=true");
+  const std::string base = temp_dir("restart_profiles");
+  std::mt19937_64 rng(2912);
+  const std::string ref = base + "/ref";
+  const double t_ref = reference_run(sets, ref);
+  const std::string prof = read_text(ref + "/profiles.csv");
+  ASSERT_GT(std::count(prof.begin(), prof.end(), '\n'), 24);  // a header and at least one cycle of 24 bins
+  // the checkpoint carries the stream's length and the accumulators
+  EXPECT_NE(read_text(ref + "/checkpoint.bin").find("end_off_profiles"), std::string::npos);
+  {
+    SCOPED_TRACE("two threads");
+    const std::string dir = base + "/threads2";
+    std::vector<std::string> args = run_args(sets, dir);
+    args.push_back("--threads");
+    args.push_back("2");
+    std::string log;
+    EXPECT_EQ(wetdem::test::run_cli(cli(args), &log), 0) << log;
+    EXPECT_TRUE(read_text(dir + "/profiles.csv") == prof) << "profiles.csv differs on 2 threads";
+  }
+  {
+    SCOPED_TRACE("SIGKILL, resume");
+    const std::string dir = base + "/kill";
+    interrupt(run_args(sets, dir), dir, SIGKILL, t_ref, rng);
+    EXPECT_TRUE(fs::exists(dir + "/profiles.csv.partial"));
+    resume_to_end(dir);
+    expect_same_outputs(ref, dir);  // profiles.csv among the files, byte for byte
+  }
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
 TEST(Restart, ParticlesScenarioResumedWithoutItsInputFileOnTwoThreadsIsByteIdentical) {
   // the checkpoint holds the particles: the resumed run does not read the CSV again (it
   // is moved away meanwhile), and the thread count does not change the result
