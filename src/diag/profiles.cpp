@@ -86,8 +86,8 @@ void Profiles::weights(double y, std::vector<std::pair<std::int32_t, double>>& o
     sum += w;
   }
   if (!(sum > 0)) {  // cannot happen for a finite y (the kernel has mass on either side); NaN: the nearest bin
-    out.assign(1, {static_cast<std::int32_t>(std::clamp<std::int64_t>(
-                       std::isfinite(u) ? static_cast<std::int64_t>(u / h) : 0, 0, nb - 1)),
+    out.assign(1, {static_cast<std::int32_t>(
+                       std::clamp<std::int64_t>(std::isfinite(u) ? static_cast<std::int64_t>(u / h) : 0, 0, nb - 1)),
                    1.0});
     return;
   }

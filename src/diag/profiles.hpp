@@ -66,9 +66,9 @@ class Profiles {
   // state (checkpointed)
   struct State {
     bool active = false;
-    bool periodic = false;      ///< the bins wrap (periodic y)
-    double y0 = 0, ly = 0;      ///< the bins' range [y0, y0 + ly)
-    double lx = 0;              ///< the cell's width (the bins' area is lx × ly / bins)
+    bool periodic = false;                              ///< the bins wrap (periodic y)
+    double y0 = 0, ly = 0;                              ///< the bins' range [y0, y0 + ly)
+    double lx = 0;                                      ///< the cell's width (the bins' area is lx × ly / bins)
     std::vector<double> e_dn, e_dt, e_sl, e_bb, n_rup;  ///< per bin
     std::vector<double> area, mass, mvx, mvy;           ///< per bin, summed over samples
     std::vector<double> mvxvy, mvyvy;                   ///< Σ w m vx vy, Σ w m vy² (kinetic stress)
