@@ -16,6 +16,24 @@ double support(const ProfileParams& p) {
 
 Profiles::Profiles(const ProfileParams& p) : par_(p) {
   w_.reserve(static_cast<std::size_t>(par_.bins) + 2);
+  // the Gaussian's integral at kCdfPoints + 1 points over [−3σ, 3σ], interpolated linearly
+  // (a density constant on each interval): a table look-up per bin edge instead of erf
+  if (par_.kernel == ProfileKernel::gaussian) {
+    const double s = support(par_), inv = 1.0 / (par_.width * std::numbers::sqrt2);
+    cdf_.resize(kCdfPoints + 1);
+    for (std::size_t i = 0; i <= kCdfPoints; ++i)
+      cdf_[i] = 0.5 * std::erf((-s + 2.0 * s * static_cast<double>(i) / static_cast<double>(kCdfPoints)) * inv);
+  }
+}
+
+double Profiles::cdf(double t) const {
+  const double s = support(par_);
+  t = std::clamp(t, -s, s);
+  if (par_.kernel == ProfileKernel::box) return 0.5 * t / s;
+  const double x = (t + s) / (2.0 * s) * static_cast<double>(kCdfPoints);
+  const std::size_t i = std::min(static_cast<std::size_t>(x), kCdfPoints - 1);
+  const double f = x - static_cast<double>(i);
+  return cdf_[i] + f * (cdf_[i + 1] - cdf_[i]);
 }
 
 void Profiles::begin_cycle(const Particles& p, const Domain& dom) {
@@ -59,13 +77,6 @@ void Profiles::weights(double y, std::vector<std::pair<std::int32_t, double>>& o
   out.clear();
   const std::int64_t nb = par_.bins;
   const double h = st_.ly / static_cast<double>(nb), s = support(par_);
-  const bool gauss = par_.kernel == ProfileKernel::gaussian;
-  const double inv = gauss ? 1.0 / (par_.width * std::numbers::sqrt2) : 0.5 / s;
-  // the kernel's integral from −∞ to t (t relative to the deposit), truncated at ±s
-  auto cdf = [&](double t) {
-    t = std::clamp(t, -s, s);
-    return gauss ? 0.5 * std::erf(t * inv) : t * inv;
-  };
   double u = y - st_.y0;
   std::int64_t k0 = 0, k1 = 0;
   if (st_.periodic) {
@@ -77,11 +88,14 @@ void Profiles::weights(double y, std::vector<std::pair<std::int32_t, double>>& o
     k0 = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((u - s) / h)));
     k1 = std::min<std::int64_t>(nb - 1, static_cast<std::int64_t>(std::floor((u + s) / h)));
   }
-  double sum = 0;
+  double sum = 0, lo = cdf(static_cast<double>(k0) * h - u);
   for (std::int64_t k = k0; k <= k1; ++k) {
-    const double w = cdf(static_cast<double>(k + 1) * h - u) - cdf(static_cast<double>(k) * h - u);
+    const double hi = cdf(static_cast<double>(k + 1) * h - u), w = hi - lo;
+    lo = hi;
     if (!(w > 0)) continue;
-    const std::int64_t b = ((k % nb) + nb) % nb;
+    std::int64_t b = k;  // the periodic image's bin (k lies within one box of the range)
+    while (b < 0) b += nb;
+    while (b >= nb) b -= nb;
     out.emplace_back(static_cast<std::int32_t>(b), w);
     sum += w;
   }
@@ -91,7 +105,8 @@ void Profiles::weights(double y, std::vector<std::pair<std::int32_t, double>>& o
                    1.0});
     return;
   }
-  for (auto& [b, w] : out) w /= sum;
+  const double inv = 1.0 / sum;
+  for (auto& [b, w] : out) w *= inv;
 }
 
 void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec) {

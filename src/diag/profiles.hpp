@@ -80,7 +80,12 @@ class Profiles {
   const ProfileParams& params() const { return par_; }
 
  private:
+  /// The kernel's integral from −∞ to t (t relative to the deposit), truncated at its
+  /// support; the Gaussian's from the table cdf_.
+  double cdf(double t) const;
+  static constexpr std::size_t kCdfPoints = 4096;
   ProfileParams par_;
+  std::vector<double> cdf_;
   State st_;
   mutable std::vector<std::pair<std::int32_t, double>> w_;  ///< scratch of weights()
 };
