@@ -109,6 +109,32 @@ void Profiles::weights(double y, std::vector<std::pair<std::int32_t, double>>& o
   for (auto& [b, w] : out) w *= inv;
 }
 
+const std::pair<std::int32_t, double>* Profiles::lookup(double y, std::size_t& n) {
+  const std::int64_t cells = par_.bins * kSub;
+  const double delta = st_.ly / static_cast<double>(cells);
+  if (tab_ly_ != st_.ly || tab_y0_ != st_.y0 || tab_periodic_ != st_.periodic) {
+    tab_begin_.assign(static_cast<std::size_t>(cells) + 1, 0);
+    tab_.clear();
+    for (std::int64_t c = 0; c < cells; ++c) {
+      weights(st_.y0 + (static_cast<double>(c) + 0.5) * delta, w_);
+      tab_.insert(tab_.end(), w_.begin(), w_.end());
+      tab_begin_[static_cast<std::size_t>(c) + 1] = tab_.size();
+    }
+    tab_y0_ = st_.y0;
+    tab_ly_ = st_.ly;
+    tab_periodic_ = st_.periodic;
+  }
+  double u = y - st_.y0;
+  if (st_.periodic)
+    u -= st_.ly * std::floor(u / st_.ly);
+  else
+    u = std::clamp(u, 0.0, st_.ly);  // outside the range: at its nearest edge
+  const auto c = static_cast<std::size_t>(
+      std::clamp<std::int64_t>(std::isfinite(u) ? static_cast<std::int64_t>(u / delta) : 0, 0, cells - 1));
+  n = tab_begin_[c + 1] - tab_begin_[c];
+  return tab_.data() + tab_begin_[c];
+}
+
 void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec) {
   if (rec.damp_n.size() != pl.size()) return;  // nothing recorded (no pass since the last rebuild)
   for (std::size_t q = 0; q < pl.size(); ++q) {
@@ -122,9 +148,11 @@ void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& 
     const double ri = 0.5 * p.d[i], rj = 0.5 * p.d[j];
     // from i towards j (−(dx, dy)/r) by r_i + (r − r_i − r_j)/2
     const double yc = r > 0 ? p.y[i] - dy / r * (ri + 0.5 * (r - ri - rj)) : p.y[i];
-    weights(yc, w_);
-    for (const auto& [b, w] : w_) {
-      const auto k = static_cast<std::size_t>(b);
+    std::size_t nw = 0;
+    const auto* wt = lookup(yc, nw);
+    for (std::size_t e = 0; e < nw; ++e) {
+      const auto k = static_cast<std::size_t>(wt[e].first);
+      const double w = wt[e].second;
       st_.e_dn[k] += w * dn;
       st_.e_dt[k] += w * dt;
       st_.e_sl[k] += w * sl;
@@ -137,9 +165,11 @@ void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& 
 void Profiles::add_sample(const Particles& p, const std::vector<contact::ContactRecord>& contacts) {
   for (std::size_t k = 0; k < p.n_system; ++k) {
     const double a = 0.25 * std::numbers::pi * p.d[k] * p.d[k], m = p.m[k];
-    weights(p.y[k], w_);
-    for (const auto& [b, w] : w_) {
-      const auto n = static_cast<std::size_t>(b);
+    std::size_t nw = 0;
+    const auto* wt = lookup(p.y[k], nw);
+    for (std::size_t e = 0; e < nw; ++e) {
+      const auto n = static_cast<std::size_t>(wt[e].first);
+      const double w = wt[e].second;
       st_.area[n] += w * a;
       st_.mass[n] += w * m;
       st_.mvx[n] += w * m * p.vx[k];
@@ -158,9 +188,11 @@ void Profiles::add_sample(const Particles& p, const std::vector<contact::Contact
     const double arm = 0.5 * p.d[i] - 0.5 * c.overlap;  // from the contact point to i's centre
     const bool wall = j >= p.n_system;
     const double lx = wall ? arm * nx : c.dx, ly = wall ? arm * ny : c.dy;
-    weights(p.y[i] - arm * ny, w_);
-    for (const auto& [b, w] : w_) {
-      const auto n = static_cast<std::size_t>(b);
+    std::size_t nw = 0;
+    const auto* wt = lookup(p.y[i] - arm * ny, nw);
+    for (std::size_t e = 0; e < nw; ++e) {
+      const auto n = static_cast<std::size_t>(wt[e].first);
+      const double w = wt[e].second;
       st_.vir_xy[n] += w * 0.5 * (lx * fy + ly * fx);
       st_.vir_yy[n] += w * ly * fy;
     }

@@ -84,6 +84,14 @@ class Profiles {
   /// support; the Gaussian's from the table cdf_.
   double cdf(double t) const;
   static constexpr std::size_t kCdfPoints = 4096;
+  /// The weights of the deposits in each of kSub sub-cells per bin (those at its centre,
+  /// weights()), built for the bins of the cycle when first needed: a deposit is a look-up.
+  static constexpr std::int64_t kSub = 64;
+  const std::pair<std::int32_t, double>* lookup(double y, std::size_t& n);
+  std::vector<std::size_t> tab_begin_;
+  std::vector<std::pair<std::int32_t, double>> tab_;
+  double tab_y0_ = 0, tab_ly_ = -1;
+  bool tab_periodic_ = false;
   ProfileParams par_;
   std::vector<double> cdf_;
   State st_;
