@@ -44,7 +44,7 @@ if(WETDEM_HDF5)
   target_link_libraries(wd_io PRIVATE ${HDF5_C_LIBRARIES})
 endif()
 wetdem_layer(diag io diag/energy.cpp diag/d2min.cpp diag/cycle_stats.cpp diag/bridge_events.cpp
-             diag/dissipation.cpp)
+             diag/dissipation.cpp diag/profiles.cpp)
 wetdem_layer(scenario diag scenario/scenario.cpp scenario/shear_cell.cpp scenario/shear_protocol.cpp
              scenario/shear_cell_scenario.cpp scenario/particle_file_scenario.cpp scenario/lees_edwards_scenario.cpp
              scenario/periodic_box.cpp scenario/packing_check.cpp)

@@ -10,6 +10,7 @@
 #include "diag/dissipation.hpp"
 #include "diag/energy.hpp"
 #include "diag/phase.hpp"
+#include "diag/profiles.hpp"
 #include "run/schema.hpp"
 #include "scenario/shear_protocol.hpp"
 #include "state/particles.hpp"
@@ -61,6 +62,7 @@ void add_box_observables(CycleRow& r, const ShearBoxState& b);
 const Schema<TimeseriesRow>& timeseries_schema();
 const Schema<CycleRow>& cycles_schema();
 const Schema<BinRow>& alpha_bins_schema();
+const Schema<ProfileRow>& profiles_schema();  ///< profiles.csv (output.profiles)
 const Schema<ParticleRow>& final_state_schema();
 /// events.csv (output.events): one row per bridge formation and rupture.
 const Schema<BridgeEvent>& events_schema();

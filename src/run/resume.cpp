@@ -98,6 +98,8 @@ bool is_run_file(const std::string& n) {
                                       "alpha_bins.csv.partial",
                                       "events.csv",
                                       "events.csv.partial",
+                                      "profiles.csv",
+                                      "profiles.csv.partial",
                                       kRunMark};
   for (const char* k : names)
     if (n == k) return true;

@@ -107,6 +107,30 @@ void bin_fields(A& a, S& s) {
   a.field("n_samples", s.n_samples);
 }
 
+/// The profiles' accumulators (output.profiles; diag/profiles.hpp).
+template <class A, class S>
+void profile_fields(A& a, S& s) {
+  a.field("active", s.active);
+  a.field("periodic", s.periodic);
+  a.field("y0", s.y0);
+  a.field("ly", s.ly);
+  a.field("lx", s.lx);
+  a.field("e_damp_n", s.e_dn);
+  a.field("e_damp_t", s.e_dt);
+  a.field("e_slip", s.e_sl);
+  a.field("e_bb", s.e_bb);
+  a.field("n_ruptured", s.n_rup);
+  a.field("area", s.area);
+  a.field("mass", s.mass);
+  a.field("mvx", s.mvx);
+  a.field("mvy", s.mvy);
+  a.field("mvxvy", s.mvxvy);
+  a.field("mvyvy", s.mvyvy);
+  a.field("vir_xy", s.vir_xy);
+  a.field("vir_yy", s.vir_yy);
+  a.field("n_samples", s.n_samples);
+}
+
 /// The particle arrays.
 template <class A, class P>
 void particle_fields(A& a, P& p) {
@@ -220,6 +244,10 @@ struct CheckpointIO {
     s.events_.births(keys, births);
     w.field("pairs", keys);
     w.field("births", births);
+    if (s.prof_) {  // only with output.profiles: the checkpoint of a run without it is unchanged
+      w.section("profiles");
+      profile_fields(w, s.prof_->state());
+    }
     if (s.shares_.on) save_shares(w, s.shares_, s.pl_);
   }
 
@@ -374,6 +402,24 @@ struct CheckpointIO {
     r.section("bridge_events");
     r.field("pairs", ev_keys);
     r.field("births", ev_births);
+    Profiles::State prof;
+    const bool has_prof = r.next_is("profiles");
+    if (has_prof) {
+      r.section("profiles");
+      profile_fields(r, prof);
+    }
+    if (!new_run && has_prof != s.prof_.has_value())
+      throw InputError(
+          fmt::format("checkpoint: it was written {} output.profiles, the run's config has it {}: it "
+                      "belongs to another run",
+                      has_prof ? "with" : "without", s.prof_ ? "on" : "off"));
+    if (has_prof && prof.active && !new_run)
+      for (const auto* v : {&prof.e_dn, &prof.e_dt, &prof.e_sl, &prof.e_bb, &prof.n_rup, &prof.area, &prof.mass,
+                            &prof.mvx, &prof.mvy, &prof.mvxvy, &prof.mvyvy, &prof.vir_xy, &prof.vir_yy})
+        if (v->size() != static_cast<std::size_t>(s.cfg_.profile.bins))
+          throw InputError(
+              "checkpoint: the profiles' bins differ from the run's profiles.bins: it belongs to another "
+              "run");
     LossShares shares;
     std::array<std::vector<double>, 3> own;
     const bool has_shares =
@@ -423,6 +469,7 @@ struct CheckpointIO {
       const auto dst = own_loss_arrays(s.pl_);
       for (std::size_t c = 0; c < LossShares::kOwnChannels; ++c) *dst[c] = std::move(own[c]);
     }
+    if (s.prof_) s.prof_->state() = std::move(prof);
     s.scratch_.resize(s.pl_);
   }
 };
@@ -451,6 +498,11 @@ void runner_fields(A& a, R& rs) {
   a.field("end_off_events", rs.end_off_events);
   a.field("end_snapshot_count", rs.end_snapshot_count);
   a.field("end_rows_pending", rs.end_rows_pending);
+  if constexpr (io::reads<A>) rs.profiles = a.next_is("off_profiles");
+  if (rs.profiles) {  // only a run that writes profiles.csv
+    a.field("off_profiles", rs.off_profiles);
+    a.field("end_off_profiles", rs.end_off_profiles);
+  }
 }
 
 constexpr std::size_t kHead = 8 + 4 + 4 + 8;  // magic, version, reserved, payload bytes

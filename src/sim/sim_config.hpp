@@ -10,6 +10,7 @@
 
 #include "contact/force_params.hpp"
 #include "core/error.hpp"
+#include "diag/profiles.hpp"
 #include "io/config.hpp"
 #include "scenario/scenario_config.hpp"
 #include "state/particles.hpp"
@@ -49,6 +50,9 @@ struct SimConfig {
   bool final_snapshot = true;
   bool progress = true;
   bool dissipation = false;  ///< output.dissipation: per-particle shares of the losses (diag/dissipation.hpp)
+  bool profiles = false;     ///< output.profiles: OUT/profiles.csv (diag/profiles.hpp)
+  // [profiles]
+  ProfileParams profile;  ///< profiles.bins, profiles.kernel, profiles.width
   // [neighbor]
   double skin = 0.3;
   bool sort = true;

@@ -33,6 +33,7 @@
 #include "diag/cycle_stats.hpp"
 #include "diag/dissipation.hpp"
 #include "diag/energy.hpp"
+#include "diag/profiles.hpp"
 #include "neighbor/domain.hpp"
 #include "neighbor/pair_list.hpp"
 #include "scenario/scenario.hpp"
@@ -53,6 +54,7 @@ struct StepEvents {
   bool cycle_ended = false;
   CycleRow cycle_row;
   std::vector<BinRow> bin_rows;
+  std::vector<ProfileRow> profile_rows;  ///< output.profiles: the cycle's rows (one per bin)
   bool phase_changed = false;
   bool done = false;
   bool d2min_ready = false;  ///< a D²min interval ended this step (values in last_d2min())
@@ -133,6 +135,8 @@ class Simulation {
 
   /// The current sample (pressures and counts) from the last force pass' virial.
   Sample make_sample(const StepTotals& t) const;
+  /// The profiles across the height (output.profiles; nullptr: off).
+  const Profiles* profiles() const { return prof_ ? &*prof_ : nullptr; }
   /// Per-particle D²min of the last completed interval, indexed by system slot (id order).
   const std::vector<double>& last_d2min() const { return d2_last_; }
   std::int32_t slot_of_id(std::int32_t id) const { return slot_of_id_[static_cast<std::size_t>(id)]; }
@@ -171,6 +175,7 @@ class Simulation {
   void check_dynamics(double t) const;
   void diagnostics(StepEvents& ev, const StepTotals& tot, double ew, bool sample);
   void d2min_step(StepEvents& ev);
+  void begin_cycle(std::int64_t cycle, const Stored& s);
   SimConfig cfg_;
   std::unique_ptr<Scenario> scen_;
   Particles p_;
@@ -199,6 +204,7 @@ class Simulation {
   std::int64_t d2_steps_ = 0;
   D2State d2_;
   std::vector<double> d2_last_;
+  std::optional<Profiles> prof_;  ///< output.profiles
 };
 
 }  // namespace wetdem
