@@ -272,6 +272,13 @@ void interrupt(const std::vector<std::string>& args, const std::string& dir, int
       if (std::find(args.begin(), args.end(), "--resume") == args.end()) fs::remove_all(dir);
       continue;
     }
+    if (sig == SIGKILL && !fs::exists(dir + "/timeseries.csv.partial") && fs::exists(dir + "/timeseries.csv")) {
+      // killed while the run was finishing its outputs (its streams already have their
+      // final names; on a loaded machine that window is wide): this test is about a kill
+      // in mid-run, so once more, earlier
+      if (std::find(args.begin(), args.end(), "--resume") == args.end()) fs::remove_all(dir);
+      continue;
+    }
     SCOPED_TRACE(fmt::format("signal {} after {:.3f} s ({:.2f} of the reference run)", sig, frac * t_ref, frac));
     if (sig == SIGKILL) {
       EXPECT_TRUE(r.exit.signaled && r.exit.code == SIGKILL) << r.log;
