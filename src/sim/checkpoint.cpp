@@ -261,22 +261,12 @@ struct CheckpointIO {
       w.field(std::string("own_") + LossShares::kNames[c], *own[c]);
   }
 
-  /// Whether the next field is save_shares' section (a look ahead: nothing is consumed).
-  static bool has_shares_section(io::FieldReader& r) {
-    io::BinReader ahead = r.raw();
-    try {
-      return ahead.pod<char>() == io::kSectionTag && ahead.str() == "dissipation";
-    } catch (const InputError&) {
-      return false;
-    }
-  }
-
   static constexpr std::size_t kAnySize = static_cast<std::size_t>(-1);
   /// The section of save_shares, when the checkpoint has one (false: none), checked against
   /// `n_ids` particle ids (kAnySize: not checked) and `n_pairs` pairs.
   static bool load_shares(io::FieldReader& r, LossShares& sh, std::array<std::vector<double>, 3>& own,
                           std::size_t n_ids, std::size_t n_pairs) {
-    if (!has_shares_section(r)) return false;
+    if (!r.next_is("dissipation")) return false;  // a look ahead: nothing is consumed
     r.section("dissipation");
     r.field("flushed", sh.flushed);
     for (std::size_t c = 0; c < LossShares::kOwnChannels; ++c)
