@@ -108,17 +108,22 @@ def _couette(outdir):
     return {"experiments/couette_forces.png": dst}
 
 
+def _json_figure(outdir, src, rel, figure):
+    """The figure `figure(result)` of a kept JSON result `src`, saved as outdir/rel."""
+    from wetdem_plot import style as ST
+    if not os.path.isfile(src):
+        return {}
+    with open(src) as f:
+        res = json.load(f)
+    dst = os.path.join(outdir, rel)
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    ST.save(figure(res), dst)
+    return {rel: dst}
+
+
 def _lees_edwards(outdir):
     import lees_edwards_plot as LEP
-    from wetdem_plot import style as ST
-    if not os.path.isfile(LE):
-        return {}
-    with open(LE) as f:
-        res = json.load(f)
-    dst = os.path.join(outdir, "experiments", "lees_edwards.png")
-    os.makedirs(os.path.dirname(dst), exist_ok=True)
-    ST.save(LEP.figure(res), dst)
-    return {"experiments/lees_edwards.png": dst}
+    return _json_figure(outdir, LE, "experiments/lees_edwards.png", LEP.figure)
 
 
 COHESION = os.path.join(DATA, "cohesion.json")
@@ -128,15 +133,7 @@ def _cohesion(outdir):
     """python/cohesion.py's figure from its cohesion.json (the rest states of 24 short
     compression runs and the quick sweep's E_l and E_bb)."""
     import cohesion as CO
-    from wetdem_plot import style as ST
-    if not os.path.isfile(COHESION):
-        return {}
-    with open(COHESION) as f:
-        res = json.load(f)
-    dst = os.path.join(outdir, "reproduction", "cohesion.png")
-    os.makedirs(os.path.dirname(dst), exist_ok=True)
-    ST.save(CO.figure(res), dst)
-    return {"reproduction/cohesion.png": dst}
+    return _json_figure(outdir, COHESION, "reproduction/cohesion.png", CO.figure)
 
 
 # pictures of one snapshot (wetdem render): docs/data/snapshots/NAME/ holds the run's
