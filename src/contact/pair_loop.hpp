@@ -473,15 +473,16 @@ WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetch
   L::store(ch.fy, q - ch.base, o.fy);
   L::store(ch.tq_i, q - ch.base, o.tq_i);
   L::store(ch.tq_j, q - ch.base, o.tq_j);
-  // ForceParams::record_events / record_losses (a test per pack: off, nothing more is stored)
-  if (a.rec_event)
+  // ForceParams::record_events / record_losses: off, one test per pack and nothing stored
+  if (a.rec_event) {
     L::store(a.rec_event, q, simd::select(o.formed, T(1.0), T(0.0)) + simd::select(o.ruptured, T(2.0), T(0.0)));
-  if (a.rec_e_bf) L::store(a.rec_e_bf, q, o.e_bf);
-  if (a.rec_e_bb) L::store(a.rec_e_bb, q, o.e_bb);
-  if (a.rec_damp_n) {
-    L::store(a.rec_damp_n, q, o.damp_n);
-    L::store(a.rec_damp_t, q, o.damp_t);
-    L::store(a.rec_slip, q, o.slip);
+    if (a.rec_e_bf) L::store(a.rec_e_bf, q, o.e_bf);
+    if (a.rec_damp_n) {
+      L::store(a.rec_e_bb, q, o.e_bb);
+      L::store(a.rec_damp_n, q, o.damp_n);
+      L::store(a.rec_damp_t, q, o.damp_t);
+      L::store(a.rec_slip, q, o.slip);
+    }
   }
   if (a.ledger) {
     s.damp_n = s.damp_n + o.damp_n;
