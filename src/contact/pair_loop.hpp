@@ -459,7 +459,7 @@ WETDEM_INLINE void fetch_pairs(const KernelArgs& a, std::int32_t q, Fetched<type
   f.g = pair_geometry(in);
 }
 
-template <class L, bool Periodic, bool Capillary, bool Sample, laws::Choice C>
+template <class L, bool Periodic, bool Capillary, bool Sample, laws::Choice C, bool Rec>
 WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetched<typename L::T>& f,
                                 Sums<typename L::T>& s, Chunk& ch) {
   using T = typename L::T;
@@ -473,9 +473,22 @@ WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetch
   L::store(ch.fy, q - ch.base, o.fy);
   L::store(ch.tq_i, q - ch.base, o.tq_i);
   L::store(ch.tq_j, q - ch.base, o.tq_j);
-  // ForceParams::record_events / record_losses: off, one test per pack and nothing stored
-  if (a.rec_event) {
-    L::store(a.rec_event, q, simd::select(o.formed, T(1.0), T(0.0)) + simd::select(o.ruptured, T(2.0), T(0.0)));
+  // ForceParams::record_events / record_losses: only the loops compiled with Rec test for
+  // them (pair_loop picks those when a record is asked for, and on sampling steps)
+  if (Rec && a.rec_event) {
+    T ev = simd::select(o.formed, T(1.0), T(0.0)) + simd::select(o.ruptured, T(2.0), T(0.0));
+    if (a.own_damp_n) {  // the pairs' own sums; a pair that interacts no more is marked to flush
+      const T n = L::load(a.own_damp_n, q) + o.damp_n;
+      const T t = L::load(a.own_damp_t, q) + o.damp_t;
+      const T sl = L::load(a.own_slip, q) + o.slip;
+      L::store(a.own_damp_n, q, n);
+      L::store(a.own_damp_t, q, t);
+      L::store(a.own_slip, q, sl);
+      const T zero(0.0);
+      const auto flush = !(o.contact || o.bridge) && (n != zero || t != zero || sl != zero || o.ruptured);
+      ev = ev + simd::select(flush, T(4.0), zero);
+    }
+    L::store(a.rec_event, q, ev);
     if (a.rec_e_bf) L::store(a.rec_e_bf, q, o.e_bf);
     if (a.rec_damp_n) {
       L::store(a.rec_e_bb, q, o.e_bb);
@@ -511,11 +524,11 @@ WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetch
   }
 }
 
-template <class L, bool Periodic, bool Capillary, bool Sample, laws::Choice C>
+template <class L, bool Periodic, bool Capillary, bool Sample, laws::Choice C, bool Rec>
 WETDEM_INLINE void pair_lanes(const KernelArgs& a, std::int32_t q, Sums<typename L::T>& s, Chunk& ch) {
   Fetched<typename L::T> f;
   fetch_pairs<L, Periodic, Capillary, Sample>(a, q, f);
-  finish_pairs<L, Periodic, Capillary, Sample, C>(a, q, f, s, ch);
+  finish_pairs<L, Periodic, Capillary, Sample, C, Rec>(a, q, f, s, ch);
 }
 
 /// Add the per-lane sums to the totals, field by field in the order of StepTotals (the
@@ -558,7 +571,7 @@ WETDEM_INLINE void prefetch_pairs(const KernelArgs& a, std::int32_t q, std::int3
 /// The pairs [q0, q1) of one block, chunk by chunk: whole packs with L, the rest of the
 /// block one by one with Tail, then the chunk's scatter. (Chunk::size is a multiple of every
 /// pack width, so the packs are the same as without chunks.)
-template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::Choice C, bool Prefetch>
+template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::Choice C, bool Prefetch, bool Rec>
 void pair_loop_as(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
   static_assert(Chunk::size % L::W == 0);
   Chunk ch;
@@ -579,14 +592,14 @@ void pair_loop_as(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTot
         for (; q + 2 * L::W <= ce; q += L::W) {
           if constexpr (Prefetch) prefetch_pairs<L::W, Capillary>(a, q + kPrefetchAhead, q1);
           fetch_pairs<L, Periodic, Capillary, Sample>(a, q + L::W, next);
-          finish_pairs<L, Periodic, Capillary, Sample, C>(a, q, cur, s, ch);
+          finish_pairs<L, Periodic, Capillary, Sample, C, Rec>(a, q, cur, s, ch);
           cur = next;
         }
-        finish_pairs<L, Periodic, Capillary, Sample, C>(a, q, cur, s, ch);
+        finish_pairs<L, Periodic, Capillary, Sample, C, Rec>(a, q, cur, s, ch);
         q += L::W;
       }
     }
-    for (; q < ce; ++q) pair_lanes<Tail, Periodic, Capillary, Sample, C>(a, q, r, ch);
+    for (; q < ce; ++q) pair_lanes<Tail, Periodic, Capillary, Sample, C, Rec>(a, q, r, ch);
     scatter_chunk(a, rs, ch, c, ce);
   }
   scatter_flush(a, rs);
@@ -595,16 +608,23 @@ void pair_loop_as(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTot
 }
 
 // The prefetching loop is a separate instantiation: a test of KernelArgs::prefetch inside
-// the pack loop slows the wet loop of small packs (docs/performance.md). The sampling steps
-// (one in many) do without it, which keeps the number of loops each instruction set compiles
-// small.
+// the pack loop slows the wet loop of small packs (docs/performance.md). So is the loop that
+// keeps the pairs' records (ForceParams::record_events / record_losses): a test of them in
+// every pack slows the dry loop. The sampling steps (one in many) do without prefetching and
+// test for the records, which keeps the number of loops each instruction set compiles small;
+// a step that keeps records does without prefetching.
 template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::Choice C>
 void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
   out = StepTotals{};
   if (q0 >= q1) return;
-  if constexpr (L::W > 1 && !Sample)
-    if (a.prefetch) return pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, true>(a, q0, q1, out);
-  pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, false>(a, q0, q1, out);
+  if constexpr (Sample) {
+    pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, false, true>(a, q0, q1, out);
+  } else {
+    if (a.rec_event) return pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, false, true>(a, q0, q1, out);
+    if constexpr (L::W > 1)
+      if (a.prefetch) return pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, true, false>(a, q0, q1, out);
+    pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, false, false>(a, q0, q1, out);
+  }
 }
 
 template <class L, class Tail, bool P, bool C, bool S, int... K>
