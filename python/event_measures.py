@@ -29,74 +29,10 @@ import sys
 import numpy as np
 import pandas as pd
 
-try:
-    import tomllib
-except ImportError:  # Python < 3.11
-    tomllib = None
-
-
-def run_config(d):
-    path = os.path.join(d, "config.toml")
-    if tomllib:
-        with open(path, "rb") as f:
-            return tomllib.load(f)
-    raise RuntimeError("event_measures.py needs Python 3.11 (tomllib)")
-
-
-def reformation_times(ev, s0, s1, dt):
-    """For each rupture in (s0, s1]: the time until its pair forms a bridge again (inf: never)."""
-    nxt, out = {}, []
-    steps, kinds = ev["step"].to_numpy(), ev["kind"].to_numpy()
-    ii, jj = ev["id_i"].to_numpy(), ev["id_j"].to_numpy()
-    for k in range(len(ev) - 1, -1, -1):  # backwards: the next formation of each pair is known
-        key = (int(ii[k]), int(jj[k]))
-        if kinds[k] == "rupture":
-            if s0 < steps[k] <= s1:
-                out.append((nxt[key] - steps[k]) * dt if key in nxt else np.inf)
-        else:
-            nxt[key] = steps[k]
-    return np.array(out)
-
-
-def recovered(ev, s0, s1, interval, n_ruptures):
-    """Net decreases of N_b sampled every `interval` steps over (s0, s1], over the ruptures."""
-    steps = ev["step"].to_numpy()
-    delta = np.where(ev["kind"].to_numpy() == "rupture", -1, 1)
-    nb = np.cumsum(delta)  # N_b after each event (events.csv is in step order, from step 0)
-    grid = np.arange(s0, s1 + 1, interval)
-    if grid[-1] != s1:
-        grid = np.append(grid, s1)
-    idx = np.searchsorted(steps, grid, side="right") - 1
-    nbg = np.where(idx >= 0, nb[np.maximum(idx, 0)], 0)
-    dec = np.diff(nbg)
-    return -dec[dec < 0].sum() / max(n_ruptures, 1)
-
-
-def measures(d):
-    cfg = run_config(d)
-    dt, period = cfg["time"]["dt"], cfg["protocol"]["period"]
-    spc = int(round(period / dt))
-    ev = pd.read_csv(os.path.join(d, "events.csv"), comment="#")
-    cyc = pd.read_csv(os.path.join(d, "cycles.csv"), comment="#")
-    m = cyc[cyc["phase"] == "measure"]
-    fs = pd.read_csv(os.path.join(d, "final_state.csv"), comment="#")
-    n_sys = int((fs["group"] == "system").sum())
-    s0, s1 = int(m["start_step"].min()), int(m["end_step"].max())
-    em = ev[(ev["step"] > s0) & (ev["step"] <= s1)]
-    rup, form = em[em["kind"] == "rupture"], em[em["kind"] != "rupture"]
-    if len(rup) != int(m["n_ruptured"].sum()) or len(form) != int(m["n_formed"].sum()):
-        raise RuntimeError(f"{d}: events.csv does not match cycles.csv's counts")
-    ref = reformation_times(ev, s0, s1, dt)
-    return dict(P_cf=m["p_cf"].mean(), ruptures_per_particle_cycle=len(rup) / n_sys / len(m),
-                wall_share_e_bb=rup.loc[rup["wall"] == 1, "energy"].sum() / rup["energy"].sum(),
-                reform_within_T72=float(np.mean(ref <= period / 72)), reform_median=float(np.median(ref)),
-                never_reformed=float(np.mean(~np.isfinite(ref))),
-                form_distance_share=float(np.mean(form["kind"] == "form_distance")),
-                gap_form_median=form["gap"].median(), rec_1step=recovered(ev, s0, s1, 1, len(rup)),
-                rec_T720=recovered(ev, s0, s1, max(1, spc // 720), len(rup)),
-                rec_T72=recovered(ev, s0, s1, max(1, spc // 72), len(rup)),
-                e_bb_count_over_e_bb=m["e_bb_count"].sum() / m["e_bb"].sum(),
-                frac_paper=m["e_bb"].sum() / (m["e_bb"].sum() + m["e_l_paper"].sum()))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# the measures are computed in wetdem_plot.events, which the event figures of
+# `wetdem plot` share
+from wetdem_plot.events import measures, recovered, reformation_times, run_config  # noqa: E402,F401
 
 
 def main(argv):

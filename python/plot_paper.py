@@ -15,7 +15,20 @@ figures of Kovalcinova, Kondic et al. with Debian's numpy + matplotlib, headless
     fig_budget_channels    dissipation per channel (stacked) vs P_cf, wet and dry
     fig_shear_rate         E_diss vs P_cf per shear period (only when T varies; the other
                            figures then go to figures/T=<T>/ per period)
-  DIR is a shear cell run (has cycles.csv): fig3_pressure_cycles and fig6_alpha of that run.
+  and, from profiles.csv (output.profiles) and events.csv (output.events) when the runs have
+  them (docs/dissipation.md):
+    fig_loss_profiles      loss per channel per cycle and area against the height, wet and
+                           dry, lowest and highest P_init (mean ± error over cycles/seeds)
+    fig_bridge_lifetimes   distribution of the bridges' age at rupture (wet, lowest and
+                           highest P_init, seeds pooled)
+    fig_ruptures_vs_pcf    ruptures per particle per cycle vs P_cf (seeds pooled, ± across seeds)
+    fig_wall_share_vs_pcf  the walls' share of E_bb vs P_cf
+    fig_reformation        how soon a ruptured pair bridges again (cumulative fraction)
+    fig_estimator_interval the paper's estimator (net decreases of N_b) over the true
+                           ruptures against the sampling interval, 1 step … T
+  DIR is a shear cell run (has cycles.csv): fig3_pressure_cycles, fig6_alpha,
+  fig_loss_profiles, fig_bridge_lifetimes, fig_reformation and fig_estimator_interval of
+  that run.
 
 Other scenarios (summary.json "scenario", or config.toml scenario.type) get their own
 figures, never the shear cell's:
@@ -44,6 +57,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import numpy as np  # noqa: E402
 
+from wetdem_plot import event_figures as EF  # noqa: E402
 from wetdem_plot import figures as FIG  # noqa: E402
 from wetdem_plot import fits as F  # noqa: E402
 from wetdem_plot import pooled as POOL  # noqa: E402
@@ -52,7 +66,7 @@ from wetdem_plot import stats as STATS  # noqa: E402
 from wetdem_plot.data import DataError, Run, Sweep, is_run_dir, is_sweep_dir, truthy  # noqa: E402
 
 ALL = ["fig3_pressure_cycles", "fig4_ediss_vs_pcf", "fig5_ebb_el_vs_pcf", "fig6_alpha", "fig7_d2min_vs_pcf",
-       "fig_budget_channels", "fig_shear_rate"]
+       "fig_budget_channels", "fig_shear_rate"] + EF.ALL
 
 
 def _num(t, col, default=np.nan):
@@ -172,6 +186,22 @@ def plot_sweep_subset(sweep, t, ctx, only, fig3_run):
             out += FIG.fig7_d2min_vs_pcf(pt, ctx)
         if want("fig_budget_channels"):
             out += FIG.fig_budget_channels(pt, ctx)
+        out += event_figures(sweep, t, pt, ctx, only)
+    return out
+
+
+def event_figures(sweep, t, pt, ctx, only):
+    """The figures of profiles.csv and events.csv (wetdem_plot.event_figures) of the rows t."""
+    out = []
+    if "fig_loss_profiles" in only:
+        out += EF.fig_loss_profiles(EF.profile_groups(sweep, t), ctx)
+    groups = fig6_groups(sweep, t) if only & set(EF.EVENT_FIGS) else []
+    for name in ("fig_bridge_lifetimes", "fig_reformation", "fig_estimator_interval"):
+        if name in only:
+            out += getattr(EF, name)(groups, ctx)
+    for name in ("fig_ruptures_vs_pcf", "fig_wall_share_vs_pcf"):
+        if name in only:
+            out += getattr(EF, name)(pt, sweep.path, ctx)
     return out
 
 
@@ -349,7 +379,15 @@ def main(argv=None):
                 written += FIG.fig3_pressure_cycles(run, ctx, run_label(run))
             if "fig6_alpha" in only:
                 written += FIG.fig6_alpha([(run.name, run_label(run), [run])], ctx)
-            rest = sorted(only - {"fig3_pressure_cycles", "fig6_alpha"})
+            if "fig_loss_profiles" in only:
+                kind = "dry" if run_label(run).startswith("dry") else "wet"
+                written += EF.fig_loss_profiles([(run.p_init(), [(kind, [run])])], ctx)
+            for name in ("fig_bridge_lifetimes", "fig_reformation", "fig_estimator_interval"):
+                if name in only:
+                    written += getattr(EF, name)([(run.name, run_label(run), [run])], ctx)
+            one_run = {"fig3_pressure_cycles", "fig6_alpha", "fig_loss_profiles", "fig_bridge_lifetimes",
+                       "fig_reformation", "fig_estimator_interval"}
+            rest = sorted(only - one_run)
             if rest:
                 log(f"a run directory: {', '.join(rest)} need a sweep directory (sweep.csv)")
         else:

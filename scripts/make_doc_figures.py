@@ -14,7 +14,7 @@ docs/images is neither made here nor listed in NOT_MADE with the reason.
   /usr/bin/python3 scripts/make_doc_figures.py --out DIR    # redraw into DIR (same layout)
   /usr/bin/python3 scripts/make_doc_figures.py --check      # exit 1 when a committed PNG is stale
   /usr/bin/python3 scripts/make_doc_figures.py --collect quick_sweep=SWEEP_DIR
-        couette=RUN_DIR le_mu_i=SWEEP_DIR cohesion=DIR snapshot=RUN_DIR
+        couette=RUN_DIR le_mu_i=SWEEP_DIR cohesion=DIR snapshot=RUN_DIR dissipation=SWEEP_DIR
                                                             # refresh docs/data from fresh outputs
 
 Deterministic: Agg backend, fixed fonts (wetdem_plot.style), PNGs without metadata.
@@ -184,7 +184,38 @@ def _pictures(outdir):
     return out
 
 
-MAKERS = [_sweep_figures, _couette, _lees_edwards, _cohesion, _pictures]
+# docs/dissipation.md: examples/dissipation_sweep.toml (wet/dry × P_init 0.06, 0.4, seed 1):
+# the measured cycles' rows of each run's profiles.csv (fig_loss_profiles, wetdem plot's
+# code) and the last two snapshots of the wet run at 0.06 (the loss-rate map, wetdem render)
+DISS = os.path.join(DATA, "dissipation_sweep")
+DISS_PROFILES = "dissipation/loss_profiles.png"
+DISS_RUN = "run_0000_p_init=0.06_enabled=true_seed=1"
+PICTURES["dissipation_wet_p0.06"] = ("dissipation/loss_rate_map.png", ["--field", "dissipation", "--dpi", "130", "--palette"],
+                               "last2")
+PENDING.update({DISS_PROFILES: "docs/data/dissipation_sweep",
+                "dissipation/loss_rate_map.png": "docs/data/snapshots/dissipation_wet_p0.06"})
+PROFILE_COLUMNS = ["cycle", "phase", "bin", "y_lo", "y", "area", "e_damp_n", "e_damp_t", "e_slip", "e_bb"]
+
+
+def _dissipation_profiles(outdir):
+    """Loss per channel across the cell (wetdem_plot.event_figures.fig_loss_profiles)."""
+    from wetdem_plot import event_figures as EF
+    from wetdem_plot import figures as FIG
+    from wetdem_plot.data import Sweep
+    if not os.path.isfile(os.path.join(DISS, "sweep.csv")):
+        return {}
+    with tempfile.TemporaryDirectory(prefix="wetdem_docfig_") as tmp:
+        ctx = FIG.Context(tmp, formats=("png",), log=lambda s: None)
+        sweep = Sweep(DISS)
+        if not EF.fig_loss_profiles(EF.profile_groups(sweep, sweep.complete()), ctx):
+            raise RuntimeError(f"fig_loss_profiles from {DISS} was not drawn")
+        dst = os.path.join(outdir, DISS_PROFILES)
+        os.makedirs(os.path.dirname(dst), exist_ok=True)
+        shutil.move(os.path.join(tmp, "fig_loss_profiles.png"), dst)
+    return {DISS_PROFILES: dst}
+
+
+MAKERS = [_sweep_figures, _couette, _lees_edwards, _cohesion, _pictures, _dissipation_profiles]
 
 
 def make_all(outdir):
@@ -256,12 +287,15 @@ def _short(v, digits):
     return v if digits is None or not x == x or x in (float("inf"), float("-inf")) else f"{x:.{digits}g}"
 
 
-def _copy_csv(src, dst, columns=None, every=1, digits=None):
+def _copy_csv(src, dst, columns=None, every=1, digits=None, where=None):
     """src CSV into dst, keeping `columns` (all when None), every `every`-th row (and the
-    last) and numbers to `digits` significant digits (all when None)."""
+    last), numbers to `digits` significant digits (all when None) and, with where =
+    (column, value), only the rows whose column is value."""
     with open(src) as f:
         rows = list(csv.reader(f))
     head, body = rows[0], rows[1:]
+    if where is not None:
+        body = [r for r in body if r[head.index(where[0])] == where[1]]
     idx = list(range(len(head))) if columns is None else [head.index(c) for c in columns]
     keep = [r for k, r in enumerate(body) if k % every == 0 or k == len(body) - 1]
     os.makedirs(os.path.dirname(dst), exist_ok=True)
@@ -336,11 +370,12 @@ def collect_le(src):
         f.write("\n")
 
 
-def collect_snapshot(src):
-    """The last snapshot of a run (the first for PICTURES' "first") and what render reads
+def collect_snapshot(src, name=None):
+    """The last snapshot of a run (the first for PICTURES' "first"; the last two for
+    "last2", the earlier one's particles only: what a loss rate needs) and what render reads
     besides into docs/data/snapshots/NAME, NAME the run folder's name (one of PICTURES)."""
     import gzip
-    name = os.path.basename(os.path.normpath(src))
+    name = name or os.path.basename(os.path.normpath(src))
     if name not in PICTURES:
         raise SystemExit(f"--collect snapshot={src}: the folder's name must be one of {', '.join(PICTURES)}")
     o = os.path.join(SNAPSHOTS, name)
@@ -354,12 +389,40 @@ def collect_snapshot(src):
         _copy_csv(os.path.join(src, "timeseries.csv"), os.path.join(o, "timeseries.csv"), ["step", "phase"])
     with open(os.path.join(src, "snapshots", "index.csv")) as f:
         rows = f.read().splitlines()
-    row = rows[1] if PICTURES[name][2] == "first" else rows[-1]
+    which = PICTURES[name][2]
+    keep = [rows[1]] if which == "first" else (_last_regular_pair(rows[1:]) if which == "last2" else [rows[-1]])
     with open(os.path.join(o, "snapshots", "index.csv"), "w") as f:
-        f.write(rows[0] + "\n" + row + "\n")
-    for rel in row.split(",")[2:4]:
-        with open(os.path.join(src, rel), "rb") as fi, gzip.GzipFile(os.path.join(o, rel + ".gz"), "wb", mtime=0) as fo:
-            fo.write(fi.read())
+        f.write("\n".join([rows[0]] + keep) + "\n")
+    for k, row in enumerate(keep):
+        last = k == len(keep) - 1
+        for rel in row.split(",")[2:4] if last else row.split(",")[2:3]:
+            with open(os.path.join(src, rel), "rb") as fi:
+                data = fi.read() if last else _shares_only(fi.read())
+            with gzip.GzipFile(os.path.join(o, rel + ".gz"), "wb", mtime=0) as fo:
+                fo.write(data)
+
+
+def _last_regular_pair(rows):
+    """The last two index.csv rows output.snapshot_every apart (the commonest step
+    difference): not the run's final snapshot, which follows the last regular one after
+    whatever steps were left, so that the rate is over the usual interval."""
+    steps = [int(r.split(",")[0]) for r in rows]
+    diffs = [b - a for a, b in zip(steps, steps[1:])]
+    regular = max(set(diffs), key=diffs.count)
+    k = max(i for i, d in enumerate(diffs) if d == regular)
+    return rows[k:k + 2]
+
+
+def _shares_only(vtp):
+    """A particles .vtp with only the point data a loss rate reads from the previous
+    snapshot (id, group and the shares d_*): a third of the size."""
+    import xml.etree.ElementTree as ET
+    root = ET.fromstring(vtp)
+    for pd in root.iter("PointData"):
+        for el in list(pd):
+            if el.get("Name") not in ("id", "group", "d_damp_n", "d_damp_t", "d_slip", "d_bb"):
+                pd.remove(el)
+    return ET.tostring(root, encoding="utf-8", xml_declaration=True)
 
 
 def collect_cohesion(src):
@@ -368,8 +431,28 @@ def collect_cohesion(src):
     shutil.copy(os.path.join(src, "cohesion.json"), COHESION)
 
 
+def collect_dissipation(src):
+    """examples/dissipation_sweep.toml's outputs: sweep.csv; per run summary.json, config.toml
+    (no comments) and the measured cycles' rows of profiles.csv (the columns the figure
+    reads, 6 significant digits); the last two snapshots of the wet run at P_init = 0.06."""
+    if os.path.isdir(DISS):
+        shutil.rmtree(DISS)
+    os.makedirs(DISS)
+    shutil.copy(os.path.join(src, "sweep.csv"), DISS)
+    from wetdem_plot.data import Sweep
+    for d in Sweep(src).complete()["dir"]:
+        s, o = os.path.join(src, d), os.path.join(DISS, d)
+        os.makedirs(o)
+        shutil.copy(os.path.join(s, "summary.json"), o)
+        _copy_config(os.path.join(s, "config.toml"), os.path.join(o, "config.toml"))
+        _copy_csv(os.path.join(s, "profiles.csv"), os.path.join(o, "profiles.csv"), PROFILE_COLUMNS, digits=6,
+                  where=("phase", "measure"))
+    collect_snapshot(os.path.join(src, DISS_RUN), "dissipation_wet_p0.06")
+
+
 COLLECT = {"quick_sweep": collect_quick_sweep, "couette": collect_couette, "le_mu_i": collect_le,
-           "cohesion": collect_cohesion, "snapshot": collect_snapshot}
+           "cohesion": collect_cohesion, "snapshot": collect_snapshot,
+           "dissipation": collect_dissipation}
 
 
 def main(argv=None):

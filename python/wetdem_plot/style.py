@@ -79,6 +79,10 @@ CHAIN = "#000000"
 BRIDGE = "#1565c0"
 ARROW = "#c62828"
 FORCE_CMAP = "YlOrRd"
+# wetdem render --field dissipation: log colour scale of the loss rate; rates at or below
+# its lower limit (none) in a near-white grey, apart from the walls' greys
+DISSIPATION_CMAP = "viridis"
+DISSIPATION_UNDER = "#f4f4f4"
 
 
 def apply():

@@ -6,7 +6,8 @@ Why it is drawn this way:
     cell's extent, so nothing is stretched;
   - system disks are coloured by fn_norm (Σ|contact normal force| over its mean over the
     system particles: the paper's colour), with fixed colour limits so that the frames
-    of a movie compare; wall particles are grey (moving walls darker than fixed ones);
+    of a movie compare, or by another field (fields.py: the loss rate); wall particles
+    are grey (moving walls darker than fixed ones);
   - force chains are lines between the centres of touching pairs, their width ∝ the
     contact's normal force over the mean of the picture; capillary bridges between pairs
     that do not touch are thin blue lines (touching pairs of a wet pack are bridged too,
@@ -19,7 +20,6 @@ the same pixel size, an even one, as H.264 with yuv420p requires.
 import numpy as np
 import matplotlib
 from matplotlib.collections import EllipseCollection, LineCollection
-from matplotlib.colors import Normalize
 from matplotlib.lines import Line2D
 
 # colours of the house palette (wetdem_plot.style), also used by the tests to find the
@@ -111,9 +111,13 @@ def _fmt_int(n):
     return f"{int(n):,}".replace(",", "\u2009")
 
 
-def draw(fig, ax, cax, particles, contacts, info, vmax=3.0, chain_width=0.7, arrows=True):
+def draw(fig, ax, cax, particles, contacts, info, vmax=3.0, chain_width=0.7, arrows=True, colour=None):
     """Draw one snapshot into (ax, cax). `info` holds the corner text's values:
-    t, step, alpha_deg (or None), cycle (or None), cycle_fraction, phase, wall_rate, title."""
+    t, step, alpha_deg (or None), cycle (or None), cycle_fraction, phase, wall_rate, title.
+    `colour`: what the system disks show (fields.Colour; default fields.fn_norm with vmax)."""
+    from . import fields
+    if colour is None:
+        colour = fields.fn_norm(particles, vmax)
     pt = particles["point"]
     xy = particles["points"][:, :2]
     r = pt["radius"]
@@ -143,12 +147,11 @@ def draw(fig, ax, cax, particles, contacts, info, vmax=3.0, chain_width=0.7, arr
             w = np.clip(w, 0.0, 5.0 * chain_width)
             ax.add_collection(LineCollection(seg[is_contact], colors=CHAIN, linewidths=w, zorder=4, capstyle="round"))
 
-    norm = Normalize(vmin=0.0, vmax=vmax)
-    cmap = matplotlib.colormaps[CMAP] if hasattr(matplotlib, "colormaps") else matplotlib.cm.get_cmap(CMAP)
+    norm, cmap = colour.norm, colour.cmap
     edge = dict(edgecolors="#3a3a3a", linewidths=0.25)
     if sysm.any():
         sc = _disks(ax, xy[sysm], r[sysm], cmap=cmap, norm=norm, **edge)
-        sc.set_array(np.nan_to_num(pt["fn_norm"][sysm], nan=0.0))
+        sc.set_array(colour.values[sysm])
     if fixed.any():
         _disks(ax, xy[fixed], r[fixed], facecolors=WALL_FIXED, **edge)
     if driven.any():
@@ -161,8 +164,8 @@ def draw(fig, ax, cax, particles, contacts, info, vmax=3.0, chain_width=0.7, arr
 
     # colour bar (drawn from the norm, so it exists even without system disks)
     sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
-    cb = fig.colorbar(sm, cax=cax, extend="max")
-    cb.set_label("total normal force / mean", fontsize=10)
+    cb = fig.colorbar(sm, cax=cax, extend=colour.extend)
+    cb.set_label(colour.label, fontsize=10 if "\n" not in colour.label else 8)
     cb.ax.tick_params(labelsize=8)
 
     # wall motion arrows at the wall centres (top: wall 1, bottom: wall 0)
