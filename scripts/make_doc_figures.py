@@ -395,11 +395,18 @@ def collect_snapshot(src, name=None):
         f.write("\n".join([rows[0]] + keep) + "\n")
     for k, row in enumerate(keep):
         last = k == len(keep) - 1
-        for rel in row.split(",")[2:4] if last else row.split(",")[2:3]:
+        for j, rel in enumerate(row.split(",")[2:4] if last else row.split(",")[2:3]):
             with open(os.path.join(src, rel), "rb") as fi:
-                data = fi.read() if last else _shares_only(fi.read())
+                data = fi.read()
+            if which == "last2":  # the loss-rate map: what render reads, the earlier one's shares only
+                data = _strip_vtp(data, RENDER_POINT if last else SHARES_POINT, RENDER_CELL if j else ())
             with gzip.GzipFile(os.path.join(o, rel + ".gz"), "wb", mtime=0) as fo:
                 fo.write(data)
+    if which == "last2":  # gzipped too (unpacked by _pictures like the .vtp files)
+        for f in ("timeseries.csv", "cycles.csv", "config.toml", "summary.json"):
+            with open(os.path.join(o, f), "rb") as fi, gzip.GzipFile(os.path.join(o, f + ".gz"), "wb", mtime=0) as fo:
+                fo.write(fi.read())
+            os.remove(os.path.join(o, f))
 
 
 def _last_regular_pair(rows):
@@ -413,15 +420,23 @@ def _last_regular_pair(rows):
     return rows[k:k + 2]
 
 
-def _shares_only(vtp):
-    """A particles .vtp with only the point data a loss rate reads from the previous
-    snapshot (id, group and the shares d_*): a third of the size."""
+# what `wetdem render --field dissipation` reads of the kept snapshots (the map's data is
+# stripped to these arrays: less than half the size)
+RENDER_POINT = ("id", "group", "wall", "radius", "fn_norm", "d_damp_n", "d_damp_t", "d_slip", "d_bb")
+RENDER_CELL = ("contact", "bridge", "fn")
+SHARES_POINT = ("id", "group", "d_damp_n", "d_damp_t", "d_slip", "d_bb")
+
+
+def _strip_vtp(vtp, point, cell=()):
+    """A .vtp with only the named point and cell data arrays (points, lines and field
+    data kept)."""
     import xml.etree.ElementTree as ET
     root = ET.fromstring(vtp)
-    for pd in root.iter("PointData"):
-        for el in list(pd):
-            if el.get("Name") not in ("id", "group", "d_damp_n", "d_damp_t", "d_slip", "d_bb"):
-                pd.remove(el)
+    for tag, keep in (("PointData", point), ("CellData", cell)):
+        for pd in root.iter(tag):
+            for el in list(pd):
+                if el.get("Name") not in keep:
+                    pd.remove(el)
     return ET.tostring(root, encoding="utf-8", xml_declaration=True)
 
 
@@ -445,7 +460,7 @@ def collect_dissipation(src):
         os.makedirs(o)
         shutil.copy(os.path.join(s, "summary.json"), o)
         _copy_config(os.path.join(s, "config.toml"), os.path.join(o, "config.toml"))
-        _copy_csv(os.path.join(s, "profiles.csv"), os.path.join(o, "profiles.csv"), PROFILE_COLUMNS, digits=6,
+        _copy_csv(os.path.join(s, "profiles.csv"), os.path.join(o, "profiles.csv"), PROFILE_COLUMNS, digits=4,
                   where=("phase", "measure"))
     collect_snapshot(os.path.join(src, DISS_RUN), "dissipation_wet_p0.06")
 
