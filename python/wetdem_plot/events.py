@@ -51,6 +51,8 @@ def reformation_times(ev, s0, s1, dt):
 def recovered(ev, s0, s1, interval, n_ruptures):
     """Net decreases of N_b sampled every `interval` steps over (s0, s1], over the ruptures."""
     steps = ev["step"].to_numpy()
+    if len(steps) == 0:  # no bridge ever (a dry run): no decrease
+        return 0.0
     delta = np.where(ev["kind"].to_numpy() == "rupture", -1, 1)
     nb = np.cumsum(delta)  # N_b after each event (events.csv is in step order, from step 0)
     grid = np.arange(s0, s1 + 1, interval)
@@ -147,7 +149,7 @@ def measures(d):
     m, rup, form, period, spc = w.cycles, w.ruptures, w.formations, w.period, w.steps_per_cycle
     ref = w.reformation_times()
     return dict(P_cf=m["p_cf"].mean(), ruptures_per_particle_cycle=w.ruptures_per_particle_cycle(),
-                wall_share_e_bb=rup.loc[rup["wall"] == 1, "energy"].sum() / rup["energy"].sum(),
+                wall_share_e_bb=w.wall_share_e_bb(),  # nan without ruptures (a dry run)
                 reform_within_T72=float(np.mean(ref <= period / 72)), reform_median=float(np.median(ref)),
                 never_reformed=float(np.mean(~np.isfinite(ref))),
                 form_distance_share=float(np.mean(form["kind"] == "form_distance")),
