@@ -36,26 +36,7 @@ sys.path.insert(0, PY)
 
 # PNGs under docs/images that this script does not draw, and why (the test requires every
 # other PNG to be drawn here)
-NOT_MADE = {
-    "reproduction/fig3_paper_protocol_wet.png":
-        "the paper's full protocol at P_init = 0.2 (78.9M steps, ≈ 24 min on one core); its outputs are not kept. "
-        "Made by: wetdem run examples/paper_wet.toml --out paper_wet && wetdem plot paper_wet",
-    "reproduction/model_study_fig5_distance_net.png":
-        "the model study (180 runs, ≈ 40 min on 2 free cores); its outputs are not kept. Made by: wetdem sweep "
-        "examples/model_study_sweep.toml --jobs 2 --out model_study && wetdem plot model_study "
-        "(figures/variant=distance_net/fig5_ebb_el_vs_pcf.png)",
-    "reproduction/model_study_fig6_distance_net.png":
-        "the model study (180 runs, ≈ 40 min on 2 free cores); its outputs are not kept. Made by: wetdem sweep "
-        "examples/model_study_sweep.toml --jobs 2 --out model_study && wetdem plot model_study "
-        "(figures/variant=distance_net/fig6_alpha.png)",
-    "reproduction/model_study_fig6_paper.png":
-        "the model study (180 runs, ≈ 40 min on 2 free cores); its outputs are not kept. Made by: wetdem sweep "
-        "examples/model_study_sweep.toml --jobs 2 --out model_study && wetdem plot model_study "
-        "(figures/variant=paper/fig6_alpha.png)",
-    "reproduction/fig_shear_rate.png":
-        "the shear-rate study (18 runs up to T = 10000, ≈ 78M steps, ≈ 45 core-minutes); its outputs are not kept. "
-        "Made by: wetdem sweep examples/shear_rate_sweep.toml --jobs 2 --out sweep_rate && wetdem plot sweep_rate",
-}
+NOT_MADE = {}
 
 QUICK = os.path.join(DATA, "quick_sweep")
 SWEEP_FIGS = ["fig3_pressure_cycles", "fig4_ediss_vs_pcf", "fig5_ebb_el_vs_pcf", "fig6_alpha", "fig7_d2min_vs_pcf",
@@ -92,6 +73,90 @@ def _sweep_figures(outdir):
         return out
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+PAPER_WET = os.path.join(DATA, "paper_wet")
+SHEAR_RATE = os.path.join(DATA, "shear_rate")
+MODEL_STUDY = os.path.join(DATA, "model_study")
+# the model study's figures in the docs: (variant, wetdem plot's figure) -> the PNG
+MODEL_FIGS = {("distance_net", "fig5_ebb_el_vs_pcf"): "reproduction/model_study_fig5_distance_net.png",
+              ("distance_net", "fig6_alpha"): "reproduction/model_study_fig6_distance_net.png",
+              ("paper", "fig6_alpha"): "reproduction/model_study_fig6_paper.png"}
+PENDING.update({"reproduction/fig3_paper_protocol_wet.png": "docs/data/paper_wet",
+                "reproduction/fig_shear_rate.png": "docs/data/shear_rate"})
+PENDING.update({rel: "docs/data/model_study" for rel in MODEL_FIGS.values()})
+
+
+def _draw_into(outdir, draw):
+    """draw(ctx) with a Context on a temporary folder; {name: png path} of what it drew,
+    moved into outdir under the names the caller gives (draw returns [(name, rel)])."""
+    from wetdem_plot import figures as FIG
+    tmp = tempfile.mkdtemp(prefix="wetdem_docfig_")
+    try:
+        ctx = FIG.Context(tmp, formats=("png",), log=lambda s: None)
+        out = {}
+        for name, rel in draw(ctx):
+            src = os.path.join(tmp, name + ".png")
+            if os.path.exists(src):
+                dst = os.path.join(outdir, rel)
+                os.makedirs(os.path.dirname(dst), exist_ok=True)
+                shutil.move(src, dst)
+                out[rel] = dst
+        return out
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _paper_wet(outdir):
+    """Fig. 3 of the paper's full protocol (wetdem plot of one run)."""
+    import plot_paper as PP
+    if not os.path.isfile(os.path.join(PAPER_WET, "cycles.csv")):
+        return {}
+
+    def draw(ctx):
+        from wetdem_plot.data import Run
+        run = Run(PAPER_WET)
+        from wetdem_plot import figures as FIG
+        FIG.fig3_pressure_cycles(run, ctx, PP.run_label(run))
+        return [("fig3_pressure_cycles", "reproduction/fig3_paper_protocol_wet.png")]
+    return _draw_into(outdir, draw)
+
+
+def _shear_rate(outdir):
+    """The shear-rate study's figure (wetdem plot of examples/shear_rate_sweep.toml)."""
+    import plot_paper as PP
+    from wetdem_plot import figures as FIG
+    from wetdem_plot.data import Sweep
+    if not os.path.isfile(os.path.join(SHEAR_RATE, "sweep.csv")):
+        return {}
+
+    def draw(ctx):
+        sweep = Sweep(SHEAR_RATE)
+        FIG.fig_shear_rate(PP.pooled_table(sweep, sweep.complete(), ctx), ctx)
+        return [("fig_shear_rate", "reproduction/fig_shear_rate.png")]
+    return _draw_into(outdir, draw)
+
+
+def _model_study(outdir):
+    """Fig. 5 and 6 of two readings of the model study (wetdem plot draws them per variant)."""
+    import numpy as np
+    import plot_paper as PP
+    from wetdem_plot.data import Sweep
+    if not os.path.isfile(os.path.join(MODEL_STUDY, "sweep.csv")):
+        return {}
+
+    def draw(ctx):
+        from wetdem_plot import figures as FIG
+        sweep = Sweep(MODEL_STUDY)
+        t = sweep.complete()
+        out = []
+        for (variant, fig), rel in MODEL_FIGS.items():
+            sub = FIG.Context(os.path.join(ctx.outdir, f"{variant}"), ctx.totals, ctx.formats, ctx.log)
+            st = t.where(np.array([str(v) == variant for v in t["variant"]]))
+            PP.plot_sweep_subset(sweep, st, sub, {fig}, None)
+            out.append((f"{variant}/{fig}", rel))
+        return out
+    return _draw_into(outdir, draw)
 
 
 def _couette(outdir):
@@ -215,7 +280,8 @@ def _dissipation_profiles(outdir):
     return {DISS_PROFILES: dst}
 
 
-MAKERS = [_sweep_figures, _couette, _lees_edwards, _cohesion, _pictures, _dissipation_profiles]
+MAKERS = [_sweep_figures, _couette, _lees_edwards, _cohesion, _pictures, _dissipation_profiles, _paper_wet,
+          _shear_rate, _model_study]
 
 
 def make_all(outdir):
@@ -356,6 +422,62 @@ def collect_quick_sweep(src):
                       digits=6)
 
 
+def _copy_runs(src, dst, files=("cycles.csv",), extra=None):
+    """sweep.csv and `files` of every complete run of sweep `src` into `dst` (emptied
+    first; a folder this script made: it holds a sweep.csv or does not exist), and for the
+    runs in `extra` (dir -> True) also summary.json, config.toml without its comments and
+    the measured cycles' rows of alpha_bins.csv."""
+    from wetdem_plot.data import Sweep
+    if os.path.isdir(dst):
+        if not os.path.isfile(os.path.join(dst, "sweep.csv")):
+            raise SystemExit(f"{dst}: not a folder this script made (no sweep.csv); not emptied")
+        shutil.rmtree(dst)
+    os.makedirs(dst)
+    shutil.copy(os.path.join(src, "sweep.csv"), dst)
+    for d in Sweep(src).complete()["dir"]:
+        s, o = os.path.join(src, d), os.path.join(dst, d)
+        os.makedirs(o)
+        for f in files:
+            shutil.copy(os.path.join(s, f), o)
+        if extra and d in extra:
+            shutil.copy(os.path.join(s, "summary.json"), o)
+            _copy_config(os.path.join(s, "config.toml"), os.path.join(o, "config.toml"))
+            _copy_rows(os.path.join(s, "alpha_bins.csv"), os.path.join(o, "alpha_bins.csv"), "phase", "measure")
+
+
+def collect_shear_rate(src):
+    """sweep.csv and cycles.csv of every run (what the pooled points read)."""
+    _copy_runs(src, SHEAR_RATE)
+
+
+def collect_model_study(src):
+    """sweep.csv and cycles.csv of every run (the study's raw tables: python/scorecard.py
+    reads them too), and what Fig. 6 of MODEL_FIGS' readings reads of their runs."""
+    import numpy as np
+    import plot_paper as PP
+    from wetdem_plot.data import Sweep
+    sweep = Sweep(src)
+    t = sweep.complete()
+    fig6 = set()
+    for variant in {v for (v, fig) in MODEL_FIGS if fig == "fig6_alpha"}:
+        st = t.where(np.array([str(v) == variant for v in t["variant"]]))
+        fig6 |= {r.name for _, _, runs in PP.fig6_groups(sweep, st) for r in runs}
+    _copy_runs(src, MODEL_STUDY, extra=fig6)
+
+
+def collect_paper_wet(src):
+    """cycles.csv, summary.json, config.toml (no comments) and step + p_cf of every 4th
+    timeseries row (Δt = 400 τc) of the full-protocol run."""
+    if os.path.isdir(PAPER_WET):
+        shutil.rmtree(PAPER_WET)
+    os.makedirs(PAPER_WET)
+    for f in ("cycles.csv", "summary.json"):
+        shutil.copy(os.path.join(src, f), PAPER_WET)
+    _copy_config(os.path.join(src, "config.toml"), os.path.join(PAPER_WET, "config.toml"))
+    _copy_csv(os.path.join(src, "timeseries.csv"), os.path.join(PAPER_WET, "timeseries.csv"), ["step", "p_cf"],
+              every=4, digits=6)
+
+
 def collect_couette(src):
     import group_forces_plot as GF
     _copy_csv(os.path.join(src, "timeseries.csv"), COUETTE, GF.COLUMNS, every=2, digits=6)
@@ -466,8 +588,8 @@ def collect_dissipation(src):
 
 
 COLLECT = {"quick_sweep": collect_quick_sweep, "couette": collect_couette, "le_mu_i": collect_le,
-           "cohesion": collect_cohesion, "snapshot": collect_snapshot,
-           "dissipation": collect_dissipation}
+           "cohesion": collect_cohesion, "snapshot": collect_snapshot, "dissipation": collect_dissipation,
+           "paper_wet": collect_paper_wet, "shear_rate": collect_shear_rate, "model_study": collect_model_study}
 
 
 def main(argv=None):
