@@ -124,6 +124,11 @@ class Simulation {
   /// output.events: the bridge events of the last force pass (the last step, or the
   /// initial pass at the start), with the births of the live bridges.
   const BridgeEventLog& bridge_events() const { return events_; }
+  /// Each listed pair's event and losses in the last force pass (ForceParams::record_events,
+  /// record_losses: on with output.events, output.dissipation or output.profiles), indexed
+  /// like pairs(); the arrays not asked for are empty. Read only (tests: the per-pair energy
+  /// balance of tests/validation/residual_test.cpp).
+  const PairRecord& last_pair_record() const { return scratch_.rec; }
   /// output.dissipation: each particle's cumulative share of every loss (off: `on` false).
   const LossShares& loss_shares() const { return shares_; }
   /// Every particle's share now, [LossShares::kChannels id + c] (empty when off).
