@@ -99,7 +99,8 @@ PairNow pair_now(const Simulation& sim, std::size_t q) {
   }
   if (c.bridge) {
     fn -= capillary::willett_force(pl.cap_f0[q], ov < 0.0 ? -ov * pl.cap_k[q] : 0.0);
-    c.u += ov > 0.0 ? capillary::energy_overlapping(-ov, pl.cap_f0[q]) : capillary::energy(-ov, pl.cap_d[q], law.bridge);
+    c.u +=
+        ov > 0.0 ? capillary::energy_overlapping(-ov, pl.cap_f0[q]) : capillary::energy(-ov, pl.cap_d[q], law.bridge);
   }
   const double sgn = p.id[i] < p.id[j] ? 1.0 : -1.0;
   c.fx = sgn * (fn * nx - c.ft * ny);
@@ -151,8 +152,8 @@ class PairBalance {
   void positions(const Particles& p);
   void predict(const Simulation& sim, std::size_t q, Kind kind, bool wall, bool closes, const Overlaps& ov);
   std::unordered_map<std::uint64_t, PairNow> prev_;
-  std::vector<double> x_, y_;                // by id, before the step
-  std::vector<double> ddx_, ddy_, rdth_;     // by id: the step's displacement, R Δθ
+  std::vector<double> x_, y_;             // by id, before the step
+  std::vector<double> ddx_, ddy_, rdth_;  // by id: the step's displacement, R Δθ
 };
 
 void PairBalance::positions(const Particles& p) {
@@ -178,8 +179,7 @@ void PairBalance::snapshot(const Simulation& sim) {
   }
 }
 
-void PairBalance::predict(const Simulation& sim, std::size_t q, Kind kind, bool wall, bool closes,
-                          const Overlaps& ov) {
+void PairBalance::predict(const Simulation& sim, std::size_t q, Kind kind, bool wall, bool closes, const Overlaps& ov) {
   const PairList& pl = sim.pairs();
   const contact::PairLaws& law = sim.force_params().law;
   const double kn = law.normal.kn;
@@ -193,15 +193,15 @@ void PairBalance::predict(const Simulation& sim, std::size_t q, Kind kind, bool 
   }
   if (kind != kBridgeEvent) return;
   const double ev = sim.last_pair_record().event[q];
-  double jump = 0.0, force = 0.0;  // the force that jumps: F_c(0) at formation, F_c(S0) at rupture
+  double jump = 0.0, force = 0.0;   // the force that jumps: F_c(0) at formation, F_c(S0) at rupture
   if (ev == PairRecord::kFormed) {  // on contact: F_c(0) appears with the stored F_c(0) S < 0
     force = pl.cap_f0[q];
     jump = 0.5 * force * (ov.x0 + ov.x1);
   } else if (ev == PairRecord::kRuptured) {  // at S_max: the force F_c(S0) vanishes, E_c(S_max) booked
     const double s0 = -ov.x0, s1 = -ov.x1;
     const double f0 = capillary::willett_force(pl.cap_f0[q], s0 > 0.0 ? s0 * pl.cap_k[q] : 0.0);
-    const double e0 = s0 > 0.0 ? capillary::energy(s0, pl.cap_d[q], law.bridge)
-                               : capillary::energy_overlapping(s0, pl.cap_f0[q]);
+    const double e0 =
+        s0 > 0.0 ? capillary::energy(s0, pl.cap_d[q], law.bridge) : capillary::energy_overlapping(s0, pl.cap_f0[q]);
     force = f0;
     jump = 0.5 * f0 * (s1 - s0) + e0 - pl.ec_smax[q];
   }
@@ -227,8 +227,7 @@ void PairBalance::book(const Simulation& sim) {
     const double w = k < p.n_system ? p.omega[k] - 0.5 * dt * p.tq[k] * p.inv_I[k] : p.omega[k];
     rdth_[id] = 0.5 * p.d[k] * w * dt;
   }
-  auto add = [&](bool wall, Kind kind, const PairNow& o, const PairNow& c, std::size_t a, std::size_t b,
-                 double loss) {
+  auto add = [&](bool wall, Kind kind, const PairNow& o, const PairNow& c, std::size_t a, std::size_t b, double loss) {
     const double w = 0.5 * (o.fx + c.fx) * (ddx_[a] - ddx_[b]) + 0.5 * (o.fy + c.fy) * (ddy_[a] - ddy_[b]) -
                      0.5 * (o.ft + c.ft) * (rdth_[a] + rdth_[b]);
     const double r = -w - (c.u - o.u) - loss;
@@ -327,8 +326,8 @@ std::string common_state(bool wet) {
   while (!cycle_done && sim.step_count() < 100000) cycle_done = sim.step().cycle_ended;
   EXPECT_TRUE(cycle_done);
   const Ledger& L = sim.ledger();
-  std::printf("%s common state: t = %g, sheared one cycle: E_w %.4g, e_slip %.4g, e_damp_t %.4g\n",
-              wet ? "wet" : "dry", sim.time(), L.e_w, L.slip, L.damp_t);
+  std::printf("%s common state: t = %g, sheared one cycle: E_w %.4g, e_slip %.4g, e_damp_t %.4g\n", wet ? "wet" : "dry",
+              sim.time(), L.e_w, L.slip, L.damp_t);
   EXPECT_LT(L.slip, 0.0) << "the untruncated springs must have grown";
   const std::string ck = test::temp_dir(wet ? "residual_wet" : "residual_dry") + "/common.ck";
   write_checkpoint(ck, sim, RunnerState{});
@@ -340,9 +339,10 @@ std::string common_state(bool wet) {
 /// booked pair by pair.
 Window run_window(const std::string& ck, bool wet, double dt) {
   std::vector<std::string> sets = cell_sets(wet);
-  sets.insert(sets.end(), {fmt::format("time.dt={}", dt), fmt::format("analysis.sample_every={}", std::llround(0.2 / dt)),
-                           "protocol.compress_max_time=0.01", "protocol.compress_hold_time=0",
-                           "protocol.servo_min_cycles=0", "protocol.servo_max_cycles=0"});
+  sets.insert(sets.end(),
+              {fmt::format("time.dt={}", dt), fmt::format("analysis.sample_every={}", std::llround(0.2 / dt)),
+               "protocol.compress_max_time=0.01", "protocol.compress_hold_time=0", "protocol.servo_min_cycles=0",
+               "protocol.servo_max_cycles=0"});
   Simulation sim(resolve(test::tree(sets)));
   load_checkpoint_as_new_run(ck, sim);
   EXPECT_EQ(sim.start_as_new_run(), "");
