@@ -214,7 +214,8 @@ void PairBalance::book(const Simulation& sim) {
   const PairList& pl = sim.pairs();
   const PairRecord& rec = sim.last_pair_record();
   const double dt = sim.config().dt;
-  ASSERT_EQ(rec.damp_n.size(), pl.size()) << "the per-pair losses are kept with output.dissipation = true";
+  ASSERT_EQ(rec.damp_n.size(), pl.size())
+      << "the per-pair losses are kept with output.profiles = true (ForceParams::record_losses)";
   const std::size_t n = p.size();
   ddx_.assign(n, 0.0);
   ddy_.assign(n, 0.0);
@@ -310,7 +311,7 @@ std::vector<std::string> cell_sets(bool wet) {
           fmt::format("protocol.period={}", kPeriod),
           "protocol.servo_min_cycles=1000",
           "protocol.servo_max_cycles=1000",
-          "output.dissipation=true"};
+          "output.profiles=true"};
 }
 
 /// The common state: the pack compressed to rest at dt = 0.02 and sheared for one cycle
