@@ -27,7 +27,7 @@ wetdem_layer(contact neighbor contact/force_pass.cpp contact/bridge_setup.cpp co
              contact/arch/kernels_scalar.cpp)
 wetdem_layer(integrate contact integrate/velocity_verlet.cpp)
 wetdem_layer(io integrate io/config_registry.cpp io/config_toml.cpp io/config_validate.cpp io/config_render.cpp
-             io/files.cpp io/json.cpp io/particle_csv.cpp io/snapshot.cpp io/h5md.cpp io/gsd.cpp)
+             io/files.cpp io/json.cpp io/particle_csv.cpp io/snapshot.cpp io/h5md.cpp io/gsd.cpp io/vti.cpp)
 if(WETDEM_FUZZ)
   # toml++ header-only, so that the fuzzers see into (and instrument) the TOML parser itself;
   # the Debian package otherwise links its shared library
@@ -44,7 +44,7 @@ if(WETDEM_HDF5)
   target_link_libraries(wd_io PRIVATE ${HDF5_C_LIBRARIES})
 endif()
 wetdem_layer(diag io diag/energy.cpp diag/d2min.cpp diag/cycle_stats.cpp diag/bridge_events.cpp
-             diag/dissipation.cpp diag/profiles.cpp)
+             diag/dissipation.cpp diag/coarse_kernel.cpp diag/profiles.cpp)
 wetdem_layer(scenario diag scenario/scenario.cpp scenario/shear_cell.cpp scenario/shear_protocol.cpp
              scenario/shear_cell_scenario.cpp scenario/particle_file_scenario.cpp scenario/lees_edwards_scenario.cpp
              scenario/periodic_box.cpp scenario/packing_check.cpp)

@@ -15,10 +15,10 @@ import os as _os
 import sys as _sys
 
 from ._readers import (ReadError, Run, Sweep, is_run_dir, is_sweep_dir, read_csv, read_run, read_snapshot, read_sweep,
-                       read_trajectory, read_vtp, stream_path)
+                       read_trajectory, read_vti, read_vtp, stream_path)
 
 __all__ = ["read_run", "read_sweep", "Run", "Sweep", "ReadError", "read_csv", "stream_path", "is_run_dir",
-           "is_sweep_dir", "read_vtp", "read_snapshot", "read_trajectory", "Simulation", "InputError", "RuntimeError", "HealthError", "have_extension", "find_binary"]
+           "is_sweep_dir", "read_vtp", "read_vti", "read_snapshot", "read_trajectory", "Simulation", "InputError", "RuntimeError", "HealthError", "have_extension", "find_binary"]
 
 
 def _other_python(d):

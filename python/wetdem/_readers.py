@@ -19,7 +19,7 @@ except ImportError:  # pragma: no cover - Python < 3.11
     tomllib = None
 
 __all__ = ["ReadError", "Run", "Sweep", "read_run", "read_sweep", "read_csv", "stream_path", "is_run_dir",
-           "is_sweep_dir", "read_vtp", "read_snapshot", "read_trajectory"]
+           "is_sweep_dir", "read_vtp", "read_vti", "read_snapshot", "read_trajectory"]
 
 RUN_CSVS = ("timeseries.csv", "cycles.csv", "alpha_bins.csv", "final_state.csv", "events.csv")
 
@@ -178,6 +178,46 @@ def read_trajectory(path):
     raise ReadError(f"{path}: not a trajectory file (trajectory.h5 or trajectory.gsd)")
 
 
+MAP_CHANNELS = ("e_damp_n", "e_damp_t", "e_slip", "e_bb", "n_ruptured")
+
+
+def read_vti(path):
+    """One map of the profiles (OUT/maps/*.vti, profiles.map; docs/outputs.md) as numpy arrays:
+    {"cycle" (the cycle or window number), "n_samples", "x", "y" (cell centres, d̄),
+    "x_edges", "y_edges", "dx", "dy", and per cell, shaped (ny, nx) with [iy, ix]:
+    "e_damp_n", "e_damp_t", "e_slip", "e_bb", "n_ruptured" (the cell's share of the total;
+    Σ = the cycle's channel total; ÷ dx dy for a density), "phi", "vx", "vy" (NaN where
+    no disk was sampled: the file holds 0 there)}."""
+    import xml.etree.ElementTree as ET
+
+    import numpy as np
+
+    try:
+        img = ET.parse(path).getroot().find("ImageData")
+    except (OSError, ET.ParseError) as e:
+        raise ReadError(f"{path}: not a readable VTK file ({e})") from e
+    if img is None:
+        raise ReadError(f"{path}: not a VTK ImageData file")
+    ext = [int(v) for v in img.get("WholeExtent").split()]
+    nx, ny = ext[1] - ext[0], ext[3] - ext[2]
+    x0, y0 = (float(v) for v in img.get("Origin").split()[:2])
+    dx, dy = (float(v) for v in img.get("Spacing").split()[:2])
+    raw = read_vtp(path)
+    out = {"dx": dx, "dy": dy, "x_edges": x0 + dx * np.arange(nx + 1), "y_edges": y0 + dy * np.arange(ny + 1)}
+    out["x"] = 0.5 * (out["x_edges"][1:] + out["x_edges"][:-1])
+    out["y"] = 0.5 * (out["y_edges"][1:] + out["y_edges"][:-1])
+    field = raw.get("field", {})
+    out["cycle"] = int(field.get("cycle", field.get("window", 0)))
+    out["n_samples"] = int(field.get("n_samples", 0))
+    for name in MAP_CHANNELS + ("phi",):
+        out[name] = np.asarray(raw[name], dtype=float).reshape(ny, nx)
+    v = np.asarray(raw["velocity"], dtype=float).reshape(ny, nx, 3)
+    empty = out["phi"] == 0
+    out["vx"] = np.where(empty, np.nan, v[:, :, 0])
+    out["vy"] = np.where(empty, np.nan, v[:, :, 1])
+    return out
+
+
 def _read_json(path):
     with open(path, encoding="utf-8") as f:
         try:
@@ -263,6 +303,32 @@ class Run:
         (`kind` form_contact, form_distance) and rupture, with the energy the ledger booked
         for it; None when the run wrote none."""
         return self._csv("events.csv")
+
+    @property
+    def profiles(self):
+        """profiles.csv (output.profiles): per cycle (or window, profiles.every) and height bin."""
+        return self._csv("profiles.csv")
+
+    @property
+    def profiles_alpha(self):
+        """profiles_alpha.csv (profiles.alpha): per cycle, branch, α bin and height bin."""
+        return self._csv("profiles_alpha.csv")
+
+    def maps(self):
+        """The maps of the profiles (profiles.map): a list of read_vti() dicts, one per cycle
+        (or window), in the order of OUT/maps.pvd; [] when the run wrote none."""
+        import xml.etree.ElementTree as ET
+
+        def load():
+            pvd = os.path.join(self.path, "maps.pvd")
+            if not os.path.isfile(pvd):
+                return []
+            try:
+                root = ET.parse(pvd).getroot()
+            except (OSError, ET.ParseError) as e:
+                raise ReadError(f"{pvd}: not a readable collection ({e})") from e
+            return [read_vti(os.path.join(self.path, d.get("file"))) for d in root.iter("DataSet")]
+        return self._load("maps", load)
 
     def events_ledger(self):
         """The events summed as the ledger sums them: {"n_formed", "n_ruptured", "e_bb",

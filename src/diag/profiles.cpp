@@ -7,34 +7,7 @@
 
 namespace wetdem {
 
-namespace {
-/// Half the kernel's support: 3σ (Gaussian) or the box's half width.
-double support(const ProfileParams& p) {
-  return p.kernel == ProfileKernel::gaussian ? 3.0 * p.width : p.width;
-}
-}  // namespace
-
-Profiles::Profiles(const ProfileParams& p) : par_(p) {
-  w_.reserve(static_cast<std::size_t>(par_.bins) + 2);
-  // the Gaussian's integral at kCdfPoints + 1 points over [−3σ, 3σ], interpolated linearly
-  // (a density constant on each interval): a table look-up per bin edge instead of erf
-  if (par_.kernel == ProfileKernel::gaussian) {
-    const double s = support(par_), inv = 1.0 / (par_.width * std::numbers::sqrt2);
-    cdf_.resize(kCdfPoints + 1);
-    for (std::size_t i = 0; i <= kCdfPoints; ++i)
-      cdf_[i] = 0.5 * std::erf((-s + 2.0 * s * static_cast<double>(i) / static_cast<double>(kCdfPoints)) * inv);
-  }
-}
-
-double Profiles::cdf(double t) const {
-  const double s = support(par_);
-  t = std::clamp(t, -s, s);
-  if (par_.kernel == ProfileKernel::box) return 0.5 * t / s;
-  const double x = (t + s) / (2.0 * s) * static_cast<double>(kCdfPoints);
-  const std::size_t i = std::min(static_cast<std::size_t>(x), kCdfPoints - 1);
-  const double f = x - static_cast<double>(i);
-  return cdf_[i] + f * (cdf_[i + 1] - cdf_[i]);
-}
+Profiles::Profiles(const ProfileParams& p) : par_(p), kern_(p.kernel, p.width) {}
 
 void Profiles::begin_cycle(const Particles& p, const Domain& dom) {
   State s;
@@ -55,7 +28,9 @@ void Profiles::begin_cycle(const Particles& p, const Domain& dom) {
     s.y0 = lo;
     s.ly = hi > lo ? hi - lo : 1.0;
   }
+  s.periodic_x = dom.periodic_x;
   if (dom.periodic_x) {
+    s.x0 = dom.xlo;
     s.lx = dom.lx();
   } else {
     // the width the system disks fill
@@ -64,79 +39,37 @@ void Profiles::begin_cycle(const Particles& p, const Domain& dom) {
       lo = std::min(lo, p.x[k] - 0.5 * p.d[k]);
       hi = std::max(hi, p.x[k] + 0.5 * p.d[k]);
     }
+    s.x0 = hi > lo ? lo : 0.0;
     s.lx = hi > lo ? hi - lo : 1.0;
   }
   const auto nb = static_cast<std::size_t>(par_.bins);
   for (auto* v : {&s.e_dn, &s.e_dt, &s.e_sl, &s.e_bb, &s.n_rup, &s.area, &s.mass, &s.mvx, &s.mvy, &s.mvxvy, &s.mvyvy,
                   &s.vir_xy, &s.vir_yy})
     v->assign(nb, 0.0);
+  if (par_.alpha_bins > 0)
+    for (auto* v : {&s.a_dn, &s.a_dt, &s.a_sl, &s.a_bb, &s.a_rup})
+      v->assign(static_cast<std::size_t>(2 * par_.alpha_bins) * nb, 0.0);
+  if (par_.map) {
+    // cells as wide as the bins are tall (about half a d̄ in the default shear cell)
+    s.nx = par_.map_bins_x > 0 ? par_.map_bins_x
+                               : std::max<std::int64_t>(1, std::llround(s.lx / (s.ly / static_cast<double>(nb))));
+    for (auto* v : {&s.m_dn, &s.m_dt, &s.m_sl, &s.m_bb, &s.m_rup, &s.m_area, &s.m_mass, &s.m_mvx, &s.m_mvy})
+      v->assign(static_cast<std::size_t>(s.nx) * nb, 0.0);
+  }
   st_ = std::move(s);
 }
 
 void Profiles::weights(double y, std::vector<std::pair<std::int32_t, double>>& out) const {
-  out.clear();
-  const std::int64_t nb = par_.bins;
-  const double h = st_.ly / static_cast<double>(nb), s = support(par_);
-  double u = y - st_.y0;
-  std::int64_t k0 = 0, k1 = 0;
-  if (st_.periodic) {
-    u -= st_.ly * std::floor(u / st_.ly);
-    k0 = static_cast<std::int64_t>(std::floor((u - s) / h));
-    k1 = static_cast<std::int64_t>(std::floor((u + s) / h));
-  } else {
-    u = std::clamp(u, 0.0, st_.ly);  // outside the range: at its nearest edge
-    k0 = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((u - s) / h)));
-    k1 = std::min<std::int64_t>(nb - 1, static_cast<std::int64_t>(std::floor((u + s) / h)));
-  }
-  double sum = 0, lo = cdf(static_cast<double>(k0) * h - u);
-  for (std::int64_t k = k0; k <= k1; ++k) {
-    const double hi = cdf(static_cast<double>(k + 1) * h - u), w = hi - lo;
-    lo = hi;
-    if (!(w > 0)) continue;
-    std::int64_t b = k;  // the periodic image's bin (k lies within one box of the range)
-    while (b < 0) b += nb;
-    while (b >= nb) b -= nb;
-    out.emplace_back(static_cast<std::int32_t>(b), w);
-    sum += w;
-  }
-  if (!(sum > 0)) {  // cannot happen for a finite y (the kernel has mass on either side); NaN: the nearest bin
-    out.assign(1, {static_cast<std::int32_t>(
-                       std::clamp<std::int64_t>(std::isfinite(u) ? static_cast<std::int64_t>(u / h) : 0, 0, nb - 1)),
-                   1.0});
-    return;
-  }
-  const double inv = 1.0 / sum;
-  for (auto& [b, w] : out) w *= inv;
+  kern_.weights(y_axis(), y, out);
 }
 
-const std::pair<std::int32_t, double>* Profiles::lookup(double y, std::size_t& n) {
-  const std::int64_t cells = par_.bins * kSub;
-  const double delta = st_.ly / static_cast<double>(cells);
-  if (tab_ly_ != st_.ly || tab_y0_ != st_.y0 || tab_periodic_ != st_.periodic) {
-    tab_begin_.assign(static_cast<std::size_t>(cells) + 1, 0);
-    tab_.clear();
-    for (std::int64_t c = 0; c < cells; ++c) {
-      weights(st_.y0 + (static_cast<double>(c) + 0.5) * delta, w_);
-      tab_.insert(tab_.end(), w_.begin(), w_.end());
-      tab_begin_[static_cast<std::size_t>(c) + 1] = tab_.size();
-    }
-    tab_y0_ = st_.y0;
-    tab_ly_ = st_.ly;
-    tab_periodic_ = st_.periodic;
-  }
-  double u = y - st_.y0;
-  if (st_.periodic)
-    u -= st_.ly * std::floor(u / st_.ly);
-  else
-    u = std::clamp(u, 0.0, st_.ly);  // outside the range: at its nearest edge
-  const auto c = static_cast<std::size_t>(
-      std::clamp<std::int64_t>(std::isfinite(u) ? static_cast<std::int64_t>(u / delta) : 0, 0, cells - 1));
-  n = tab_begin_[c + 1] - tab_begin_[c];
-  return tab_.data() + tab_begin_[c];
-}
-
-void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec) {
+void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec,
+                          int alpha_slot) {
   if (rec.damp_n.size() != pl.size()) return;  // nothing recorded (no pass since the last rebuild)
+  const KernelAxis ay = y_axis(), ax = x_axis();
+  const std::size_t nb = static_cast<std::size_t>(par_.bins), nx = static_cast<std::size_t>(st_.nx);
+  const bool alpha = alpha_slot >= 0 && !st_.a_dn.empty(), map = !st_.m_dn.empty();
+  const std::size_t a0 = alpha ? static_cast<std::size_t>(alpha_slot) * nb : 0;
   for (std::size_t q = 0; q < pl.size(); ++q) {
     const double dn = rec.damp_n[q], dt = rec.damp_t[q], sl = rec.slip[q], bb = rec.e_bb[q];
     const bool ruptured = (static_cast<int>(rec.event[q]) >> 1) & 1;
@@ -149,7 +82,7 @@ void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& 
     // from i towards j (−(dx, dy)/r) by r_i + (r − r_i − r_j)/2
     const double yc = r > 0 ? p.y[i] - dy / r * (ri + 0.5 * (r - ri - rj)) : p.y[i];
     std::size_t nw = 0;
-    const auto* wt = lookup(yc, nw);
+    const BinWeight* wt = ty_.lookup(kern_, ay, yc, nw);
     for (std::size_t e = 0; e < nw; ++e) {
       const auto k = static_cast<std::size_t>(wt[e].first);
       const double w = wt[e].second;
@@ -158,15 +91,37 @@ void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& 
       st_.e_sl[k] += w * sl;
       st_.e_bb[k] += w * bb;
       if (ruptured) st_.n_rup[k] += w;
+      if (alpha) {
+        st_.a_dn[a0 + k] += w * dn;
+        st_.a_dt[a0 + k] += w * dt;
+        st_.a_sl[a0 + k] += w * sl;
+        st_.a_bb[a0 + k] += w * bb;
+        if (ruptured) st_.a_rup[a0 + k] += w;
+      }
     }
+    if (!map) continue;
+    const double xc = r > 0 ? p.x[i] - dx / r * (ri + 0.5 * (r - ri - rj)) : p.x[i];
+    std::size_t mx = 0;
+    const BinWeight* wx = tx_.lookup(kern_, ax, xc, mx);
+    for (std::size_t e = 0; e < nw; ++e)
+      for (std::size_t f = 0; f < mx; ++f) {
+        const std::size_t c = static_cast<std::size_t>(wt[e].first) * nx + static_cast<std::size_t>(wx[f].first);
+        const double w = wt[e].second * wx[f].second;
+        st_.m_dn[c] += w * dn;
+        st_.m_dt[c] += w * dt;
+        st_.m_sl[c] += w * sl;
+        st_.m_bb[c] += w * bb;
+        if (ruptured) st_.m_rup[c] += w;
+      }
   }
 }
 
 void Profiles::add_sample(const Particles& p, const std::vector<contact::ContactRecord>& contacts) {
+  const KernelAxis ay = y_axis();
   for (std::size_t k = 0; k < p.n_system; ++k) {
     const double a = 0.25 * std::numbers::pi * p.d[k] * p.d[k], m = p.m[k];
     std::size_t nw = 0;
-    const auto* wt = lookup(p.y[k], nw);
+    const BinWeight* wt = ty_.lookup(kern_, ay, p.y[k], nw);
     for (std::size_t e = 0; e < nw; ++e) {
       const auto n = static_cast<std::size_t>(wt[e].first);
       const double w = wt[e].second;
@@ -189,7 +144,7 @@ void Profiles::add_sample(const Particles& p, const std::vector<contact::Contact
     const bool wall = j >= p.n_system;
     const double lx = wall ? arm * nx : c.dx, ly = wall ? arm * ny : c.dy;
     std::size_t nw = 0;
-    const auto* wt = lookup(p.y[i] - arm * ny, nw);
+    const BinWeight* wt = ty_.lookup(kern_, ay, p.y[i] - arm * ny, nw);
     for (std::size_t e = 0; e < nw; ++e) {
       const auto n = static_cast<std::size_t>(wt[e].first);
       const double w = wt[e].second;
@@ -197,7 +152,28 @@ void Profiles::add_sample(const Particles& p, const std::vector<contact::Contact
       st_.vir_yy[n] += w * ly * fy;
     }
   }
+  if (!st_.m_area.empty()) add_map_sample(p);
   ++st_.n_samples;
+}
+
+void Profiles::add_map_sample(const Particles& p) {
+  const KernelAxis ay = y_axis(), ax = x_axis();
+  const auto nx = static_cast<std::size_t>(st_.nx);
+  for (std::size_t k = 0; k < p.n_system; ++k) {
+    const double a = 0.25 * std::numbers::pi * p.d[k] * p.d[k], m = p.m[k];
+    std::size_t ny = 0, mx = 0;
+    const BinWeight* wy = ty_.lookup(kern_, ay, p.y[k], ny);
+    const BinWeight* wx = tx_.lookup(kern_, ax, p.x[k], mx);
+    for (std::size_t e = 0; e < ny; ++e)
+      for (std::size_t f = 0; f < mx; ++f) {
+        const std::size_t c = static_cast<std::size_t>(wy[e].first) * nx + static_cast<std::size_t>(wx[f].first);
+        const double w = wy[e].second * wx[f].second;
+        st_.m_area[c] += w * a;
+        st_.m_mass[c] += w * m;
+        st_.m_mvx[c] += w * m * p.vx[k];
+        st_.m_mvy[c] += w * m * p.vy[k];
+      }
+  }
 }
 
 void Profiles::end_cycle(std::int64_t cycle, Phase phase, std::vector<ProfileRow>& rows) const {
@@ -240,6 +216,69 @@ void Profiles::end_cycle(std::int64_t cycle, Phase phase, std::vector<ProfileRow
     }
     const std::size_t lo = b == 0 ? 0 : b - 1, hi = b + 1 == nb ? b : b + 1;
     rows[b].shear_rate = (rows[hi].vx - rows[lo].vx) / (static_cast<double>(hi - lo) * h);
+  }
+}
+
+void Profiles::alpha_rows(std::int64_t cycle, Phase phase, std::vector<ProfileAlphaRow>& rows) const {
+  rows.clear();
+  if (st_.a_dn.empty()) return;
+  const auto nb = static_cast<std::size_t>(par_.bins);
+  const double h = st_.ly / static_cast<double>(nb);
+  // the edges as alpha_bins.csv computes them (diag/cycle_stats.cpp)
+  const double deg = 180.0 / std::numbers::pi, am = par_.alpha_max;
+  const int na = static_cast<int>(par_.alpha_bins);
+  const double aw = 2.0 * am / na;
+  for (int br = 0; br < 2; ++br)
+    for (int a = 0; a < na; ++a)
+      for (std::size_t b = 0; b < nb; ++b) {
+        const std::size_t k = static_cast<std::size_t>(br * na + a) * nb + b;
+        ProfileAlphaRow r;
+        r.cycle = cycle;
+        r.phase = phase;
+        r.branch = br == 0 ? "up" : "down";
+        r.alpha_bin = a;
+        r.alpha_lo = (-am + a * aw) * deg;
+        r.alpha_hi = (-am + (a + 1) * aw) * deg;
+        r.bin = static_cast<std::int64_t>(b);
+        r.y_lo = st_.y0 + static_cast<double>(b) * h;
+        r.y_hi = st_.y0 + static_cast<double>(b + 1) * h;
+        r.y = 0.5 * (r.y_lo + r.y_hi);
+        r.area = st_.lx * h;
+        r.e_damp_n = st_.a_dn[k];
+        r.e_damp_t = st_.a_dt[k];
+        r.e_slip = st_.a_sl[k];
+        r.e_bb = st_.a_bb[k];
+        r.n_ruptured = st_.a_rup[k];
+        rows.push_back(std::move(r));
+      }
+}
+
+void Profiles::map(std::int64_t cycle, Phase phase, ProfileMap& m) const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  m = ProfileMap{};
+  m.cycle = cycle;
+  m.phase = phase;
+  m.nx = st_.nx;
+  m.ny = par_.bins;
+  m.n_samples = st_.n_samples;
+  m.x0 = st_.x0;
+  m.y0 = st_.y0;
+  m.dx = st_.lx / static_cast<double>(std::max<std::int64_t>(1, st_.nx));
+  m.dy = st_.ly / static_cast<double>(par_.bins);
+  m.e_damp_n = st_.m_dn;
+  m.e_damp_t = st_.m_dt;
+  m.e_slip = st_.m_sl;
+  m.e_bb = st_.m_bb;
+  m.n_ruptured = st_.m_rup;
+  const std::size_t n = st_.m_area.size();
+  m.phi.resize(n);
+  m.vx.resize(n);
+  m.vy.resize(n);
+  const double cell = m.dx * m.dy;
+  for (std::size_t c = 0; c < n; ++c) {
+    m.phi[c] = st_.n_samples ? st_.m_area[c] / (static_cast<double>(st_.n_samples) * cell) : nan;
+    m.vx[c] = st_.m_mass[c] > 0 ? st_.m_mvx[c] / st_.m_mass[c] : nan;
+    m.vy[c] = st_.m_mass[c] > 0 ? st_.m_mvy[c] / st_.m_mass[c] : nan;
   }
 }
 

@@ -6,7 +6,11 @@
 // deposit sum to one, so that each loss profile summed over the bins is its channel's
 // total of the cycle (cycles.csv) to rounding. The bins span a y range fixed at the
 // cycle's start: the extent of all disks (walls included), or the periodic box height.
-// Reads state only; the accumulators are state between cycle boundaries (checkpointed).
+// Optionally also the loss profiles per α bin of the wall's cycle (profiles.alpha) and
+// x × y maps of the losses, ruptures, packing fraction and velocity (profiles.map), with
+// the same kernel along x. In a scenario without cycles the "cycles" are windows of
+// profiles.every steps (the simulation decides). Reads state only; the accumulators are
+// state between cycle boundaries (checkpointed).
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -14,6 +18,7 @@
 
 #include "contact/contact_table.hpp"
 #include "contact/force_pass.hpp"
+#include "diag/coarse_kernel.hpp"
 #include "diag/phase.hpp"
 #include "neighbor/domain.hpp"
 #include "neighbor/pair_list.hpp"
@@ -21,14 +26,16 @@
 
 namespace wetdem {
 
-enum class ProfileKernel : std::int32_t { gaussian = 0, box = 1 };
-
 /// The keys profiles.bins, profiles.kernel, profiles.width (in d̄: the Gaussian's σ,
-/// truncated at 3σ, or the box's half width).
+/// truncated at 3σ, or the box's half width), profiles.alpha, profiles.map, profiles.map_bins_x.
 struct ProfileParams {
   std::int64_t bins = 24;
   ProfileKernel kernel = ProfileKernel::gaussian;
   double width = 0.5;
+  std::int64_t alpha_bins = 0;  ///< profiles.alpha: the α bins of analysis.alpha_bins (0: off)
+  double alpha_max = 0;         ///< the wall's amplitude α_m (rad), for the bins' edges
+  bool map = false;             ///< profiles.map
+  std::int64_t map_bins_x = 0;  ///< 0: cells as wide as the height bins are tall
 };
 
 /// One row of profiles.csv: one bin of one cycle. Energies are the bin's share of the
@@ -43,14 +50,39 @@ struct ProfileRow {
   std::int64_t n_samples = 0;
 };
 
+/// One row of profiles_alpha.csv: one height bin of one α bin (branch up or down) of one
+/// cycle; Σ over the height bins = alpha_bins.csv's row of that branch and α bin.
+struct ProfileAlphaRow {
+  std::int64_t cycle = 0;
+  Phase phase = Phase::compress;
+  std::string branch;  ///< "up" or "down"
+  std::int64_t alpha_bin = 0;
+  double alpha_lo = 0, alpha_hi = 0;  ///< degrees
+  std::int64_t bin = 0;
+  double y_lo = 0, y_hi = 0, y = 0, area = 0;
+  double e_damp_n = 0, e_damp_t = 0, e_slip = 0, e_bb = 0, n_ruptured = 0;
+};
+
+/// The x × y map of one cycle (profiles.map): cell (ix, iy) at [iy * nx + ix], x fastest.
+struct ProfileMap {
+  std::int64_t cycle = 0;
+  Phase phase = Phase::compress;
+  std::int64_t nx = 0, ny = 0, n_samples = 0;
+  double x0 = 0, y0 = 0, dx = 0, dy = 0;
+  std::vector<double> e_damp_n, e_damp_t, e_slip, e_bb, n_ruptured;  ///< the cell's share of the total
+  std::vector<double> phi, vx, vy;                                   ///< sample means (NaN: no mass)
+};
+
 class Profiles {
  public:
   explicit Profiles(const ProfileParams& p = {});
   /// A cycle begins: fix the bins from the particles and the domain now, clear the sums.
   void begin_cycle(const Particles& p, const Domain& dom);
   /// The losses of the last force pass, each pair's at its contact point (on the line of
-  /// centres, halfway across the gap or overlap; minimum image), in pair order.
-  void add_losses(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec);
+  /// centres, halfway across the gap or overlap; minimum image), in pair order; with
+  /// profiles.alpha also into the α slot `alpha_slot` (branch × alpha_bins + α bin; < 0: none).
+  void add_losses(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec,
+                  int alpha_slot = -1);
   /// A sample: the system disks' areas, masses, momenta and their products at their
   /// centres, and each pair's virial ℓ ⊗ F at its contact point (`contacts`: the forces of
   /// the last pass, contact::contact_table; ℓ as in the pass's virial: r_i − r_j, or from
@@ -58,10 +90,17 @@ class Profiles {
   void add_sample(const Particles& p, const std::vector<contact::ContactRecord>& contacts);
   /// The rows of the cycle (one per bin).
   void end_cycle(std::int64_t cycle, Phase phase, std::vector<ProfileRow>& rows) const;
+  /// profiles.alpha: the rows of the cycle per α bin (up, then down; α bins; height bins).
+  void alpha_rows(std::int64_t cycle, Phase phase, std::vector<ProfileAlphaRow>& rows) const;
+  /// profiles.map: the map of the cycle.
+  void map(std::int64_t cycle, Phase phase, ProfileMap& m) const;
 
   /// The weights of a deposit at height y: (bin, weight) pairs, weights summing to one.
   /// A deposit outside a non-periodic range is placed at its nearest edge.
   void weights(double y, std::vector<std::pair<std::int32_t, double>>& out) const;
+  /// The bins in y, and (profiles.map) in x, of the cycle.
+  KernelAxis y_axis() const { return {st_.y0, st_.ly, par_.bins, st_.periodic}; }
+  KernelAxis x_axis() const { return {st_.x0, st_.lx, st_.nx, st_.periodic_x}; }
 
   // state (checkpointed)
   struct State {
@@ -74,28 +113,24 @@ class Profiles {
     std::vector<double> mvxvy, mvyvy;                   ///< Σ w m vx vy, Σ w m vy² (kinetic stress)
     std::vector<double> vir_xy, vir_yy;                 ///< Σ w (ℓx Fy + ℓy Fx)/2, Σ w ℓy Fy
     std::int64_t n_samples = 0;
+    // profiles.alpha: [slot × bins + bin], slot = branch (0 up, 1 down) × alpha_bins + α bin
+    std::vector<double> a_dn, a_dt, a_sl, a_bb, a_rup;
+    // profiles.map: the x bins [x0, x0 + lx) and the cells [iy × nx + ix]
+    double x0 = 0;
+    bool periodic_x = false;
+    std::int64_t nx = 0;
+    std::vector<double> m_dn, m_dt, m_sl, m_bb, m_rup, m_area, m_mass, m_mvx, m_mvy;
   };
   State& state() { return st_; }
   const State& state() const { return st_; }
   const ProfileParams& params() const { return par_; }
 
  private:
-  /// The kernel's integral from −∞ to t (t relative to the deposit), truncated at its
-  /// support; the Gaussian's from the table cdf_.
-  double cdf(double t) const;
-  static constexpr std::size_t kCdfPoints = 4096;
-  /// The weights of the deposits in each of kSub sub-cells per bin (those at its centre,
-  /// weights()), built for the bins of the cycle when first needed: a deposit is a look-up.
-  static constexpr std::int64_t kSub = 64;
-  const std::pair<std::int32_t, double>* lookup(double y, std::size_t& n);
-  std::vector<std::size_t> tab_begin_;
-  std::vector<std::pair<std::int32_t, double>> tab_;
-  double tab_y0_ = 0, tab_ly_ = -1;
-  bool tab_periodic_ = false;
+  void add_map_sample(const Particles& p);
   ProfileParams par_;
-  std::vector<double> cdf_;
+  CoarseKernel kern_;
+  KernelTable ty_, tx_;
   State st_;
-  mutable std::vector<std::pair<std::int32_t, double>> w_;  ///< scratch of weights()
 };
 
 }  // namespace wetdem

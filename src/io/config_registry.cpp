@@ -181,6 +181,17 @@ std::vector<KeyDef> base_keys() {
                      "are the kernel's integrals over the bins, renormalised to sum to one"));
   r.push_back(real("profiles.width", 0.5, 0.0, 1.0, true, false, "d̄",
                    "kernel width: the Gaussian's σ or the box's half width (≤ 1 d̄: a loss lies within one d̄)"));
+  r.push_back(boolean("profiles.alpha", false,
+                      "also write OUT/profiles_alpha.csv: the loss profiles per α bin (analysis.alpha_bins) and "
+                      "branch of each cycle; scenarios whose wall has no α (lees_edwards, particles) refuse it"));
+  r.push_back(boolean("profiles.map", false,
+                      "also write the x × y maps OUT/maps/cycle_NNNNNN.vti (VTK ImageData, one per cycle or window) "
+                      "and OUT/maps.pvd: losses, ruptures, packing fraction, velocity, same kernel in x"));
+  r.push_back(integer("profiles.map_bins_x", 0, 0, 100000, "",
+                      "number of equal map bins across x (0: cells as wide as the height bins are tall)"));
+  r.push_back(integer("profiles.every", 0, 0, 9.2e18, "steps",
+                      "steps per profile window in a scenario without cycles (particles; 0: none, and "
+                      "output.profiles is refused there); scenarios with cycles refuse a value > 0"));
   // [neighbor]
   r.push_back(
       real("neighbor.skin", 0.3, 0.0, 10.0, true, false, "d̄", "Verlet skin: rebuild after a particle moved skin/2"));

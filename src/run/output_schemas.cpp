@@ -453,6 +453,45 @@ Schema<PfR> make_profiles() {
       });
 }
 
+using PaR = ProfileAlphaRow;
+template <class T>
+Column<PaR> pam(std::string name, std::string unit, std::string meaning, std::string how, T PaR::*m) {
+  return member<PaR>(std::move(name), std::move(unit), std::move(meaning), std::move(how), m);
+}
+
+Schema<PaR> make_profiles_alpha() {
+  auto phase = computed<PaR>("phase", "–", "the phase of the cycle", "",
+                             [](const PaR& r) { return std::string(phase_name(r.phase)); });
+  phase.set = [](PaR& r, const std::string& s) { r.phase = phase_from_name(s); };
+  const std::string share = "the bin's share of alpha_bins.csv's row of the same cycle, branch and α bin (`";
+  const std::string kernel =
+      "`): the losses of the steps booked in that α bin, deposited as in profiles.csv; Σ over the height bins = "
+      "that row's value";
+  return Schema<PaR>(
+      "profiles_alpha.csv",
+      {
+          identifying(pam("cycle", "–", "cycle number", "", &PaR::cycle)),
+          identifying(phase),
+          identifying(pam("branch", "–", "`up` (dα/dt > 0) or `down`", "as alpha_bins.csv", &PaR::branch)),
+          identifying(pam("alpha_bin", "–", "α bin number, 0 at −α_m", "as alpha_bins.csv `bin`", &PaR::alpha_bin)),
+          pam("alpha_lo", "deg", "lower α edge", "", &PaR::alpha_lo),
+          pam("alpha_hi", "deg", "upper α edge", "", &PaR::alpha_hi),
+          identifying(pam("bin", "–", "height bin number, 0 at the bottom", "the bins of profiles.csv", &PaR::bin)),
+          pam("y_lo", "d̄", "lower bin edge", "bins fixed at the cycle's start", &PaR::y_lo),
+          pam("y_hi", "d̄", "upper bin edge", "", &PaR::y_hi),
+          pam("y", "d̄", "bin centre", "", &PaR::y),
+          pam("area", "d̄²", "the bin's area", "cell width × bin height", &PaR::area),
+          pam("e_damp_n", "energy", "normal dashpot loss in the bin and α bin",
+              "Σ over the branches, α bins and height bins = cycles.csv `e_damp_n`", &PaR::e_damp_n),
+          pam("e_damp_t", "energy", "tangential dashpot loss in the bin and α bin", "as `e_damp_n`", &PaR::e_damp_t),
+          pam("e_slip", "energy", "Coulomb slip loss in the bin and α bin",
+              "e_damp_n + e_damp_t + e_slip: " + share + "e_l_direct" + kernel, &PaR::e_slip),
+          pam("e_bb", "energy", "bridge rupture loss in the bin and α bin", share + "e_bb" + kernel, &PaR::e_bb),
+          pam("n_ruptured", "–", "ruptures in the bin and α bin (a kernel-weighted count)",
+              share + "n_ruptured" + kernel, &PaR::n_ruptured),
+      });
+}
+
 using PR = ParticleRow;
 template <class F>
 Column<PR> pc(std::string name, std::string unit, std::string meaning, F get) {
@@ -548,6 +587,10 @@ const Schema<ProfileRow>& profiles_schema() {
   static const Schema<ProfileRow> s = make_profiles();
   return s;
 }
+const Schema<ProfileAlphaRow>& profiles_alpha_schema() {
+  static const Schema<ProfileAlphaRow> s = make_profiles_alpha();
+  return s;
+}
 const Schema<ParticleRow>& final_state_schema() {
   static const Schema<ParticleRow> s = make_final_state();
   return s;
@@ -566,7 +609,8 @@ std::string final_state_csv(const Particles& p, const std::vector<double>* share
 std::string outputs_markdown() {
   return generated_block(timeseries_schema()) + "\n" + generated_block(cycles_schema()) + "\n" +
          generated_block(alpha_bins_schema()) + "\n" + generated_block(profiles_schema()) + "\n" +
-         generated_block(final_state_schema()) + "\n" + generated_block(events_schema()) + "\n" +
+         generated_block(profiles_alpha_schema()) + "\n" + generated_block(final_state_schema()) + "\n" +
+         generated_block(events_schema()) + "\n" +
          "<!-- BEGIN GENERATED COLUMNS: summary.json (scripts/gen_outputs_doc.sh) -->\n" + summary_markdown() +
          "<!-- END GENERATED COLUMNS: summary.json -->\n";
 }

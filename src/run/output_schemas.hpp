@@ -62,7 +62,8 @@ void add_box_observables(CycleRow& r, const ShearBoxState& b);
 const Schema<TimeseriesRow>& timeseries_schema();
 const Schema<CycleRow>& cycles_schema();
 const Schema<BinRow>& alpha_bins_schema();
-const Schema<ProfileRow>& profiles_schema();  ///< profiles.csv (output.profiles)
+const Schema<ProfileRow>& profiles_schema();             ///< profiles.csv (output.profiles)
+const Schema<ProfileAlphaRow>& profiles_alpha_schema();  ///< profiles_alpha.csv (profiles.alpha)
 const Schema<ParticleRow>& final_state_schema();
 /// events.csv (output.events): one row per bridge formation and rupture.
 const Schema<BridgeEvent>& events_schema();

@@ -100,6 +100,9 @@ bool is_run_file(const std::string& n) {
                                       "events.csv.partial",
                                       "profiles.csv",
                                       "profiles.csv.partial",
+                                      "profiles_alpha.csv",
+                                      "profiles_alpha.csv.partial",
+                                      "maps.pvd",
                                       kRunMark};
   for (const char* k : names)
     if (n == k) return true;
@@ -111,6 +114,18 @@ bool is_snapshot_file(const std::string& n) {
       (n.rfind("particles_", 0) == 0 && ends_with(n, ".vtp")) ||
       (n.rfind("contacts_", 0) == 0 && (ends_with(n, ".vtp") || ends_with(n, ".csv") || ends_with(n, ".dump")));
   return vtp || n == "index.csv" || n == "index.csv.partial" || n == "dump.lammpstrj" || n == "dump.lammpstrj.partial";
+}
+
+bool is_map_file(const std::string& n) {
+  // maps/cycle_NNNNNN.vti, maps/window_NNNNNN.vti (profiles.map)
+  for (const char* pre : {"cycle_", "window_"}) {
+    const std::string p = pre;
+    if (n.size() == p.size() + 10 && n.rfind(p, 0) == 0 && ends_with(n, ".vti") &&
+        std::all_of(n.begin() + static_cast<std::ptrdiff_t>(p.size()), n.end() - 4,
+                    [](char c) { return c >= '0' && c <= '9'; }))
+      return true;
+  }
+  return false;
 }
 
 std::uint64_t text_hash(const std::string& s) {
@@ -163,11 +178,13 @@ void check_fresh_dir(const std::string& out, bool force) {
   std::vector<std::string> ours;
   for (fs::directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec))
     if (is_run_file(it->path().filename().string())) ours.push_back(it->path().filename().string());
-  const std::string snap = out + "/snapshots";
-  if (fs::is_directory(snap, ec))
-    for (fs::directory_iterator it(snap, ec), end; !ec && it != end; it.increment(ec))
-      if (is_snapshot_file(it->path().filename().string()))
-        ours.push_back("snapshots/" + it->path().filename().string());
+  for (const auto& [sub, is_ours] : {std::pair{"snapshots", &is_snapshot_file}, std::pair{"maps", &is_map_file}}) {
+    const std::string dir = out + "/" + sub;
+    if (fs::is_directory(dir, ec))
+      for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+        if (is_ours(it->path().filename().string()))
+          ours.push_back(std::string(sub) + "/" + it->path().filename().string());
+  }
   std::sort(ours.begin(), ours.end());
   const RunMark m = read_run_mark(out);
   if (!m.valid) {
@@ -283,13 +300,15 @@ RunLock::~RunLock() {
 void make_out_dirs(const std::string& out, bool snapshots_on) {
   std::error_code ec;
   // OUT/snapshots as a link to another directory (a user's): never written or cleared through
-  const std::string snap = out + "/snapshots";
-  if (fs::is_symlink(snap, ec))
-    throw InputError(
-        fmt::format("--out '{}': '{}' is a symbolic link (to '{}'), not a directory of this run; wetdem never "
-                    "writes or removes files through a linked directory: remove the link (or make it a real "
-                    "directory) or choose another --out",
-                    out, snap, fs::read_symlink(snap, ec).string()));
+  for (const char* sub : {"snapshots", "maps"}) {
+    const std::string snap = out + "/" + sub;
+    if (fs::is_symlink(snap, ec))
+      throw InputError(
+          fmt::format("--out '{}': '{}' is a symbolic link (to '{}'), not a directory of this run; wetdem never "
+                      "writes or removes files through a linked directory: remove the link (or make it a real "
+                      "directory) or choose another --out",
+                      out, snap, fs::read_symlink(snap, ec).string()));
+  }
   const bool existed = fs::exists(out, ec);
   io::make_dirs(out);
   if (!snapshots_on) return;
@@ -307,11 +326,13 @@ void clear_previous_run(const std::string& out) {
   for (fs::directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec))
     if (is_run_file(it->path().filename().string()) && it->path().filename() != kRunMark) old.push_back(it->path());
   io::remove_stale_temporaries(out, is_run_file);
-  const std::string snap = out + "/snapshots";
-  if (fs::is_directory(snap, ec) && !fs::is_symlink(snap, ec)) {  // never through a linked directory
-    for (fs::directory_iterator it(snap, ec), end; !ec && it != end; it.increment(ec))
-      if (is_snapshot_file(it->path().filename().string())) old.push_back(it->path());
-    io::remove_stale_temporaries(snap, is_snapshot_file);
+  for (const auto& [sub, is_ours] : {std::pair{"snapshots", &is_snapshot_file}, std::pair{"maps", &is_map_file}}) {
+    const std::string dir = out + "/" + sub;
+    if (fs::is_directory(dir, ec) && !fs::is_symlink(dir, ec)) {  // never through a linked directory
+      for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+        if (is_ours(it->path().filename().string())) old.push_back(it->path());
+      io::remove_stale_temporaries(dir, is_ours);
+    }
   }
   for (const auto& p : old) fs::remove(p, ec);
 }
@@ -319,6 +340,9 @@ void clear_previous_run(const std::string& out) {
 void remove_stale_files(const std::string& out, bool snapshots_on) {
   io::remove_stale_temporaries(out, is_run_file);
   if (snapshots_on) io::remove_stale_temporaries(out + "/snapshots", is_snapshot_file);
+  std::error_code ec;
+  if (fs::is_directory(out + "/maps", ec) && !fs::is_symlink(out + "/maps", ec))
+    io::remove_stale_temporaries(out + "/maps", is_map_file);
 }
 
 }  // namespace wetdem::run

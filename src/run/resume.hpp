@@ -78,6 +78,7 @@ std::uint64_t text_hash(const std::string& s);
 /// wetdem's own file names at the top of a run directory / in its snapshots/.
 bool is_run_file(const std::string& name);
 bool is_snapshot_file(const std::string& name);
+bool is_map_file(const std::string& name);  ///< in its maps/ (profiles.map)
 
 /// Before a fresh run into `out` (reads only): refuse (InputError) when `out` holds a file
 /// wetdem would overwrite but did not write (no valid mark, or a config.toml that is not

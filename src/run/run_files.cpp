@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "io/files.hpp"
+#include "io/vti.hpp"
 
 namespace wetdem::run {
 
@@ -17,7 +18,9 @@ RunFiles::RunFiles(const std::string& out, const SimConfig& cfg, bool cycles)
       snapshots_on_(cfg.snapshot_every > 0 || cfg.final_snapshot),
       trajectory_(cfg.h5md || cfg.gsd),
       events_on_(cfg.events),
-      profiles_on_(cycles && cfg.profiles),
+      profiles_on_(cfg.profiles),  // with cycles, or windows (profiles.every): the simulation refuses others
+      alpha_on_(cfg.profiles && cfg.profiles_alpha),
+      maps_on_(cfg.profiles && cfg.profile.map),
       out_(out),
       snaps_(out, cfg.snapshot_format, cfg.vtk_encoding, cfg.h5md, cfg.gsd) {}
 
@@ -25,8 +28,8 @@ void check_stream_lengths(const std::string& out, const RunnerState& rs) {
   const std::pair<std::string, std::uint64_t> streams[] = {
       {timeseries_schema().file(), rs.off_timeseries}, {cycles_schema().file(), rs.off_cycles},
       {alpha_bins_schema().file(), rs.off_bins},       {events_schema().file(), rs.off_events},
-      {profiles_schema().file(), rs.off_profiles},     {"snapshots/index.csv", rs.off_snap_index},
-      {"snapshots/dump.lammpstrj", rs.off_dump}};
+      {profiles_schema().file(), rs.off_profiles},     {profiles_alpha_schema().file(), rs.off_profiles_alpha},
+      {"snapshots/index.csv", rs.off_snap_index},      {"snapshots/dump.lammpstrj", rs.off_dump}};
   for (const auto& [name, offset] : streams) {
     if (offset == 0) continue;
     const std::string f = out + "/" + name, part = f + ".partial";
@@ -84,6 +87,11 @@ void RunFiles::open(bool resume, const RunnerState& rs, const Simulation& sim) {
     prof_.open(out_ + "/" + profiles_schema().file(), resume ? rs.off_profiles : 0);
     if (!resume) prof_.write(profiles_schema().header());
   }
+  if (alpha_on_) {
+    prof_alpha_.open(out_ + "/" + profiles_alpha_schema().file(), resume ? rs.off_profiles_alpha : 0);
+    if (!resume) prof_alpha_.write(profiles_alpha_schema().header());
+  }
+  if (maps_on_) io::make_dirs(out_ + "/maps");
   if (snapshots_on_) snaps_.open(resume, rs.snapshot_count, rs.off_snap_index, rs.off_dump);
 }
 
@@ -110,8 +118,35 @@ void RunFiles::timeseries(const Simulation& sim, const Sample& s) {
 void RunFiles::cycle(const StepEvents& ev) {
   cyc_.write(cyc_schema_.row(ev.cycle_row));
   for (const auto& b : ev.bin_rows) bins_.write(bin_schema_.row(b));
+  profiles(ev, "cycle");
+}
+
+void RunFiles::window(const StepEvents& ev) {
+  profiles(ev, "window");
+}
+
+void RunFiles::profiles(const StepEvents& ev, const char* map_prefix) {
   if (profiles_on_)
     for (const auto& r : ev.profile_rows) prof_.write(profiles_schema().row(r));
+  if (alpha_on_)
+    for (const auto& r : ev.profile_alpha_rows) prof_alpha_.write(profiles_alpha_schema().row(r));
+  if (!maps_on_ || !ev.map_ready) return;
+  const ProfileMap& m = ev.profile_map;
+  const io::ImageGrid g{m.nx, m.ny, m.x0, m.y0, m.dx, m.dy};
+  const std::string vti = io::image_data_vti(g, {{map_prefix, m.cycle}, {"n_samples", m.n_samples}},
+                                             {{"e_damp_n", {&m.e_damp_n}},
+                                              {"e_damp_t", {&m.e_damp_t}},
+                                              {"e_slip", {&m.e_slip}},
+                                              {"e_bb", {&m.e_bb}},
+                                              {"n_ruptured", {&m.n_ruptured}},
+                                              {"phi", {&m.phi}},
+                                              {"velocity", {&m.vx, &m.vy}}});
+  io::write_atomic(fmt::format("{}/maps/{}_{:06d}.vti", out_, map_prefix, m.cycle), vti);
+  // the collection lists the maps 1 ... m.cycle (cycles and windows are numbered from 1 without
+  // gaps): rewritten whole, the same text after a resume
+  std::vector<std::pair<std::int64_t, std::string>> entries;
+  for (std::int64_t c = 1; c <= m.cycle; ++c) entries.emplace_back(c, fmt::format("maps/{}_{:06d}.vti", map_prefix, c));
+  io::write_atomic(out_ + "/maps.pvd", io::collection_pvd(entries));
 }
 
 void RunFiles::flush(RunnerState& rs) {
@@ -128,6 +163,9 @@ void RunFiles::flush(RunnerState& rs) {
   if (profiles_on_) prof_.flush();
   rs.profiles = profiles_on_;
   rs.off_profiles = profiles_on_ ? prof_.offset() : 0;
+  if (alpha_on_) prof_alpha_.flush();
+  rs.profiles_alpha = alpha_on_;
+  rs.off_profiles_alpha = alpha_on_ ? prof_alpha_.offset() : 0;
   snaps_.flush();
   rs.snapshot_count = snaps_.count();
   rs.off_snap_index = snaps_.index_offset();
@@ -142,6 +180,7 @@ void RunFiles::finish() {
   }
   if (events_on_) ev_.finish();
   if (profiles_on_) prof_.finish();
+  if (alpha_on_) prof_alpha_.finish();
   snaps_.finish();
 }
 

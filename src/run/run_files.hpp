@@ -31,6 +31,8 @@ class RunFiles {
   const Schema<CycleRow>& cycles_columns() const { return cyc_schema_; }
   /// A cycle ended: its cycles.csv row, alpha_bins.csv rows (and profiles.csv rows).
   void cycle(const StepEvents& ev);
+  /// profiles.every: a window of a scenario without cycles ended (its profiles.csv rows, its map).
+  void window(const StepEvents& ev);
   /// output.events: the bridge events of the last force pass (events.csv).
   void events(const Simulation& sim);
   /// A snapshot; with a trajectory file (output.h5md, output.gsd) its frame carries the
@@ -44,8 +46,12 @@ class RunFiles {
 
  private:
   bool cycles_, snapshots_on_, trajectory_, events_on_;
+  /// profiles.csv's, profiles_alpha.csv's rows and the map of a cycle or window.
+  void profiles(const StepEvents& ev, const char* map_prefix);
   bool profiles_on_;  ///< output.profiles: profiles.csv
-  io::StreamFile prof_;
+  bool alpha_on_;     ///< profiles.alpha: profiles_alpha.csv
+  bool maps_on_;      ///< profiles.map: maps/*.vti, maps.pvd
+  io::StreamFile prof_, prof_alpha_;
   std::string out_;
   io::StreamFile ts_, cyc_, bins_, ev_;
   Schema<TimeseriesRow> ts_schema_ = timeseries_schema();

@@ -361,7 +361,7 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
   // opened.
   if (extended) {
     for (const char* name : {"timeseries.csv", "cycles.csv", "alpha_bins.csv", "events.csv", "profiles.csv",
-                             "snapshots/index.csv", "snapshots/dump.lammpstrj"}) {
+                             "profiles_alpha.csv", "snapshots/index.csv", "snapshots/dump.lammpstrj"}) {
       const std::string f = out + "/" + name, part = f + ".partial";
       std::error_code ec;
       if (!std::filesystem::exists(part, ec) && std::filesystem::is_regular_file(f, ec)) {
@@ -386,6 +386,7 @@ void prepare_changed_resume(Simulation& sim, const SimConfig& cfg, RunnerState& 
     rs.off_cycles = rs.end_off_cycles;
     rs.off_bins = rs.end_off_bins;
     rs.off_profiles = rs.end_off_profiles;
+    rs.off_profiles_alpha = rs.end_off_profiles_alpha;
     rs.off_snap_index = rs.end_off_snap_index;
     rs.off_dump = rs.end_off_dump;
     rs.off_events = rs.end_off_events;

@@ -120,6 +120,7 @@ int step_loop(RunContext& run) {
         run.files.cycle(ev);
         if (ev.cycle_row.phase == Phase::measure) run.measure.push_back(ev.cycle_row);
       }
+      if (ev.window_ended) run.files.window(ev);
       done = ev.done || sim.finished();
       if (done) {
         // the rows of the last step come after the lengths an extension of this run
@@ -132,6 +133,7 @@ int step_loop(RunContext& run) {
         run.rs.end_off_cycles = grid.off_cycles;
         run.rs.end_off_bins = grid.off_bins;
         run.rs.end_off_profiles = grid.off_profiles;
+        run.rs.end_off_profiles_alpha = grid.off_profiles_alpha;
         run.rs.end_off_snap_index = grid.off_snap_index;
         run.rs.end_off_dump = grid.off_dump;
         run.rs.end_off_events = grid.off_events;

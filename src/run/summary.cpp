@@ -289,6 +289,7 @@ JsonDoc units_of_files(const Simulation& sim) {
     add(alpha_bins_schema().subset(caps));
   }
   if (sim.profiles()) add(profiles_schema());
+  if (sim.profiles() && sim.config().profiles_alpha) add(profiles_alpha_schema());
   add(final_state_schema().subset(caps));
   if (sim.config().events) add(events_schema());
   return u;

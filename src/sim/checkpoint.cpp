@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 
@@ -131,6 +132,75 @@ void profile_fields(A& a, S& s) {
   a.field("n_samples", s.n_samples);
 }
 
+/// profiles.alpha's and profiles.map's accumulators: sections of their own after the
+/// profiles', written only when on and in a cycle (a checkpoint without them is the one of before).
+template <class S>
+void save_profile_extras(io::FieldWriter& w, const S& s) {
+  if (!s.a_dn.empty()) {
+    w.section("profiles_alpha");
+    w.field("e_damp_n", s.a_dn);
+    w.field("e_damp_t", s.a_dt);
+    w.field("e_slip", s.a_sl);
+    w.field("e_bb", s.a_bb);
+    w.field("n_ruptured", s.a_rup);
+  }
+  if (!s.m_dn.empty()) {
+    w.section("profiles_map");
+    w.field("x0", s.x0);
+    w.field("periodic_x", s.periodic_x);
+    w.field("nx", s.nx);
+    w.field("e_damp_n", s.m_dn);
+    w.field("e_damp_t", s.m_dt);
+    w.field("e_slip", s.m_sl);
+    w.field("e_bb", s.m_bb);
+    w.field("n_ruptured", s.m_rup);
+    w.field("area", s.m_area);
+    w.field("mass", s.m_mass);
+    w.field("mvx", s.m_mvx);
+    w.field("mvy", s.m_mvy);
+  }
+}
+
+/// The sections of save_profile_extras, where present, checked against the run's keys.
+template <class S>
+void load_profile_extras(io::FieldReader& r, S& s, const ProfileParams& par, bool check) {
+  if (r.next_is("profiles_alpha")) {
+    r.section("profiles_alpha");
+    r.field("e_damp_n", s.a_dn);
+    r.field("e_damp_t", s.a_dt);
+    r.field("e_slip", s.a_sl);
+    r.field("e_bb", s.a_bb);
+    r.field("n_ruptured", s.a_rup);
+  }
+  if (r.next_is("profiles_map")) {
+    r.section("profiles_map");
+    r.field("x0", s.x0);
+    r.field("periodic_x", s.periodic_x);
+    r.field("nx", s.nx);
+    r.field("e_damp_n", s.m_dn);
+    r.field("e_damp_t", s.m_dt);
+    r.field("e_slip", s.m_sl);
+    r.field("e_bb", s.m_bb);
+    r.field("n_ruptured", s.m_rup);
+    r.field("area", s.m_area);
+    r.field("mass", s.m_mass);
+    r.field("mvx", s.m_mvx);
+    r.field("mvy", s.m_mvy);
+  }
+  if (!check || !s.active) return;
+  const auto nb = static_cast<std::size_t>(par.bins);
+  const std::size_t na = static_cast<std::size_t>(2 * par.alpha_bins) * nb;
+  const std::size_t nm = par.map ? static_cast<std::size_t>(std::max<std::int64_t>(0, s.nx)) * nb : 0;
+  bool bad = par.map && s.nx < 1;
+  for (const auto* v : {&s.a_dn, &s.a_dt, &s.a_sl, &s.a_bb, &s.a_rup}) bad = bad || v->size() != na;
+  for (const auto* v : {&s.m_dn, &s.m_dt, &s.m_sl, &s.m_bb, &s.m_rup, &s.m_area, &s.m_mass, &s.m_mvx, &s.m_mvy})
+    bad = bad || v->size() != nm;
+  if (bad)
+    throw InputError(
+        "checkpoint: its α-bin profiles or maps do not match the run's profiles.alpha, profiles.map and "
+        "profiles.bins: it belongs to another run");
+}
+
 /// The particle arrays.
 template <class A, class P>
 void particle_fields(A& a, P& p) {
@@ -247,6 +317,7 @@ struct CheckpointIO {
     if (s.prof_) {  // only with output.profiles: the checkpoint of a run without it is unchanged
       w.section("profiles");
       profile_fields(w, s.prof_->state());
+      save_profile_extras(w, s.prof_->state());
     }
     if (s.shares_.on) save_shares(w, s.shares_, s.pl_);
   }
@@ -397,6 +468,7 @@ struct CheckpointIO {
     if (has_prof) {
       r.section("profiles");
       profile_fields(r, prof);
+      load_profile_extras(r, prof, s.prof_ ? s.prof_->params() : ProfileParams{}, !new_run && s.prof_);
     }
     if (!new_run && has_prof != s.prof_.has_value())
       throw InputError(
@@ -492,6 +564,11 @@ void runner_fields(A& a, R& rs) {
   if (rs.profiles) {  // only a run that writes profiles.csv
     a.field("off_profiles", rs.off_profiles);
     a.field("end_off_profiles", rs.end_off_profiles);
+  }
+  if constexpr (io::reads<A>) rs.profiles_alpha = a.next_is("off_profiles_alpha");
+  if (rs.profiles_alpha) {  // only a run that writes profiles_alpha.csv
+    a.field("off_profiles_alpha", rs.off_profiles_alpha);
+    a.field("end_off_profiles_alpha", rs.end_off_profiles_alpha);
   }
 }
 

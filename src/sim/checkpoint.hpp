@@ -52,6 +52,9 @@ struct RunnerState {
   /// (only then: a run without it has the checkpoint it had before the output existed).
   bool profiles = false;
   std::uint64_t off_profiles = 0, end_off_profiles = 0;
+  /// The same for profiles_alpha.csv (profiles.alpha).
+  bool profiles_alpha = false;
+  std::uint64_t off_profiles_alpha = 0, end_off_profiles_alpha = 0;
 };
 
 /// Serialise the state to `path` atomically.

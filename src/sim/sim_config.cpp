@@ -8,6 +8,7 @@
 #include <initializer_list>
 #include <numbers>
 #include <string_view>
+#include <tuple>
 #include <utility>
 
 #include "contact/laws/capillary.hpp"
@@ -141,6 +142,21 @@ SimConfig resolve(const config::Tree& t) {
   c.profile.bins = t.get_int("profiles.bins");
   c.profile.kernel = t.get_string("profiles.kernel") == "box" ? ProfileKernel::box : ProfileKernel::gaussian;
   c.profile.width = t.get_real("profiles.width");
+  c.profile.map = t.get_bool("profiles.map");
+  c.profile.map_bins_x = t.get_int("profiles.map_bins_x");
+  c.profiles_alpha = t.get_bool("profiles.alpha");
+  c.profiles_every = t.get_int("profiles.every");
+  // the keys that add to the profiles need them on
+  const std::tuple<const char*, bool, std::string> adds[] = {
+      {"profiles.alpha", c.profiles_alpha, "true"},
+      {"profiles.map", c.profile.map, "true"},
+      {"profiles.every", c.profiles_every != 0, std::to_string(c.profiles_every)}};
+  for (const auto& [key, on, value] : adds)
+    if (on && !c.profiles)
+      throw InputError(
+          fmt::format("{} = {} ({}) needs output.profiles = true, which is false: it adds to the "
+                      "profiles; set output.profiles = true, or leave {} at its default",
+                      key, value, t.origin(key), key));
   c.skin = t.get_real("neighbor.skin");
   c.sort = t.get_bool("neighbor.sort");
   c.checkpoint_every = t.get_int("checkpoint.every");

@@ -113,15 +113,7 @@ void Simulation::setup() {
         std::max<std::int64_t>(1, std::llround(cfg_.d2min_interval * static_cast<double>(clk->steps_per_cycle())));
   }
   end_step_ = scen_->end_step();
-  if (cfg_.profiles) {
-    if (!clock())
-      throw InputError(
-          fmt::format("output.profiles = true is not allowed for scenario.type = \"{}\", which has no "
-                      "cycles (profiles.csv has a row per cycle and bin); allowed: false",
-                      cfg_.scenario));
-    prof_.emplace(cfg_.profile);
-    fp_.record_losses = true;  // each pair's losses, deposited where they happened
-  }
+  if (cfg_.profiles) setup_profiles();
   // system slots in id order (D²min, snapshots)
   std::int32_t maxid = 0;
   for (std::size_t k = 0; k < p_.size(); ++k) maxid = std::max(maxid, p_.id[k]);
@@ -140,6 +132,55 @@ void Simulation::setup() {
   rebuild();
   initial_forces();
   stored0_ = stored();
+}
+
+void Simulation::setup_profiles() {
+  const CycleClock* clk = clock();
+  if (!clk && cfg_.profiles_every <= 0)
+    throw InputError(
+        fmt::format("output.profiles = true is not allowed for scenario.type = \"{}\" with profiles.every = 0: it "
+                    "has no cycles (profiles.csv has a row per cycle and bin); give profiles.every = N (steps "
+                    "per window, N ≥ 1) for windows of N steps, or allowed: output.profiles = false",
+                    cfg_.scenario));
+  if (clk && cfg_.profiles_every != 0)
+    throw InputError(
+        fmt::format("profiles.every = {} is not allowed for scenario.type = \"{}\": its profiles are per cycle "
+                    "(windows are for scenarios without cycles); allowed: 0",
+                    cfg_.profiles_every, cfg_.scenario));
+  ProfileParams par = cfg_.profile;
+  if (cfg_.profiles_alpha) {
+    // α is the angle of the wall's parabola: a scenario whose cycles move no wall has none
+    const ScenarioReport* rep = scen_->report();
+    if (!clk || !rep || !(rep->wall(WallId::top) || rep->wall(WallId::bottom)) || !(clk->amplitude() > 0))
+      throw InputError(
+          fmt::format("profiles.alpha = true is not allowed for scenario.type = \"{}\": it has no wall moving on "
+                      "a parabola of α (profiles_alpha.csv bins the wall's angle as alpha_bins.csv does); "
+                      "allowed: false",
+                      cfg_.scenario));
+    par.alpha_bins = cfg_.alpha_bins;
+    par.alpha_max = clk->amplitude();
+  }
+  prof_.emplace(par);
+  fp_.record_losses = true;                // each pair's losses, deposited where they happened
+  if (!clk) prof_->begin_cycle(p_, dom_);  // the first window
+}
+
+void Simulation::end_profiles(StepEvents& ev, std::int64_t n, Phase phase) const {
+  prof_->end_cycle(n, phase, ev.profile_rows);
+  prof_->alpha_rows(n, phase, ev.profile_alpha_rows);
+  if (cfg_.profile.map) {
+    prof_->map(n, phase, ev.profile_map);
+    ev.map_ready = true;
+  }
+}
+
+void Simulation::profile_window(StepEvents& ev, bool sample) {
+  prof_->add_losses(p_, pl_, dom_, scratch_.rec);  // the pass's losses, which the ledger booked
+  if (sample) prof_->add_sample(p_, contact::contact_table(p_, pl_, dom_, fp_));
+  if (step_ % cfg_.profiles_every != 0) return;
+  end_profiles(ev, step_ / cfg_.profiles_every, scen_->phase());
+  ev.window_ended = true;
+  prof_->begin_cycle(p_, dom_);
 }
 
 void Simulation::rebuild() {
@@ -232,6 +273,7 @@ std::string Simulation::start_as_new_run() {
   if (fp_.record_events) events_.adopt(0, p_, pl_);  // the bridges it starts with: their age counts from here
   initial_forces();
   stored0_ = stored();
+  if (prof_ && !clock()) prof_->begin_cycle(p_, dom_);  // the first window
   return {};
 }
 
@@ -311,8 +353,14 @@ void Simulation::diagnostics(StepEvents& ev, const StepTotals& tot, double ew, b
   const bool cycling = clk && stats_.active();
   if (cycling) {
     stats_.add_step(tot, ew, clk->alpha_at(step_), clk->rising_at(step_));
-    if (prof_) prof_->add_losses(p_, pl_, dom_, scratch_.rec);  // the same pass's losses, pair by pair
+    // the same pass's losses, pair by pair (profiles.alpha: into the step's α bin too)
+    if (prof_)
+      prof_->add_losses(p_, pl_, dom_, scratch_.rec,
+                        cfg_.profiles_alpha ? (clk->rising_at(step_) ? 0 : 1) * static_cast<int>(cfg_.alpha_bins) +
+                                                  stats_.bin_of(clk->alpha_at(step_))
+                                            : -1);
   }
+  if (prof_ && !clk) profile_window(ev, sample);
   if (sample) {
     ev.sampled = true;
     ev.sample = make_sample(tot);
@@ -333,7 +381,7 @@ void Simulation::diagnostics(StepEvents& ev, const StepTotals& tot, double ew, b
   if (!clk->is_cycle_end(step_)) return;
   const Stored st = stored();
   ev.cycle_row = stats_.end_cycle(step_, st, ev.bin_rows);
-  if (prof_) prof_->end_cycle(ev.cycle_row.cycle, ev.cycle_row.phase, ev.profile_rows);
+  if (prof_) end_profiles(ev, ev.cycle_row.cycle, ev.cycle_row.phase);
   ev.cycle_ended = true;
   const Phase before = scen_->phase();
   const bool done = scen_->cycles()->on_cycle_end(step_, ev.cycle_row);

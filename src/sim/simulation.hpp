@@ -54,7 +54,12 @@ struct StepEvents {
   bool cycle_ended = false;
   CycleRow cycle_row;
   std::vector<BinRow> bin_rows;
-  std::vector<ProfileRow> profile_rows;  ///< output.profiles: the cycle's rows (one per bin)
+  std::vector<ProfileRow> profile_rows;             ///< output.profiles: the cycle's rows (one per bin)
+  std::vector<ProfileAlphaRow> profile_alpha_rows;  ///< profiles.alpha: the cycle's rows per α bin
+  ProfileMap profile_map;                           ///< profiles.map: the cycle's map (map_ready)
+  bool map_ready = false;
+  /// profiles.every: a window of a scenario without cycles ended (profile_rows, profile_map)
+  bool window_ended = false;
   bool phase_changed = false;
   bool done = false;
   bool d2min_ready = false;  ///< a D²min interval ended this step (values in last_d2min())
@@ -176,6 +181,11 @@ class Simulation {
   void diagnostics(StepEvents& ev, const StepTotals& tot, double ew, bool sample);
   void d2min_step(StepEvents& ev);
   void begin_cycle(std::int64_t cycle, const Stored& s);
+  void setup_profiles();
+  /// The rows (and map) of the profiles' cycle or window `n`, into `ev`.
+  void end_profiles(StepEvents& ev, std::int64_t n, Phase phase) const;
+  /// profiles.every: the step's deposits of a scenario without cycles, and its window's end.
+  void profile_window(StepEvents& ev, bool sample);
   SimConfig cfg_;
   std::unique_ptr<Scenario> scen_;
   Particles p_;
