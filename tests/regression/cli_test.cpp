@@ -111,7 +111,7 @@ TEST(Cli, OutputsReferenceDocIsUpToDate) {
                                                   << block;
     ++blocks;
   }
-  EXPECT_EQ(blocks, 7);  // timeseries, cycles, alpha_bins, profiles, final_state, events, summary
+  EXPECT_EQ(blocks, 8);  // timeseries, cycles, alpha_bins, profiles, profiles_alpha, final_state, events, summary
   for (const char* col : {"| `e_l_balance` |", "| `d2min_mean` |", "| `branch` |", "| `omega` |",
                           "| `derived.kn_sim` |", "| `state_hash` |", "| `e_bb_count` |", "| `age` |"})
     EXPECT_NE(md.find(col), std::string::npos) << col;
