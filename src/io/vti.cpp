@@ -22,8 +22,8 @@ std::string image_data_vti(const ImageGrid& g, const std::vector<std::pair<std::
                    num(g.y0), num(g.dx), num(g.dy));
   s += "    <FieldData>\n";
   for (const auto& [name, v] : fields)
-    s += fmt::format("      <DataArray type=\"Int64\" Name=\"{}\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n",
-                     name, v);
+    s += fmt::format(
+        "      <DataArray type=\"Int64\" Name=\"{}\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n", name, v);
   s += "    </FieldData>\n";
   s += fmt::format("    <Piece Extent=\"{}\">\n      <PointData/>\n      <CellData>\n", extent);
   const auto n = static_cast<std::size_t>(g.nx * g.ny);
