@@ -124,6 +124,22 @@ TEST(Extend, FinishedRunResumedWithMoreMeasureCyclesEqualsAFreshRunByteForByte) 
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
 
+TEST(Extend, ProfilesPerAlphaBinAndMapsOfAnExtendedRunEqualTheLongerRun) {
+  // output.profiles with profiles.alpha and profiles.map: 2 -> 3 measure cycles vs a fresh 3
+  const std::string base = temp_dir("extend_profiles");
+  const std::string a = base + "/a", b = base + "/b";
+  const std::string keys = " --set output.profiles=true --set profiles.alpha=true --set profiles.map=true";
+  ASSERT_EQ(run_cli("run -q --out " + a + " " + small_cell(2) + keys), 0);
+  ASSERT_EQ(run_cli("run -q --out " + b + " " + small_cell(3) + keys), 0);
+  std::string out;
+  ASSERT_EQ(run_cli("run -q --resume " + a + " --set protocol.measure_cycles=3", &out), 0) << out;
+  expect_same_outputs(b, a,
+                      {"cycles.csv", "profiles.csv", "profiles_alpha.csv", "maps.pvd", "maps/cycle_000004.vti",
+                       "maps/cycle_000005.vti"});
+  EXPECT_FALSE(fs::exists(a + "/maps/cycle_000006.vti"));
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
 TEST(Extend, ExtensionKilledAtAnyMomentIsCompletedByResumingAgain) {
   // SIGKILL at every step of the extension's switch 3 -> 5 (the fault points of
   // WETDEM_TEST_KILL_SWITCH_AT, src/run/runner.cpp: after the streams are reopened, the mark,

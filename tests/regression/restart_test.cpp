@@ -375,18 +375,21 @@ TEST(Restart, DryShearCellKilledOrStoppedAndResumedIsByteIdentical) {
   check_scenario("dry", shear_sets(false), 777);
 }
 
-TEST(Restart, ProfilesAreByteIdenticalOnTwoThreadsAndAfterAKillAndResume) {
-  // output.profiles: profiles.csv and the profiles' accumulators in the checkpoint
-  std::vector<std::string> sets = shear_sets(true);
-  sets.push_back("output.profiles=true");
-  const std::string base = temp_dir("restart_profiles");
-  std::mt19937_64 rng(2912);
+namespace {
+
+/// output.profiles with `sets`: the reference run, one on two threads and one killed and
+/// resumed write the same `files` (and, killed, every file) byte for byte.
+void check_profiles(const std::string& tag, const std::vector<std::string>& sets, std::uint64_t seed,
+                    const std::vector<std::string>& files) {
+  const std::string base = temp_dir("restart_" + tag);
+  std::mt19937_64 rng(seed);
   const std::string ref = base + "/ref";
   const double t_ref = reference_run(sets, ref);
   const std::string prof = read_text(ref + "/profiles.csv");
   ASSERT_GT(std::count(prof.begin(), prof.end(), '\n'), 24);  // a header and at least one cycle of 24 bins
   // the checkpoint carries the stream's length and the accumulators
   EXPECT_NE(read_text(ref + "/checkpoint.bin").find("end_off_profiles"), std::string::npos);
+  for (const auto& f : files) ASSERT_TRUE(fs::exists(ref + "/" + f)) << f;
   {
     SCOPED_TRACE("two threads");
     const std::string dir = base + "/threads2";
@@ -395,7 +398,8 @@ TEST(Restart, ProfilesAreByteIdenticalOnTwoThreadsAndAfterAKillAndResume) {
     args.push_back("2");
     std::string log;
     EXPECT_EQ(wetdem::test::run_cli(cli(args), &log), 0) << log;
-    EXPECT_TRUE(read_text(dir + "/profiles.csv") == prof) << "profiles.csv differs on 2 threads";
+    for (const auto& f : files)
+      EXPECT_TRUE(read_text(dir + "/" + f) == read_text(ref + "/" + f)) << f << " differs on 2 threads";
   }
   {
     SCOPED_TRACE("SIGKILL, resume");
@@ -403,8 +407,29 @@ TEST(Restart, ProfilesAreByteIdenticalOnTwoThreadsAndAfterAKillAndResume) {
     interrupt(run_args(sets, dir), dir, SIGKILL, t_ref, rng);
     EXPECT_TRUE(fs::exists(dir + "/profiles.csv.partial"));
     resume_to_end(dir);
-    expect_same_outputs(ref, dir);  // profiles.csv among the files, byte for byte
+    expect_same_outputs(ref, dir);  // the files among them, byte for byte (maps/ too)
   }
+  if (!::testing::Test::HasFailure()) fs::remove_all(base);
+}
+
+}  // namespace
+
+TEST(Restart, ProfilesAreByteIdenticalOnTwoThreadsAndAfterAKillAndResume) {
+  // output.profiles with profiles.alpha and profiles.map: profiles.csv, profiles_alpha.csv,
+  // the maps and the accumulators in the checkpoint
+  std::vector<std::string> sets = shear_sets(true);
+  for (const char* s : {"output.profiles=true", "profiles.alpha=true", "profiles.map=true"}) sets.push_back(s);
+  check_profiles("profiles", sets, 2912,
+                 {"profiles.csv", "profiles_alpha.csv", "maps.pvd", "maps/cycle_000001.vti", "maps/cycle_000003.vti"});
+}
+
+TEST(Restart, ProfileWindowsOfTheParticlesScenarioAreByteIdenticalOnTwoThreadsAndAfterAKill) {
+  const std::string base = temp_dir("restart_windows_input");
+  std::vector<std::string> sets = particles_sets(base);
+  for (const char* s :
+       {"time.t_end=300", "output.profiles=true", "profiles.every=2500", "profiles.map=true", "capillary.enabled=true"})
+    sets.push_back(s);
+  check_profiles("windows", sets, 4242, {"profiles.csv", "maps.pvd", "maps/window_000001.vti"});
   if (!::testing::Test::HasFailure()) fs::remove_all(base);
 }
 
