@@ -172,12 +172,14 @@ std::vector<KeyDef> base_keys() {
                       "and the Python views) and each current contact's own losses in the contact tables "
                       "(docs/outputs.md)"));
   r.push_back(boolean("output.profiles", false,
-                      "write OUT/profiles.csv: per cycle, the losses, ruptures, packing fraction and velocity across "
+                      "write OUT/profiles.csv: per cycle (or window, profiles.every), the losses, ruptures, packing "
+                      "fraction and velocity across "
                       "the height, coarse-grained over [profiles] bins (docs/dissipation.md, Fields)"));
   // [profiles]
   r.push_back(integer("profiles.bins", 24, 1, 100000, "", "number of equal bins across the cell's height"));
   r.push_back(string("profiles.kernel", "gaussian", {"gaussian", "box"},
-                     "coarse-graining kernel in y: a Gaussian truncated at 3σ, or a box; each deposit's bin weights "
+                     "coarse-graining kernel in y (and x, profiles.map): a Gaussian truncated at 3σ, or a box; each "
+                     "deposit's bin weights "
                      "are the kernel's integrals over the bins, renormalised to sum to one"));
   r.push_back(real("profiles.width", 0.5, 0.0, 1.0, true, false, "d̄",
                    "kernel width: the Gaussian's σ or the box's half width (≤ 1 d̄: a loss lies within one d̄)"));

@@ -171,10 +171,10 @@ TEST(Fields, ShearCellAlphaProfilesAndMapsSumToTheLedgerForEverySlipRuleAndForma
     for (const char* form : kFormations) {
       const std::string tag = std::string(slip) + "/" + form;
       SCOPED_TRACE(tag);
-      Simulation sim(resolve(test::tree({"output.profiles=true", "profiles.alpha=true", "profiles.map=true",
-                                         "protocol.period=60", "protocol.compress_max_time=60",
-                                         std::string("material.slip_rule=") + slip,
-                                         std::string("capillary.formation=") + form})));
+      Simulation sim(
+          resolve(test::tree({"output.profiles=true", "profiles.alpha=true", "profiles.map=true", "protocol.period=60",
+                              "protocol.compress_max_time=60", std::string("material.slip_rule=") + slip,
+                              std::string("capillary.formation=") + form})));
       const StepEvents ev = first_cycle(sim);
       ASSERT_TRUE(ev.cycle_ended);
       const Totals c = totals_of(ev.cycle_row);
@@ -217,12 +217,12 @@ TEST(Fields, ParticlesWindowsSumToTheLedgerIncrementsForEverySlipRuleAndFormatio
     for (const char* form : kFormations) {
       const std::string tag = std::string(slip) + "/" + form;
       SCOPED_TRACE(tag);
-      Simulation sim(test::particles_config({"domain.periodic_x=true", "domain.periodic_y=true", "domain.xhi=14",
-                                             "domain.yhi=14", "time.t_end=100", "capillary.enabled=true",
-                                             "output.every=20", "output.profiles=true", "profiles.every=40",
-                                             "profiles.map=true", std::string("material.slip_rule=") + slip,
-                                             std::string("capillary.formation=") + form}),
-                     specs);
+      Simulation sim(
+          test::particles_config({"domain.periodic_x=true", "domain.periodic_y=true", "domain.xhi=14", "domain.yhi=14",
+                                  "time.t_end=100", "capillary.enabled=true", "output.every=20", "output.profiles=true",
+                                  "profiles.every=40", "profiles.map=true", std::string("material.slip_rule=") + slip,
+                                  std::string("capillary.formation=") + form}),
+          specs);
       Ledger before = sim.ledger();
       int windows = 0;
       double loss = 0;
