@@ -41,11 +41,6 @@ struct ForceParams {
   /// Keep each pair's losses of the pass too (rec: damp_n, damp_t, slip, e_bb, e_bf with
   /// the events), for the per-particle shares of the losses (output.dissipation).
   bool record_losses = false;
-  /// Add each pair's dashpot and slip losses of the pass to its own sums (PairList::own_*,
-  /// when the list keeps them) and mark in the event record (PairRecord::kFlush) each pair
-  /// that interacts no more and has losses to hand to its particles: the per-particle
-  /// shares (output.dissipation, diag/dissipation.hpp) without a pass over every pair.
-  bool own_losses = false;
   /// From this many particles the SIMD loop prefetches pair data and j records ahead: the
   /// 64-byte records (N of them) no longer fit in a 1–2 MiB L2 (docs/performance.md). It
   /// computes nothing differently; tests lower it to cover the path.

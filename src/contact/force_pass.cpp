@@ -122,7 +122,7 @@ contact::KernelArgs kernel_args(Particles& p, PairList& pl, const Domain& dom, c
   a.le_vy = dom.le_vy;
   a.ledger = fp.ledger;
   a.prefetch = p.size() >= fp.prefetch_min_particles;
-  if (fp.record_events || fp.record_losses || fp.own_losses) {
+  if (fp.record_events || fp.record_losses) {
     // e_bf is 0 unless bridges form apart: then only the losses' record keeps it
     const bool with_e_bf = fp.law.wet && fp.law.bridge.formation == capillary::Formation::distance;
     const std::size_t n_loss = fp.record_losses ? pl.size() : 0;
@@ -136,11 +136,6 @@ contact::KernelArgs kernel_args(Particles& p, PairList& pl, const Domain& dom, c
       a.rec_damp_n = sc.rec.damp_n.data();
       a.rec_damp_t = sc.rec.damp_t.data();
       a.rec_slip = sc.rec.slip.data();
-    }
-    if (fp.own_losses && pl.own_losses) {
-      a.own_damp_n = pl.own_damp_n.data();
-      a.own_damp_t = pl.own_damp_t.data();
-      a.own_slip = pl.own_slip.data();
     }
   }
   return a;

@@ -39,14 +39,11 @@ std::vector<const contact::KernelTable*> simd_kernels_here();
 /// asked for stay empty. The event is a double so that the SIMD loops store it as they
 /// store the losses.
 struct PairRecord {
-  static constexpr double kFormed = 1.0;    ///< a bridge formed in the pass
-  static constexpr double kRuptured = 2.0;  ///< a bridge ruptured in the pass
-  /// ForceParams::own_losses: the pair interacts no more and hands its own sums (and its
-  /// rupture energy) to its particles
-  static constexpr double kFlush = 4.0;
+  static constexpr double kFormed = 1.0;     ///< a bridge formed in the pass
+  static constexpr double kRuptured = 2.0;   ///< a bridge ruptured in the pass
   std::vector<double> damp_n, damp_t, slip;  ///< dashpots and Coulomb slip (with the turn terms)
   std::vector<double> e_bb, e_bf;            ///< rupture E_c(S_max); energy of a bridge formed apart
-  std::vector<double> event;                 ///< 0, kFormed, kRuptured, kFlush (or their sum)
+  std::vector<double> event;                 ///< 0, kFormed, kRuptured (or their sum)
   void resize(std::size_t n_pairs, bool losses, bool e_bf);
   std::size_t size() const { return event.size(); }
 };

@@ -53,8 +53,6 @@ struct KernelArgs {
   // e_bf and its dashpot and slip losses (the terms the ledger sums). Null when off.
   double *rec_event = nullptr, *rec_e_bb = nullptr, *rec_e_bf = nullptr;
   double *rec_damp_n = nullptr, *rec_damp_t = nullptr, *rec_slip = nullptr;
-  // ForceParams::own_losses (with rec_event): the pairs' own sums, PairList::own_*
-  double *own_damp_n = nullptr, *own_damp_t = nullptr, *own_slip = nullptr;
   bool prefetch = false;  ///< prefetch pairs and j records ahead (large packs; contact/pair_loop.hpp)
 };
 

@@ -476,19 +476,7 @@ WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetch
   // ForceParams::record_events / record_losses: only the loops compiled with Rec test for
   // them (pair_loop picks those when a record is asked for, and on sampling steps)
   if (Rec && a.rec_event) {
-    T ev = simd::select(o.formed, T(1.0), T(0.0)) + simd::select(o.ruptured, T(2.0), T(0.0));
-    if (a.own_damp_n) {  // the pairs' own sums; a pair that interacts no more is marked to flush
-      const T n = L::load(a.own_damp_n, q) + o.damp_n;
-      const T t = L::load(a.own_damp_t, q) + o.damp_t;
-      const T sl = L::load(a.own_slip, q) + o.slip;
-      L::store(a.own_damp_n, q, n);
-      L::store(a.own_damp_t, q, t);
-      L::store(a.own_slip, q, sl);
-      const T zero(0.0);
-      const auto flush = !(o.contact || o.bridge) && (n != zero || t != zero || sl != zero || o.ruptured);
-      ev = ev + simd::select(flush, T(4.0), zero);
-    }
-    L::store(a.rec_event, q, ev);
+    L::store(a.rec_event, q, simd::select(o.formed, T(1.0), T(0.0)) + simd::select(o.ruptured, T(2.0), T(0.0)));
     if (a.rec_e_bf) L::store(a.rec_e_bf, q, o.e_bf);
     if (a.rec_damp_n) {
       L::store(a.rec_e_bb, q, o.e_bb);
@@ -610,21 +598,17 @@ void pair_loop_as(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTot
 // The prefetching loop is a separate instantiation: a test of KernelArgs::prefetch inside
 // the pack loop slows the wet loop of small packs (docs/performance.md). So is the loop that
 // keeps the pairs' records (ForceParams::record_events / record_losses): a test of them in
-// every pack slows the dry loop. The sampling steps (one in many) do without prefetching and
-// test for the records, which keeps the number of loops each instruction set compiles small;
-// a step that keeps records does without prefetching.
+// every pack slows the loops by a few per cent. The sampling steps (one in many) do without
+// prefetching, which keeps the number of loops each instruction set compiles small, and so
+// does a step that keeps records.
 template <class L, class Tail, bool Periodic, bool Capillary, bool Sample, laws::Choice C>
 void pair_loop(const KernelArgs& a, std::int32_t q0, std::int32_t q1, StepTotals& out) {
   out = StepTotals{};
   if (q0 >= q1) return;
-  if constexpr (Sample) {
-    pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, false, true>(a, q0, q1, out);
-  } else {
-    if (a.rec_event) return pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, false, true>(a, q0, q1, out);
-    if constexpr (L::W > 1)
-      if (a.prefetch) return pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, true, false>(a, q0, q1, out);
-    pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, false, false>(a, q0, q1, out);
-  }
+  if (a.rec_event) return pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, false, true>(a, q0, q1, out);
+  if constexpr (L::W > 1 && !Sample)
+    if (a.prefetch) return pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, true, false>(a, q0, q1, out);
+  pair_loop_as<L, Tail, Periodic, Capillary, Sample, C, false, false>(a, q0, q1, out);
 }
 
 template <class L, class Tail, bool P, bool C, bool S, int... K>

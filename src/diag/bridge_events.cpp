@@ -60,8 +60,7 @@ void BridgeEventLog::collect(const EventClock& at, const Particles& p, const Pai
     const auto q1 = static_cast<std::size_t>(pl.block_pair_begin[b + 1]);
     if (q1 > rec.size()) throw RuntimeError("bridge events: the force pass kept no records (record_events off)");
     for (std::size_t q = q0; q < q1; ++q) {
-      // the event's bits (PairRecord): kFormed, kRuptured; not kFlush (output.dissipation)
-      const double ev = static_cast<double>(static_cast<int>(rec.event[q]) & 3);
+      const double ev = rec.event[q];
       if (ev == 0.0) continue;
       const auto i = static_cast<std::size_t>(pl.i[q]), j = static_cast<std::size_t>(pl.j[q]);
       double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];

@@ -19,32 +19,33 @@ void LossShares::reset(PairList& pl) {
   for (auto* v : own_loss_arrays(pl)) v->assign(on ? pl.size() : 0, 0.0);
 }
 
-void LossShares::flush(std::size_t q, double e_bb, const Particles& p, PairList& pl) {
-  const double h[kChannels] = {0.5 * pl.own_damp_n[q], 0.5 * pl.own_damp_t[q], 0.5 * pl.own_slip[q], 0.5 * e_bb};
-  for (const std::int32_t k : {pl.i[q], pl.j[q]}) {
-    double* f = flushed.data() + kChannels * static_cast<std::size_t>(p.id[static_cast<std::size_t>(k)]);
-    for (std::size_t c = 0; c < kChannels; ++c) f[c] += h[c];
-  }
-  pl.own_damp_n[q] = pl.own_damp_t[q] = pl.own_slip[q] = 0.0;
-}
-
 void LossShares::settle(const Particles& p, PairList& pl) {
-  const std::uint8_t* flags = pl.flags.data();
-  for (std::size_t q = 0; q < pl.size(); ++q) {
-    const bool live = (flags[q] & (pairflag::contact | pairflag::bridge)) != 0;
-    if (!live && (pl.own_damp_n[q] != 0.0 || pl.own_damp_t[q] != 0.0 || pl.own_slip[q] != 0.0)) flush(q, 0.0, p, pl);
-  }
+  PairRecord none;  // no loss in any pair: only the flush of those that interact no more
+  none.damp_n.assign(pl.size(), 0.0);
+  none.damp_t = none.slip = none.e_bb = none.damp_n;
+  add(none, p, pl);
 }
 
 void LossShares::add(const PairRecord& rec, const Particles& p, PairList& pl) {
-  // the pass has added its losses to the pairs' own sums (ForceParams::own_losses) and
-  // marked the pairs that interact no more with something to hand on (rare)
-  const double* ev = rec.event.data();
-  for (std::size_t q = 0; q < rec.size(); ++q) {
-    if (ev[q] >= PairRecord::kFlush) [[unlikely]] {
-      const bool ruptured = ev[q] - PairRecord::kFlush >= PairRecord::kRuptured;
-      flush(q, ruptured ? pl.ec_smax[q] : 0.0, p, pl);
+  const std::size_t np = pl.size();
+  const std::uint8_t* flags = pl.flags.data();
+  const double *ln = rec.damp_n.data(), *lt = rec.damp_t.data(), *ls = rec.slip.data(), *lb = rec.e_bb.data();
+  double *on_ = pl.own_damp_n.data(), *ot = pl.own_damp_t.data(), *os = pl.own_slip.data();
+  for (std::size_t q = 0; q < np; ++q) {
+    const double n = on_[q] + ln[q], t = ot[q] + lt[q], s = os[q] + ls[q];
+    const bool live = (flags[q] & (pairflag::contact | pairflag::bridge)) != 0;
+    // a pair that interacts no more hands half of its own losses and of its rupture energy
+    // to each of its particles (rare: the branch is predicted)
+    if (!live && (n != 0.0 || t != 0.0 || s != 0.0 || lb[q] != 0.0)) [[unlikely]] {
+      const double h[kChannels] = {0.5 * n, 0.5 * t, 0.5 * s, 0.5 * lb[q]};
+      for (const std::int32_t k : {pl.i[q], pl.j[q]}) {
+        double* f = flushed.data() + kChannels * static_cast<std::size_t>(p.id[static_cast<std::size_t>(k)]);
+        for (std::size_t c = 0; c < kChannels; ++c) f[c] += h[c];
+      }
     }
+    on_[q] = live ? n : 0.0;
+    ot[q] = live ? t : 0.0;
+    os[q] = live ? s : 0.0;
   }
 }
 

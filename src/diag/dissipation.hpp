@@ -1,10 +1,10 @@
 #pragma once
 // output.dissipation: each particle's share of every loss, and each contact's own losses.
 //
-// In every force pass whose losses the ledger books (Simulation::step; not the pass of
+// After every force pass whose losses the ledger books (Simulation::step; not the pass of
 // the initial forces, whose losses the ledger does not book either), each listed pair's
-// losses of that pass (ForceParams::own_losses: exactly the terms the pass's StepTotals
-// sum) are split equally between its two particles, per channel:
+// losses of that pass (ForceScratch::rec, ForceParams::record_losses: exactly the terms
+// the pass's StepTotals sum) are split equally between its two particles, per channel:
 //
 //   d_damp_n  normal dashpot        (Ledger::damp_n)
 //   d_damp_t  tangential dashpot    (Ledger::damp_t)
@@ -16,14 +16,13 @@
 // is a gain, not a loss: it has no share.
 //
 // How, cheaply and deterministically: each pair sums its own losses of the first three
-// channels while it interacts (PairList::own_*, added by the pair loop itself and carried
-// at rebuilds with the history: the contact table's "losses since it formed"); in the pass
-// after which it interacts no more (neither touching nor bridged) the loop marks it
-// (PairRecord::kFlush), and half of its sums, and half of its rupture energy, go to each of
-// its two particles (`flushed`, by the particles' stable ids, so the spatial sort needs no
-// permutation) and its own sums go back to zero. A particle's share is its flushed part plus
-// half the own sums of its current pairs (share_now). One serial pass in pair order over
-// the marks per step: the same bytes on any number of threads; everything is a function of the
+// channels while it interacts (PairList::own_*, carried at rebuilds with the history: the
+// contact table's "losses since it formed"); in the pass after which it interacts no more
+// (neither touching nor bridged) half of those sums, and half of its rupture energy, go to
+// each of its two particles (`flushed`, by the particles' stable ids, so the spatial sort
+// needs no permutation) and its own sums go back to zero. A particle's share is its flushed
+// part plus half the own sums of its current pairs (share_now). One serial pass in pair
+// order per step: the same bytes on any number of threads; everything is a function of the
 // checkpointed state (flushed, own_*), so a resumed run has the bytes of one that never
 // stopped. These arrays of the pair list are the only state this module writes besides
 // its own.
@@ -53,9 +52,7 @@ struct LossShares {
   void enable(std::size_t n_ids, PairList& pl);
   /// Everything back to zero (a new run from another run's state), the pairs' own losses too.
   void reset(PairList& pl);
-  /// Book one pass whose force pass ran with ForceParams::own_losses: the pairs' own sums
-  /// hold its losses; hand those of the pairs `rec` marks (PairRecord::kFlush; `rec` and
-  /// `pl` of that pass) to their particles, with their rupture energies.
+  /// Book one pass: `rec` indexed like `pl` (the list of that pass), `p` its particles.
   void add(const PairRecord& rec, const Particles& p, PairList& pl);
   /// Hand the own losses of the pairs that interact no more to their particles (after a
   /// pass that the ledger does not book changed the flags: Simulation::state_changed).
@@ -63,10 +60,6 @@ struct LossShares {
   /// Every particle's share now, [kChannels id + c]: flushed + half the own losses of its
   /// current pairs.
   std::vector<double> share_now(const Particles& p, const PairList& pl) const;
-
- private:
-  /// Half of pair q's own sums and of `e_bb` to each of its particles; its sums to zero.
-  void flush(std::size_t q, double e_bb, const Particles& p, PairList& pl);
 };
 
 /// Σ over all particles of channel c of `shares` (share_now's layout), in id order.

@@ -125,8 +125,8 @@ void Simulation::setup() {
   for (std::size_t s = 0; s < ids.size(); ++s)
     slot_of_id_[static_cast<std::size_t>(ids[s])] = static_cast<std::int32_t>(s);
 
-  if (cfg_.dissipation) {  // each pair's losses summed by the pass, shared out after it (diag/dissipation.hpp)
-    fp_.own_losses = true;
+  if (cfg_.dissipation) {  // each pair's losses kept by the pass, shared out after it (diag/dissipation.hpp)
+    fp_.record_losses = true;
     shares_.enable(p_.size() ? static_cast<std::size_t>(maxid) + 1 : 0, pl_);
   }
   rebuild();
@@ -190,11 +190,8 @@ void Simulation::rebuild() {
 }
 
 void Simulation::initial_forces() {
-  // F(0) for the first half kick; bridges of pairs touching at t = 0 form here. The ledger
-  // books none of this pass's losses, so neither do the pairs' own sums.
-  ForceParams fp = fp_;
-  fp.own_losses = false;
-  const StepTotals t = force_pass(p_, pl_, dom_, fp, scratch_, false, threads_);
+  // F(0) for the first half kick; bridges of pairs touching at t = 0 form here.
+  const StepTotals t = force_pass(p_, pl_, dom_, fp_, scratch_, false, threads_);
   ledger_.formed += t.formed;
   collect_events(step_, false);  // the ledger books no e_bf here: the start's stored energy holds it
   (void)scen_->ledger(p_, dom_, t, true);

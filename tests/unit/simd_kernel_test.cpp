@@ -10,7 +10,6 @@
 
 #include <fmt/ranges.h>
 
-#include <array>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -282,56 +281,5 @@ TEST(SimdKernel, RecordingEachPairChangesNoBitOfTheStep) {
       EXPECT_EQ(r.sa.rec.size(), 0u);  // off: nothing kept
       expect_record_sums_to_totals(r.sb.rec, r.tb, r.lb.size());
     }
-  }
-}
-
-TEST(SimdKernel, OwnLossesAreTheRecordsAddedToThePairsSumsInEveryLoop) {
-  // ForceParams::own_losses (output.dissipation): every loop adds exactly the pass's
-  // per-pair losses to the pairs' own sums and marks (PairRecord::kFlush) exactly the pairs
-  // that interact no more and have a sum or a rupture to hand on
-  for (bool wet : {false, true}) {
-    const auto specs = test::random_gas(14, 800, 36.0, 36.0, 0.8, 1.2, 0.6);
-    Simulation sim(test::particles_config({wet ? "capillary.enabled=true" : "capillary.enabled=false",
-                                           "capillary.formation=distance", "time.t_end=10"}),
-                   specs);
-    for (int k = 0; k < 200; ++k) sim.step();
-    PairList base = sim.pairs();
-    base.own_losses = true;
-    // own sums from earlier passes: nonzero on every third pair, so that some pairs that part
-    // now have something to hand on and others do not
-    for (auto* v : own_loss_arrays(base)) {
-      v->assign(base.size(), 0.0);
-      for (std::size_t q = 0; q < base.size(); q += 3) (*v)[q] = 1e-3 * static_cast<double>(q % 7 + 1);
-    }
-    std::vector<const contact::KernelTable*> loops = simd_kernels_here();
-    loops.push_back(nullptr);  // the reference
-    std::vector<std::array<std::vector<double>, 3>> owns;
-    for (const contact::KernelTable* kernel : loops) {
-      SCOPED_TRACE(fmt::format("wet {} loop {}", wet, kernel ? kernel->name : "reference"));
-      ForceParams fp = sim.force_params();
-      fp.simd = kernel != nullptr;
-      fp.kernel = kernel;
-      fp.record_losses = fp.own_losses = true;
-      Particles p = sim.particles();
-      PairList l = base;
-      ForceScratch sc;
-      force_pass(p, l, sim.domain(), fp, sc, false, 1);
-      std::size_t marked = 0, parted = 0;
-      for (std::size_t q = 0; q < l.size(); ++q) {
-        EXPECT_EQ(l.own_damp_n[q], base.own_damp_n[q] + sc.rec.damp_n[q]) << q;
-        EXPECT_EQ(l.own_damp_t[q], base.own_damp_t[q] + sc.rec.damp_t[q]) << q;
-        EXPECT_EQ(l.own_slip[q], base.own_slip[q] + sc.rec.slip[q]) << q;
-        const auto ev = static_cast<int>(sc.rec.event[q]);
-        const bool live = (l.flags[q] & (pairflag::contact | pairflag::bridge)) != 0;
-        const bool any = l.own_damp_n[q] != 0.0 || l.own_damp_t[q] != 0.0 || l.own_slip[q] != 0.0 || (ev & 2);
-        EXPECT_EQ((ev & 4) != 0, !live && any) << q;
-        marked += (ev & 4) ? 1 : 0;
-        parted += !live && base.own_damp_n[q] != 0.0 ? 1 : 0;
-      }
-      EXPECT_GT(marked, 0u);
-      EXPECT_GT(parted, 0u);
-      owns.push_back({l.own_damp_n, l.own_damp_t, l.own_slip});
-    }
-    for (std::size_t k = 1; k < owns.size(); ++k) EXPECT_EQ(owns[k], owns[0]) << "loop " << k;
   }
 }
