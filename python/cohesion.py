@@ -12,6 +12,14 @@
 
   /usr/bin/python3 python/cohesion.py --sweep SWEEP_DIR [--out DIR] [--wetdem PATH]
                    [--p-dry 0.005,0.01,...] [--p-free 0.001] [--seeds 1,2,3]
+                   [--set KEY=VALUE ...] [--wet-set KEY=VALUE ...]
+
+--set passes a config value to every rest run (a reading of the model: e.g.
+material.kt_over_kn=0.05), --wet-set to the wet one only (a switch that acts only through
+bridges, e.g. capillary.formation=distance); the model study's P* per reading
+(docs/reproduction.md, "The paper's route per reading") is made that way: with --reading
+NAME --readings-json FILE the result's P*, its error, the rest energies and the sets are
+also stored in FILE under readings.NAME (python/scorecard.py reads it for claims C, C').
 
 Writes OUT/cohesion.json and OUT/cohesion.png. Energies per system particle (the sweep's
 per-cycle values are per particle and cycle, as in sweep.csv's *_mean columns divided by
@@ -33,8 +41,9 @@ sys.path.insert(0, HERE)
 from wetdem_plot import style as ST  # noqa: E402
 
 
-def rest_state(exe, out, wet, p, seed):
-    """Run compression only and return (e_el_n + e_el_t, n_system, P1, P2) at rest."""
+def rest_state(exe, out, wet, p, seed, extra=()):
+    """Run compression only and return (e_el_n + e_el_t, n_system, P1, P2) at rest; extra:
+    more --set KEY=VALUE for the run."""
     summ = os.path.join(out, "summary.json")
     if not os.path.exists(summ) or json.load(open(summ)).get("status") != "complete":
         args = [exe, "run", "--out", out, "-q", "--set", f"capillary.enabled={'true' if wet else 'false'}",
@@ -43,12 +52,35 @@ def rest_state(exe, out, wet, p, seed):
                 "--set", "protocol.fixed_max_cycles=0", "--set", "protocol.fixed_min_cycles=0",
                 "--set", "protocol.measure_cycles=1", "--set", "protocol.period=100",
                 "--set", "protocol.compress_max_time=20000", "--set", "output.every=50"]
+        for kv in extra:
+            args += ["--set", kv]
         subprocess.run(args, check=True)
     rows = list(csv.DictReader(open(os.path.join(out, "timeseries.csv"))))
     last = [r for r in rows if r["phase"] == "compress"][-1]
     s = json.load(open(summ))
     reason = s["phases"][0]["reason"]
     return (float(last["e_el_n"]) + float(last["e_el_t"]), s["n_system"], float(last["p1"]), float(last["p2"]), reason)
+
+
+def store_reading(path, name, res, n_dry):
+    """Merge one reading's P* into the JSON file path (readings.NAME); a file that is not
+    such a table is refused, never overwritten."""
+    doc = {"what": "P* (python/cohesion.py) per reading of the model study", "readings": {}}
+    if os.path.exists(path):
+        with open(path) as f:
+            doc = json.load(f)
+        if not isinstance(doc.get("readings"), dict):
+            raise SystemExit(f"cohesion.py: {path} is not a readings table (no 'readings' object)")
+    reasons = res["rest_reasons"]
+    doc["readings"][name] = {
+        "set": res["set"], "wet_set": res["wet_set"], "p_star": res["p_star"], "p_star_stderr": res["p_star_stderr"],
+        "e_el_wet_unconfined_mean": res["e_el_wet_unconfined_mean"],
+        "e_el_wet_unconfined_stderr": res["e_el_wet_unconfined_stderr"], "p_dry": res["p_dry"],
+        "e_el_dry_per_particle": res["e_el_dry_per_particle"], "wet_rest_reasons": reasons, "n_dry_runs": n_dry,
+        "dry_not_at_rest": res["dry_not_at_rest"]}
+    with open(path, "w") as f:
+        json.dump(doc, f, indent=1, sort_keys=True)
+        f.write("\n")
 
 
 def figure(res):
@@ -89,20 +121,28 @@ def main():
     ap.add_argument("--p-dry", default="0.002,0.005,0.01,0.02,0.04,0.07,0.1")
     ap.add_argument("--p-free", type=float, default=0.001, help="the 'unconfined' wet pack's P_init")
     ap.add_argument("--seeds", default="1,2,3")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="for every rest run")
+    ap.add_argument("--wet-set", action="append", default=[], metavar="KEY=VALUE", help="for the wet rest run only")
+    ap.add_argument("--reading", default="", help="the reading's name in --readings-json")
+    ap.add_argument("--readings-json", default="", help="also store P* under readings.NAME of this JSON file")
     a = ap.parse_args()
+    if bool(a.reading) != bool(a.readings_json):
+        ap.error("--reading and --readings-json go together")
     out = a.out or os.path.join(a.sweep, "cohesion")
     os.makedirs(out, exist_ok=True)
     seeds = [int(s) for s in a.seeds.split(",")]
     pdry = [float(p) for p in a.p_dry.split(",")]
 
     # 1. unconfined wet pack
-    wet = [rest_state(a.wetdem, os.path.join(out, f"wet_free_s{s}"), True, a.p_free, s) for s in seeds]
+    wet = [rest_state(a.wetdem, os.path.join(out, f"wet_free_s{s}"), True, a.p_free, s, a.set + a.wet_set) for s in seeds]
     ns = wet[0][1]
     e_wet = np.array([w[0] for w in wet]) / ns
     # 2. dry packs at rest
-    e_dry, e_dry_se = [], []
+    e_dry, e_dry_se, dry_reasons = [], [], []
     for p in pdry:
-        v = np.array([rest_state(a.wetdem, os.path.join(out, f"dry_p{p}_s{s}"), False, p, s)[0] for s in seeds]) / ns
+        rs = [rest_state(a.wetdem, os.path.join(out, f"dry_p{p}_s{s}"), False, p, s, a.set) for s in seeds]
+        dry_reasons += [r[4] for r in rs]
+        v = np.array([r[0] for r in rs]) / ns
         e_dry.append(float(v.mean()))
         e_dry_se.append(float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else float("nan"))
     e_dry = np.array(e_dry)
@@ -163,8 +203,13 @@ def main():
         "e_l_wet_low_per_particle_cycle": el_low,
         "ratio_e_l_dry_at_p_star_over_e_bb_wet_low": el_at_pstar / ebb_low if ebb_low else float("nan"),
         "rest_reasons": sorted({w[4] for w in wet}),
+        "dry_not_at_rest": sum(1 for r in dry_reasons if r != "at rest"),
+        "set": a.set,
+        "wet_set": a.wet_set,
     }
     json.dump(res, open(os.path.join(out, "cohesion.json"), "w"), indent=1)
+    if a.readings_json:
+        store_reading(a.readings_json, a.reading, res, len(seeds) * len(pdry))
 
     fig = figure(res)
     ST.save(fig, os.path.join(out, "cohesion.png"))

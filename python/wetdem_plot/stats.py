@@ -27,6 +27,14 @@ weighted_linear_fit(x, y, sigma)
 crossover(f1, f2)
     The x where two fitted lines cross, and its standard error by linear error
     propagation (the two fits taken as independent).
+
+fit_cross_covariance(x, y1, s1, f1, y2, s2, f2, cov_points), crossover_correlated,
+line_value, ratio_at
+    Two fits through the same points whose y values are correlated point by point (E_bb
+    and E_l of the same runs: cov_points[k] = the covariance of the two point means, e.g.
+    across the seeds): the 2×2 covariance between the fits' (slope, intercept), the
+    crossover's error with it, and a fit's value (or the ratio of two fits' values) at an x
+    that carries its own error.
 """
 import math
 
@@ -302,3 +310,84 @@ def crossover(f1, f2):
     v = (var(f1) + var(f2)) / (d * d)
     se = math.sqrt(v) if np.isfinite(v) and v >= 0 else float("nan")
     return float(x), se
+
+
+def _fit_matrix(x, y, sigma, f):
+    """M (2 × n) with (slope, intercept) = M y for the fit f of the points (x, y, σ): the
+    weighted one's (AᵀWA)⁻¹AᵀW, OLS's (AᵀA)⁻¹Aᵀ; the columns of dropped points (x or y
+    not finite) are 0."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    w = np.ones(len(x))
+    if f.get("weighted"):
+        s = np.asarray(sigma, dtype=float)
+        w = np.where(ok, 1.0 / np.where(ok, s, 1.0) ** 2, 0.0)
+    w = np.where(ok, w, 0.0)
+    xa = np.where(ok, x, 0.0)
+    A = np.column_stack([xa, np.ones(len(x))])
+    N = A.T @ (A * w[:, None])
+    return np.linalg.solve(N, (A * w[:, None]).T)
+
+
+def fit_cross_covariance(x, y1, s1, f1, y2, s2, f2, cov_points):
+    """cov[(slope1, intercept1), (slope2, intercept2)] (2×2) of two fits (weighted_linear_fit
+    records) of the same x whose y values are correlated point by point: cov_points[k] =
+    cov(y1[k], y2[k]) (0 where not finite: points taken as independent). Linear
+    propagation, M1 diag(cov_points) M2ᵀ, times the two fits' χ² scale factors (each fit's
+    own covariance carries its own: their product keeps the correlation coefficient). A
+    2×2 of nan when a fit is missing."""
+    if not f1 or not f2:
+        return np.full((2, 2), np.nan)
+    c = np.asarray(cov_points, dtype=float)
+    c = np.where(np.isfinite(c), c, 0.0)
+    M1 = _fit_matrix(x, y1, s1, f1)
+    M2 = _fit_matrix(x, y2, s2, f2)
+    k = f1.get("scale", 1.0) * f2.get("scale", 1.0)
+    return k * (M1 * c[None, :]) @ M2.T
+
+
+def line_value(f, x):
+    """(y, var y) of the fitted line f at x (its slope-intercept covariance included)."""
+    a, b = f["slope"], f["intercept"]
+    sa, sb = f.get("slope_stderr", np.nan), f.get("intercept_stderr", np.nan)
+    c = f.get("cov_slope_intercept", np.nan)
+    c = 0.0 if not np.isfinite(c) else c
+    return float(b + a * x), float(sb * sb + x * x * sa * sa + 2.0 * x * c)
+
+
+def crossover_correlated(f1, f2, cross=None):
+    """(x, se) where the lines of f1 and f2 cross, se by linear propagation with the
+    covariance between the fits (cross = fit_cross_covariance(...), rows f1's (slope,
+    intercept), columns f2's): with g = (x, 1),
+      var x = [var L1(x) + var L2(x) − 2 gᵀ cross g] / (a1 − a2)²,
+    L the lines' values at x. cross None (or nan): crossover(f1, f2), the fits independent.
+    Anticorrelated y values (cross < 0) make the error larger."""
+    x, se = crossover(f1, f2)
+    if x is None or cross is None or not np.all(np.isfinite(cross)):
+        return x, se
+    d = f1["slope"] - f2["slope"]
+    g = np.array([x, 1.0])
+    v = (line_value(f1, x)[1] + line_value(f2, x)[1] - 2.0 * float(g @ cross @ g)) / (d * d)
+    return x, (math.sqrt(v) if np.isfinite(v) and v >= 0 else float("nan"))
+
+
+def ratio_at(f1, f2, x, x_se=0.0, cross=None):
+    """(R, se) of R = L1(x)/L2(x), the values of fits f1 and f2 at x: first-order
+    propagation of both fits' covariances, the covariance between them (cross, as in
+    crossover_correlated; None: independent) and x's own error x_se (independent of the
+    fits): var R = (var L1 − 2R cov(L1, L2) + R² var L2)/L2² + (dR/dx)² x_se²,
+    dR/dx = (a1 − R a2)/L2."""
+    if not f1 or not f2:
+        return float("nan"), float("nan")
+    l1, v1 = line_value(f1, x)
+    l2, v2 = line_value(f2, x)
+    if l2 == 0 or not np.isfinite(l2):
+        return float("nan"), float("nan")
+    r = l1 / l2
+    g = np.array([x, 1.0])
+    c12 = float(g @ cross @ g) if cross is not None and np.all(np.isfinite(cross)) else 0.0
+    drdx = (f1["slope"] - r * f2["slope"]) / l2
+    xs = x_se if x_se is not None and np.isfinite(x_se) else 0.0
+    v = (v1 - 2.0 * r * c12 + r * r * v2) / (l2 * l2) + drdx * drdx * xs * xs
+    return float(r), (math.sqrt(v) if np.isfinite(v) and v >= 0 else float("nan"))

@@ -415,7 +415,17 @@ def test_model_study(sw, root):
         fb = S.weighted_linear_fit(x, [float(r["e_bb_mean"]) for r in rows_v], [float(r["e_bb_err"]) for r in rows_v])
         fl = S.weighted_linear_fit(x, [float(r["e_l_mean"]) for r in rows_v], [float(r["e_l_err"]) for r in rows_v])
         xc, se = S.crossover(fb, fl)
-        assert abs(float(f["crossover_p_cf"]) - xc) < 1e-12 and abs(float(f["crossover_p_cf_err"]) - se) < 1e-12
+        assert abs(float(f["crossover_p_cf"]) - xc) < 1e-12 and abs(float(f["crossover_p_cf_err_indep"]) - se) < 1e-12
+        # with the seeds' covariance of E_bb and E_l: both shift by (s − 2)·δ, so the
+        # covariance of the point means is δ_bb δ_l var(s − 2)/n_seeds = δ_bb δ_l/3 at every point
+        cov = DELTA["e_bb"] * DELTA["e_l"] / 3.0
+        for r in rows_v:
+            assert abs(float(r["cov_e_bb_e_l"]) - cov) < 1e-9 * cov, (r["cov_e_bb_e_l"], cov)
+        cross = S.fit_cross_covariance(x, [float(r["e_bb_mean"]) for r in rows_v], [float(r["e_bb_err"]) for r in rows_v], fb,
+                                       [float(r["e_l_mean"]) for r in rows_v], [float(r["e_l_err"]) for r in rows_v], fl,
+                                       [cov] * len(rows_v))
+        _, sc = S.crossover_correlated(fb, fl, cross)
+        assert abs(float(f["crossover_p_cf_err"]) - sc) < 1e-9 * sc and sc < se, (f["crossover_p_cf_err"], sc, se)
         # near the crossover of the truth: 0.004 f − 0.006 f P = 0.003 + 0.02 P
         fac = 2.0 if f["reading"] == "b" else 1.0
         assert abs(xc - (0.004 * fac - 0.003) / (0.02 + 0.006 * fac)) < 0.01, xc
