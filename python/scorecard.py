@@ -265,7 +265,9 @@ def half_drift(v):
     h = n // 2
     c = np.arange(n, dtype=float)
     slope = float(((c - c.mean()) * (v - v.mean())).sum() / ((c - c.mean()) ** 2).sum())
-    return float(v[n - h:].mean() - v[:h].mean()), slope
+    d = float(v[n - h:].mean() - v[:h].mean())
+    tiny = 1e-12 * float(np.max(np.abs(v)))  # rounding, not drift (a constant series)
+    return (0.0 if abs(d) <= tiny else d), (0.0 if abs(slope) <= tiny else slope)
 
 
 def mean_sd_se(v):
@@ -441,7 +443,7 @@ def score_reading(x, rows, fit_of, dry_of, runs, a, pstar):
 def paper_route(fw, pstar, pts):
     """Claims C, C': R = E_l(P*)/E_bb(P*) from the reading's fits, with the covariance between
     the fits (the points' seed covariance of E_bb and E_l) and P*'s error."""
-    ps, pse, src = pstar
+    ps, pse, src = pstar[:3]
     out = {}
     fb = fw["_fits"].get("e_bb")
     low = pts[0]
@@ -453,7 +455,11 @@ def paper_route(fw, pstar, pts):
         r, e = S.ratio_at(fl, fb, ps, pse, None if cross is None else np.asarray(cross).T)
         lv, bv = S.line_value(fl, ps)[0], S.line_value(fb, ps)[0]
         lm = low[f"{stem}_mean"]
-        text = (f"R = {fmt(r, e)} (P* = {fmt(ps, pse)}, {src}: E_l {fmt(lv)}, E_bb {fmt(bv)}; "
+        alt = ""
+        if len(pstar) > 3 and np.isfinite(pstar[3]) and abs(pstar[3] - ps) > 1e-12:
+            r2, e2 = S.ratio_at(fl, fb, pstar[3], pstar[4], None if cross is None else np.asarray(cross).T)
+            alt = f"; at the paper reading's P* {pstar[3]:.3g}: R = {fmt(r2, e2)}"
+        text = (f"R = {fmt(r, e)} (P* = {fmt(ps, pse)}, {src}: E_l {fmt(lv)}, E_bb {fmt(bv)}{alt}; "
                 f"E_l/E_bb at P_init {low['p_init']:g}: "
                 f"{fmt(lm / low['e_bb_mean'] if low['e_bb_mean'] else np.nan)})")
         out[cid] = (text, verdict_sign(1.0 / 3.0 - r, e, +1), r)
@@ -552,16 +558,19 @@ def main(argv=None):
     for x in wet_readings:
         pr = own_ps.get(x)
         if pr is not None and np.isfinite(pr[0]):
-            pstar_x = (pr[0], pr[1], f"{x}'s own")
+            pstar_x = (pr[0], pr[1], f"{x}'s own", ps, pse)
         else:
             why = f"; its own not determined: {pr[2]}" if pr is not None else ""
-            pstar_x = (ps, pse, f"from {ps_src}{why}")
+            pstar_x = (ps, pse, f"from {ps_src}{why}", ps, pse)
         res, low, pcs, xd, f3 = score_reading(x, rows, fit_of, dry_of, runs, a, pstar_x)
         per_seed = seed_values(means, x, xd, low["p_init"], pstar_x[0], f3)
         own = [d for d in drifts if d["reading"] == x and d["wet"] == "wet"]
         for cid, _, _, _ in CLAIMS:
             v, vd, num = res.get(cid, ("–", "–", np.nan))
             dd = distance(cid, num, per_seed, min(pcs), max(pcs)) if cid in res else None
+            if cid in ("5c", "5c'") and dd is not None and np.isfinite(dd[3]):
+                # the check on the propagated error: the crossings of each seed's own lines
+                v += f"; each seed's own lines: sd {dd[3]:.2g}, se {dd[3] / np.sqrt(dd[4]):.2g}"
             extra = None
             if cid in ("H", "H'") and dd is not None and np.isfinite(num):
                 _, sd, se, _ = mean_sd_se(per_seed.get(cid, []))

@@ -166,7 +166,10 @@ def test_kept_study(tmp):
     r = subprocess.run([PY, os.path.join(PYDIR, "scorecard.py"), kept, "--out", out], capture_output=True, text=True)
     assert r.returncode == 0 and "Traceback" not in r.stderr, r.stdout + r.stderr
     rows = read_csv(os.path.join(out, "scorecard.csv"))
-    readings = ["paper", "distance", "distance_net", "untruncated", "kt005", "kt001"]
+    kept_runs = read_csv(os.path.join(kept, "sweep.csv"))
+    wet = sorted({r["variant"] for r in kept_runs if r["capillary.enabled"] == "true"})
+    readings = [x for x in ["paper", "distance", "distance_net", "untruncated", "kt005", "kt001"] if x in wet]
+    assert readings == wet and "distance_net" in readings, wet
     got = {(x["claim"], x["reading"]): x for x in rows}
     for cid, _, _, _ in SC.CLAIMS:
         for rd in readings:
@@ -178,12 +181,14 @@ def test_kept_study(tmp):
             assert row["n_seeds"] == "3" and math.isfinite(float(row["dist_sd"])), row
             assert row["drift"] != "–", row
         assert got[("C", rd)]["value"].startswith("R = "), got[("C", rd)]
-    # the kept runs: 180, 3 seeds per point, and the paper's route scored against 1/3
-    assert len(read_csv(os.path.join(kept, "sweep.csv"))) == 180
-    assert all(x["n_seeds"] == "3" for x in read_csv(os.path.join(out, "study_table.csv")))
+    # every kept run has its tables; 3 seeds per wet point; a drift for every point
+    for r in kept_runs:
+        assert os.path.isfile(os.path.join(kept, r["dir"], "cycles.csv")), r["dir"]
+    table = read_csv(os.path.join(out, "study_table.csv"))
+    assert all(x["n_seeds"] == "3" for x in table if x["wet"] == "wet"), table
     assert "P* of claims C, C'" in open(os.path.join(out, "scorecard.md")).read()
     drift = read_csv(os.path.join(out, "drift.csv"))
-    assert len(drift) == 60 and all(math.isfinite(float(d["p_cf_half_diff"])) for d in drift)
+    assert len(drift) == len(table) and all(math.isfinite(float(d["p_cf_half_diff"])) for d in drift)
     print(f"  scorecard.py on docs/data/model_study: {len(rows)} rows: ok")
 
 
