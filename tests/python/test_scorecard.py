@@ -169,7 +169,7 @@ def test_kept_study(tmp):
     kept_runs = read_csv(os.path.join(kept, "sweep.csv"))
     wet = sorted({r["variant"] for r in kept_runs if r["capillary.enabled"] == "true"})
     readings = [x for x in ["paper", "distance", "distance_net", "untruncated", "kt005", "kt001"] if x in wet]
-    assert readings == wet and "distance_net" in readings, wet
+    assert sorted(readings) == wet and "distance_net" in readings, wet
     got = {(x["claim"], x["reading"]): x for x in rows}
     for cid, _, _, _ in SC.CLAIMS:
         for rd in readings:
