@@ -454,14 +454,15 @@ def paper_route(fw, pstar, pts):
         cross = fw.get(f"_cross_{stem}")
         r, e = S.ratio_at(fl, fb, ps, pse, None if cross is None else np.asarray(cross).T)
         lv, bv = S.line_value(fl, ps)[0], S.line_value(fb, ps)[0]
-        lm = low[f"{stem}_mean"]
+        bl, ble = low["e_bb_mean"], low["e_bb_err"]
+        rl = lv / bl if bl else np.nan
+        rle = abs(rl) * np.hypot(np.sqrt(max(S.line_value(fl, ps)[1], 0.0)) / lv, ble / bl) if bl and lv else np.nan
         alt = ""
         if len(pstar) > 3 and np.isfinite(pstar[3]) and abs(pstar[3] - ps) > 1e-12:
             r2, e2 = S.ratio_at(fl, fb, pstar[3], pstar[4], None if cross is None else np.asarray(cross).T)
             alt = f"; at the paper reading's P* {pstar[3]:.3g}: R = {fmt(r2, e2)}"
         text = (f"R = {fmt(r, e)} (P* = {fmt(ps, pse)}, {src}: E_l {fmt(lv)}, E_bb {fmt(bv)}{alt}; "
-                f"E_l/E_bb at P_init {low['p_init']:g}: "
-                f"{fmt(lm / low['e_bb_mean'] if low['e_bb_mean'] else np.nan)})")
+                f"E_l(P*) over E_bb at the lowest P_init {low['p_init']:g}: {fmt(rl, rle)})")
         out[cid] = (text, verdict_sign(1.0 / 3.0 - r, e, +1), r)
     return out
 
