@@ -36,7 +36,7 @@ sys.path.insert(0, PY)
 
 # PNGs under docs/images that this script does not draw, and why (the test requires every
 # other PNG to be drawn here)
-NOT_MADE = {}
+NOT_MADE = {}  # none: every figure's data is kept
 
 QUICK = os.path.join(DATA, "quick_sweep")
 SWEEP_FIGS = ["fig3_pressure_cycles", "fig4_ediss_vs_pcf", "fig5_ebb_el_vs_pcf", "fig6_alpha", "fig7_d2min_vs_pcf",
@@ -451,18 +451,24 @@ def collect_shear_rate(src):
 
 
 def collect_model_study(src):
-    """sweep.csv and cycles.csv of every run (the study's raw tables: python/scorecard.py
-    reads them too), and what Fig. 6 of MODEL_FIGS' readings reads of their runs."""
+    """Into the study's kept tables (docs/data/model_study, written by python/model_study.py
+    --keep: sweep.csv, cycles.csv and summary.json of every run), the measured cycles' rows of
+    alpha_bins.csv of the runs Fig. 6 of MODEL_FIGS' readings shows (wetdem plot's Fig. 6 reads
+    every cycle)."""
     import numpy as np
     import plot_paper as PP
     from wetdem_plot.data import Sweep
+    if not os.path.isfile(os.path.join(MODEL_STUDY, "KEPT")):
+        raise SystemExit(f"{MODEL_STUDY}: keep the study's tables first: /usr/bin/python3 python/model_study.py "
+                         f"{src} --keep {MODEL_STUDY}")
     sweep = Sweep(src)
     t = sweep.complete()
-    fig6 = set()
     for variant in {v for (v, fig) in MODEL_FIGS if fig == "fig6_alpha"}:
         st = t.where(np.array([str(v) == variant for v in t["variant"]]))
-        fig6 |= {r.name for _, _, runs in PP.fig6_groups(sweep, st) for r in runs}
-    _copy_runs(src, MODEL_STUDY, extra=fig6)
+        for _, _, runs in PP.fig6_groups(sweep, st):
+            for r in runs:
+                _copy_rows(os.path.join(src, r.name, "alpha_bins.csv"),
+                           os.path.join(MODEL_STUDY, r.name, "alpha_bins.csv"), "phase", "measure")
 
 
 def collect_paper_wet(src):

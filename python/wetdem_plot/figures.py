@@ -131,7 +131,7 @@ def _fit_line(ax, f, x, style, label):
 
 def _points(ax, x, xe, y, ye, style, label=None):
     ax.errorbar(x, y, xerr=xe, yerr=ye, ls="none", marker=style["marker"], color=style["color"], mfc="none" if style is DRY else style["color"],
-                ms=4, capsize=2, label=label or style["label"])
+                ms=4, capsize=2, label=label or style.get("label"))
 
 
 def _legend_below(ax, ncol=1, handles=None, labels=None, offset=-0.22):
@@ -496,7 +496,7 @@ def fig_shear_rate(t, ctx):
     periods = np.unique(t["protocol.period"].astype(float))
     wet, dry = _split(t)
     panels = [(lab, sub) for lab, sub in (("wet", wet), ("dry", dry)) if len(sub) > 0]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(COLUMN_IN, 3.2 * len(panels)), squeeze=False)
+    fig, axes = plt.subplots(len(panels), 1, figsize=(COLUMN_IN, 4.4 * len(panels)), squeeze=False)
     cmap = plt.get_cmap("viridis")
     rec = {}
     for ax, (lab, sub) in zip(axes[:, 0], panels):
@@ -505,20 +505,25 @@ def fig_shear_rate(t, ctx):
             s = sub.where(sub["protocol.period"].astype(float) == T)
             if len(s) == 0:
                 continue
-            style = dict(color=cmap(k / max(1, len(periods) - 1) * 0.85), marker="osD^v<>"[k % 7], label=f"T = {T:g}")
+            # one legend entry per period: its marker and its fit (the points carry no label)
+            style = dict(color=cmap(k / max(1, len(periods) - 1) * 0.85), marker="osD^v<>"[k % 7])
             x, xe = _xerr(s)
             y, ye = ctx.energy(s, "e_diss")
             _points(ax, x, xe, y, ye, style)
             f = F.fit(x, y, ye)
             rec[lab][f"{T:g}"] = f
-            _fit_line(ax, f, x, style, F.label("fit", f))
+            if f:
+                lo = 0.0 if np.nanmin(x) > 0 else float(np.nanmin(x))
+                xx = np.linspace(lo, float(np.nanmax(x)) * 1.05, 50)
+                ax.plot(xx, f["intercept"] + f["slope"] * xx, ls="--", lw=1, color=style["color"],
+                        marker=style["marker"], markevery=[], label=F.label(f"T = {T:g}", f))
         ax.set_title(f"{lab}: $E_{{\\rm diss}}$ at {len(periods)} shear periods T ($\\tau_c$)")
         ax.set_xlabel(rf"$P_{{\rm cf}}$ ({P_UNIT})")
         ax.set_ylabel(ctx.elabel(r"$E_{\rm diss}$"))
         ax.set_xlim(left=0)
         _legend_below(ax)
     ctx.fits[name] = rec
-    fig.subplots_adjust(hspace=0.9)
+    fig.subplots_adjust(hspace=1.15)
     ctx.caption(name, "E_diss against P_cf for each shear period T (quasi-static check): one point per P_init "
                       "(the seeds pooled); " + FITS + ". " + ERRBAR)
     return ctx.save(fig, name)
