@@ -176,6 +176,24 @@ void Profiles::add_map_sample(const Particles& p) {
   }
 }
 
+/// Height bin b of a row (its edges, centre and area) and its losses, element k of the
+/// accumulators: the columns profiles.csv and profiles_alpha.csv share.
+template <class Row>
+void Profiles::set_bin(Row& r, std::size_t b, double h, const std::vector<double>& dn, const std::vector<double>& dt,
+                       const std::vector<double>& sl, const std::vector<double>& bb, const std::vector<double>& rup,
+                       std::size_t k) const {
+  r.bin = static_cast<std::int64_t>(b);
+  r.y_lo = st_.y0 + static_cast<double>(b) * h;
+  r.y_hi = st_.y0 + static_cast<double>(b + 1) * h;
+  r.y = 0.5 * (r.y_lo + r.y_hi);
+  r.area = st_.lx * h;
+  r.e_damp_n = dn[k];
+  r.e_damp_t = dt[k];
+  r.e_slip = sl[k];
+  r.e_bb = bb[k];
+  r.n_ruptured = rup[k];
+}
+
 void Profiles::end_cycle(std::int64_t cycle, Phase phase, std::vector<ProfileRow>& rows) const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const auto nb = static_cast<std::size_t>(par_.bins);
@@ -185,16 +203,7 @@ void Profiles::end_cycle(std::int64_t cycle, Phase phase, std::vector<ProfileRow
     ProfileRow& r = rows[b];
     r.cycle = cycle;
     r.phase = phase;
-    r.bin = static_cast<std::int64_t>(b);
-    r.y_lo = st_.y0 + static_cast<double>(b) * h;
-    r.y_hi = st_.y0 + static_cast<double>(b + 1) * h;
-    r.y = 0.5 * (r.y_lo + r.y_hi);
-    r.area = st_.lx * h;
-    r.e_damp_n = st_.e_dn[b];
-    r.e_damp_t = st_.e_dt[b];
-    r.e_slip = st_.e_sl[b];
-    r.e_bb = st_.e_bb[b];
-    r.n_ruptured = st_.n_rup[b];
+    set_bin(r, b, h, st_.e_dn, st_.e_dt, st_.e_sl, st_.e_bb, st_.n_rup, b);
     r.n_samples = st_.n_samples;
     r.phi = st_.n_samples ? st_.area[b] / (static_cast<double>(st_.n_samples) * r.area) : nan;
     r.vx = st_.mass[b] > 0 ? st_.mvx[b] / st_.mass[b] : nan;
@@ -239,16 +248,7 @@ void Profiles::alpha_rows(std::int64_t cycle, Phase phase, std::vector<ProfileAl
         r.alpha_bin = a;
         r.alpha_lo = (-am + a * aw) * deg;
         r.alpha_hi = (-am + (a + 1) * aw) * deg;
-        r.bin = static_cast<std::int64_t>(b);
-        r.y_lo = st_.y0 + static_cast<double>(b) * h;
-        r.y_hi = st_.y0 + static_cast<double>(b + 1) * h;
-        r.y = 0.5 * (r.y_lo + r.y_hi);
-        r.area = st_.lx * h;
-        r.e_damp_n = st_.a_dn[k];
-        r.e_damp_t = st_.a_dt[k];
-        r.e_slip = st_.a_sl[k];
-        r.e_bb = st_.a_bb[k];
-        r.n_ruptured = st_.a_rup[k];
+        set_bin(r, b, h, st_.a_dn, st_.a_dt, st_.a_sl, st_.a_bb, st_.a_rup, k);
         rows.push_back(std::move(r));
       }
 }

@@ -127,6 +127,10 @@ class Profiles {
 
  private:
   void add_map_sample(const Particles& p);
+  template <class Row>
+  void set_bin(Row& r, std::size_t b, double h, const std::vector<double>& dn, const std::vector<double>& dt,
+               const std::vector<double>& sl, const std::vector<double>& bb, const std::vector<double>& rup,
+               std::size_t k) const;
   ProfileParams par_;
   CoarseKernel kern_;
   KernelTable ty_, tx_;

@@ -132,32 +132,44 @@ void profile_fields(A& a, S& s) {
   a.field("n_samples", s.n_samples);
 }
 
-/// profiles.alpha's and profiles.map's accumulators: sections of their own after the
-/// profiles', written only when on and in a cycle (a checkpoint without them is the one of before).
+/// profiles.alpha's accumulators (a section of its own after the profiles').
+template <class A, class S>
+void profile_alpha_fields(A& a, S& s) {
+  a.field("e_damp_n", s.a_dn);
+  a.field("e_damp_t", s.a_dt);
+  a.field("e_slip", s.a_sl);
+  a.field("e_bb", s.a_bb);
+  a.field("n_ruptured", s.a_rup);
+}
+
+/// profiles.map's accumulators (a section of its own after profiles_alpha).
+template <class A, class S>
+void profile_map_fields(A& a, S& s) {
+  a.field("x0", s.x0);
+  a.field("periodic_x", s.periodic_x);
+  a.field("nx", s.nx);
+  a.field("e_damp_n", s.m_dn);
+  a.field("e_damp_t", s.m_dt);
+  a.field("e_slip", s.m_sl);
+  a.field("e_bb", s.m_bb);
+  a.field("n_ruptured", s.m_rup);
+  a.field("area", s.m_area);
+  a.field("mass", s.m_mass);
+  a.field("mvx", s.m_mvx);
+  a.field("mvy", s.m_mvy);
+}
+
+/// The α-bin and map sections, written only when on and in a cycle (a checkpoint without
+/// them is the one of before).
 template <class S>
-void save_profile_extras(io::FieldWriter& w, const S& s) {
+void save_profile_extras(io::FieldWriter& w, S& s) {
   if (!s.a_dn.empty()) {
     w.section("profiles_alpha");
-    w.field("e_damp_n", s.a_dn);
-    w.field("e_damp_t", s.a_dt);
-    w.field("e_slip", s.a_sl);
-    w.field("e_bb", s.a_bb);
-    w.field("n_ruptured", s.a_rup);
+    profile_alpha_fields(w, s);
   }
   if (!s.m_dn.empty()) {
     w.section("profiles_map");
-    w.field("x0", s.x0);
-    w.field("periodic_x", s.periodic_x);
-    w.field("nx", s.nx);
-    w.field("e_damp_n", s.m_dn);
-    w.field("e_damp_t", s.m_dt);
-    w.field("e_slip", s.m_sl);
-    w.field("e_bb", s.m_bb);
-    w.field("n_ruptured", s.m_rup);
-    w.field("area", s.m_area);
-    w.field("mass", s.m_mass);
-    w.field("mvx", s.m_mvx);
-    w.field("mvy", s.m_mvy);
+    profile_map_fields(w, s);
   }
 }
 
@@ -166,26 +178,11 @@ template <class S>
 void load_profile_extras(io::FieldReader& r, S& s, const ProfileParams& par, bool check) {
   if (r.next_is("profiles_alpha")) {
     r.section("profiles_alpha");
-    r.field("e_damp_n", s.a_dn);
-    r.field("e_damp_t", s.a_dt);
-    r.field("e_slip", s.a_sl);
-    r.field("e_bb", s.a_bb);
-    r.field("n_ruptured", s.a_rup);
+    profile_alpha_fields(r, s);
   }
   if (r.next_is("profiles_map")) {
     r.section("profiles_map");
-    r.field("x0", s.x0);
-    r.field("periodic_x", s.periodic_x);
-    r.field("nx", s.nx);
-    r.field("e_damp_n", s.m_dn);
-    r.field("e_damp_t", s.m_dt);
-    r.field("e_slip", s.m_sl);
-    r.field("e_bb", s.m_bb);
-    r.field("n_ruptured", s.m_rup);
-    r.field("area", s.m_area);
-    r.field("mass", s.m_mass);
-    r.field("mvx", s.m_mvx);
-    r.field("mvy", s.m_mvy);
+    profile_map_fields(r, s);
   }
   if (!check || !s.active) return;
   const auto nb = static_cast<std::size_t>(par.bins);
