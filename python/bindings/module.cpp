@@ -394,6 +394,7 @@ py::array view(const std::vector<T>& v, std::size_t n, const py::handle& owner, 
 
 py::dict particles_dict(PySimulation& self, const py::handle& owner) {
   self.sync();
+  self.sim().before_state_write();  // the views are writable
   self.take_shadow();
   const Particles& p = self.sim().particles();
   const std::size_t n = p.size();

@@ -11,6 +11,7 @@ namespace wetdem::contact {
 std::vector<ContactRecord> contact_table(const Particles& p, const PairList& pl, const Domain& dom,
                                          const ForceParams& fp) {
   std::vector<ContactRecord> out;
+  out.reserve(pl.size());
   for (std::size_t q = 0; q < pl.size(); ++q) {
     const std::uint8_t f = pl.flags[q];
     if (!(f & (pairflag::contact | pairflag::bridge))) continue;

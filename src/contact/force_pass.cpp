@@ -25,9 +25,11 @@ void ForceScratch::resize(const PairList& pl) {
 }
 
 void PairRecord::resize(std::size_t n_pairs, bool losses, bool with_e_bf) {
-  event.resize(n_pairs);
-  e_bf.resize(losses || with_e_bf ? n_pairs : 0);
-  for (auto* v : {&damp_n, &damp_t, &slip, &e_bb}) v->resize(losses ? n_pairs : 0);
+  // zeros: a dry pass writes no event, e_bb or e_bf
+  event.assign(n_pairs, 0.0);
+  e_bf.assign(losses || with_e_bf ? n_pairs : 0, 0.0);
+  e_bb.assign(losses ? n_pairs : 0, 0.0);
+  for (auto* v : {&damp_n, &damp_t, &slip}) v->resize(losses ? n_pairs : 0);
 }
 
 namespace contact {
@@ -127,8 +129,11 @@ contact::KernelArgs kernel_args(Particles& p, PairList& pl, const Domain& dom, c
     const bool with_e_bf = fp.law.wet && fp.law.bridge.formation == capillary::Formation::distance;
     const std::size_t n_loss = fp.record_losses ? pl.size() : 0;
     const std::size_t n_bf = fp.record_losses || with_e_bf ? pl.size() : 0;
-    if (sc.rec.size() != pl.size() || sc.rec.damp_n.size() != n_loss || sc.rec.e_bf.size() != n_bf)
+    if (sc.rec.size() != pl.size() || sc.rec.damp_n.size() != n_loss || sc.rec.e_bf.size() != n_bf ||
+        sc.rec.wet != fp.law.wet) {
       sc.rec.resize(pl.size(), fp.record_losses, with_e_bf);
+      sc.rec.wet = fp.law.wet;
+    }
     a.rec_event = sc.rec.event.data();
     if (n_bf) a.rec_e_bf = sc.rec.e_bf.data();
     if (fp.record_losses) {

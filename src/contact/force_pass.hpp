@@ -44,6 +44,7 @@ struct PairRecord {
   std::vector<double> damp_n, damp_t, slip;  ///< dashpots and Coulomb slip (with the turn terms)
   std::vector<double> e_bb, e_bf;            ///< rupture E_c(S_max); energy of a bridge formed apart
   std::vector<double> event;                 ///< 0, kFormed, kRuptured (or their sum)
+  bool wet = false;                          ///< written by wet passes (a dry one leaves event, e_bb zero)
   void resize(std::size_t n_pairs, bool losses, bool e_bf);
   std::size_t size() const { return event.size(); }
 };

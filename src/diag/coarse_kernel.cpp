@@ -67,28 +67,21 @@ void CoarseKernel::weights(const KernelAxis& a, double v, std::vector<BinWeight>
   for (auto& [b, w] : out) w *= inv;
 }
 
-const BinWeight* KernelTable::lookup(const CoarseKernel& k, const KernelAxis& a, double v, std::size_t& n) {
+void KernelTable::build(const CoarseKernel& k, const KernelAxis& a) {
   const std::int64_t cells = a.bins * kSub;
   const double delta = a.len / static_cast<double>(cells);
-  if (!(key_ == a)) {
-    begin_.assign(static_cast<std::size_t>(cells) + 1, 0);
-    tab_.clear();
-    for (std::int64_t c = 0; c < cells; ++c) {
-      k.weights(a, a.lo + (static_cast<double>(c) + 0.5) * delta, w_);
-      tab_.insert(tab_.end(), w_.begin(), w_.end());
-      begin_[static_cast<std::size_t>(c) + 1] = tab_.size();
-    }
-    key_ = a;
+  begin_.assign(static_cast<std::size_t>(cells) + 1, 0);
+  tab_.clear();
+  for (std::int64_t c = 0; c < cells; ++c) {
+    k.weights(a, a.lo + (static_cast<double>(c) + 0.5) * delta, w_);
+    tab_.insert(tab_.end(), w_.begin(), w_.end());
+    begin_[static_cast<std::size_t>(c) + 1] = tab_.size();
   }
-  double u = v - a.lo;
-  if (a.periodic)
-    u -= a.len * std::floor(u / a.len);
-  else
-    u = std::clamp(u, 0.0, a.len);  // outside the range: at its nearest edge
-  const auto c = static_cast<std::size_t>(
-      std::clamp<std::int64_t>(std::isfinite(u) ? static_cast<std::int64_t>(u / delta) : 0, 0, cells - 1));
-  n = begin_[c + 1] - begin_[c];
-  return tab_.data() + begin_[c];
+  key_ = a;
+  inv_delta_ = 1.0 / delta;
+  inv_len_ = 1.0 / a.len;
+  cells_ = static_cast<double>(cells);
+  last_ = static_cast<std::size_t>(cells) - 1;
 }
 
 }  // namespace wetdem

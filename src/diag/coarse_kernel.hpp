@@ -4,6 +4,8 @@
 // nearest edge, what the edges cut off is given back to the bins inside) or periodic (the
 // kernel wraps). A deposit's weights are the kernel's integrals over the bins, renormalised
 // to sum to one, so each deposit is conserved exactly (to rounding).
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -43,10 +45,28 @@ class CoarseKernel {
 class KernelTable {
  public:
   static constexpr std::int64_t kSub = 64;
-  const BinWeight* lookup(const CoarseKernel& k, const KernelAxis& a, double v, std::size_t& n);
+  /// The weights of a deposit at v on axis `a` (its table built on the first use of `a`):
+  /// `n` (bin, weight) pairs. Inline: the profiles look up every particle and contact of a
+  /// sample and every pair of a deposit.
+  const BinWeight* lookup(const CoarseKernel& k, const KernelAxis& a, double v, std::size_t& n) {
+    if (!(key_ == a)) build(k, a);
+    double u = v - a.lo;
+    if (a.periodic)
+      u -= a.len * std::floor(u * inv_len_);
+    else
+      u = std::clamp(u, 0.0, a.len);  // outside the range: at its nearest edge
+    // the sub-cell; the last one for u = len (or rounding past it), the first for a NaN
+    const double c = u * inv_delta_;
+    const std::size_t cell = c >= 0.0 && c < cells_ ? static_cast<std::size_t>(c) : c >= cells_ ? last_ : 0;
+    n = begin_[cell + 1] - begin_[cell];
+    return tab_.data() + begin_[cell];
+  }
 
  private:
+  void build(const CoarseKernel& k, const KernelAxis& a);
   KernelAxis key_{0, -1, 0, false};
+  double inv_delta_ = 0, inv_len_ = 0, cells_ = 0;
+  std::size_t last_ = 0;
   std::vector<std::size_t> begin_;
   std::vector<BinWeight> tab_;
   std::vector<BinWeight> w_;

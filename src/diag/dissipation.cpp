@@ -19,33 +19,53 @@ void LossShares::reset(PairList& pl) {
   for (auto* v : own_loss_arrays(pl)) v->assign(on ? pl.size() : 0, 0.0);
 }
 
+void LossShares::flush(std::size_t q, double e_bb, const Particles& p, PairList& pl) {
+  const double h[kChannels] = {0.5 * pl.own_damp_n[q], 0.5 * pl.own_damp_t[q], 0.5 * pl.own_slip[q], 0.5 * e_bb};
+  for (const std::int32_t k : {pl.i[q], pl.j[q]}) {
+    double* f = flushed.data() + kChannels * static_cast<std::size_t>(p.id[static_cast<std::size_t>(k)]);
+    for (std::size_t c = 0; c < kChannels; ++c) f[c] += h[c];
+  }
+  pl.own_damp_n[q] = pl.own_damp_t[q] = pl.own_slip[q] = 0.0;
+}
+
 void LossShares::settle(const Particles& p, PairList& pl) {
-  PairRecord none;  // no loss in any pair: only the flush of those that interact no more
-  none.damp_n.assign(pl.size(), 0.0);
-  none.damp_t = none.slip = none.e_bb = none.damp_n;
-  add(none, p, pl);
+  constexpr std::uint8_t live = pairflag::contact | pairflag::bridge;
+  for (std::size_t q = 0; q < pl.size(); ++q)
+    if (!(pl.flags[q] & live) && (pl.own_damp_n[q] != 0.0 || pl.own_damp_t[q] != 0.0 || pl.own_slip[q] != 0.0))
+      flush(q, 0.0, p, pl);
+}
+
+void LossShares::mark(const PairList& pl) {
+  start_flags.assign(pl.flags.begin(), pl.flags.end());
 }
 
 void LossShares::add(const PairRecord& rec, const Particles& p, PairList& pl) {
   const std::size_t np = pl.size();
-  const std::uint8_t* flags = pl.flags.data();
   const double *ln = rec.damp_n.data(), *lt = rec.damp_t.data(), *ls = rec.slip.data(), *lb = rec.e_bb.data();
   double *on_ = pl.own_damp_n.data(), *ot = pl.own_damp_t.data(), *os = pl.own_slip.data();
-  for (std::size_t q = 0; q < np; ++q) {
-    const double n = on_[q] + ln[q], t = ot[q] + lt[q], s = os[q] + ls[q];
-    const bool live = (flags[q] & (pairflag::contact | pairflag::bridge)) != 0;
-    // a pair that interacts no more hands half of its own losses and of its rupture energy
-    // to each of its particles (rare: the branch is predicted)
-    if (!live && (n != 0.0 || t != 0.0 || s != 0.0 || lb[q] != 0.0)) [[unlikely]] {
-      const double h[kChannels] = {0.5 * n, 0.5 * t, 0.5 * s, 0.5 * lb[q]};
-      for (const std::int32_t k : {pl.i[q], pl.j[q]}) {
-        double* f = flushed.data() + kChannels * static_cast<std::size_t>(p.id[static_cast<std::size_t>(k)]);
-        for (std::size_t c = 0; c < kChannels; ++c) f[c] += h[c];
-      }
-    }
-    on_[q] = live ? n : 0.0;
-    ot[q] = live ? t : 0.0;
-    os[q] = live ? s : 0.0;
+  // every pair's losses of the pass into its own sums (no branch, arrays apart: vectorised)
+  const auto accumulate = [np](double* __restrict own, const double* __restrict loss) {
+    for (std::size_t q = 0; q < np; ++q) own[q] += loss[q];
+  };
+  accumulate(on_, ln);
+  accumulate(ot, lt);
+  accumulate(os, ls);
+  // a pair that interacted at the pass's start (mark) and interacts no more hands its own
+  // sums and its rupture energy to its particles. One that interacted at neither has no
+  // loss in the pass: the dashpots and slip act in contact, a rupture ends a bridge. The
+  // pairs are scanned in blocks, a byte test per pair; the rare block with an end is
+  // walked again pair by pair, in pair order.
+  constexpr std::uint8_t live = pairflag::contact | pairflag::bridge;
+  constexpr std::size_t kBlock = 64;
+  const std::uint8_t *f0 = start_flags.data(), *f1 = pl.flags.data();
+  for (std::size_t b = 0; b < np; b += kBlock) {
+    const std::size_t e = std::min(np, b + kBlock);
+    std::uint8_t ended = 0;
+    for (std::size_t q = b; q < e; ++q) ended |= static_cast<std::uint8_t>(f0[q] & live & ~((f1[q] & live) ? 0xff : 0));
+    if (!ended) [[likely]]
+      continue;
+    for (std::size_t q = b; q < e; ++q)
+      if ((f0[q] & live) && !(f1[q] & live)) flush(q, lb[q], p, pl);
   }
 }
 

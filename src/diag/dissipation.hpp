@@ -20,7 +20,8 @@
 // contact table's "losses since it formed"); in the pass after which it interacts no more
 // (neither touching nor bridged) half of those sums, and half of its rupture energy, go to
 // each of its two particles (`flushed`, by the particles' stable ids, so the spatial sort
-// needs no permutation) and its own sums go back to zero. A particle's share is its flushed
+// needs no permutation) and its own sums go back to zero. Which pairs stopped is read from
+// the flags at the pass's start (mark) and after it. A particle's share is its flushed
 // part plus half the own sums of its current pairs (share_now). One serial pass in pair
 // order per step: the same bytes on any number of threads; everything is a function of the
 // checkpointed state (flushed, own_*), so a resumed run has the bytes of one that never
@@ -28,6 +29,7 @@
 // its own.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "contact/force_pass.hpp"
@@ -45,6 +47,8 @@ struct LossShares {
   /// flushed[kChannels id + c]: what particle id has received of channel c from pairs that
   /// stopped interacting, since the run's start.
   std::vector<double> flushed;
+  /// PairList::flags at the start of the booked pass (mark): which pairs stop interacting in it.
+  std::vector<std::uint8_t> start_flags;
 
   std::size_t n_ids() const { return flushed.size() / kChannels; }
   /// Switch on for particles with ids below `n_ids`, and make `pl` keep its pairs' own
@@ -52,7 +56,9 @@ struct LossShares {
   void enable(std::size_t n_ids, PairList& pl);
   /// Everything back to zero (a new run from another run's state), the pairs' own losses too.
   void reset(PairList& pl);
-  /// Book one pass: `rec` indexed like `pl` (the list of that pass), `p` its particles.
+  /// Before a pass the ledger books (after any rebuild): note which pairs interact at its start.
+  void mark(const PairList& pl);
+  /// Book that pass: `rec` indexed like `pl` (the list of that pass, marked), `p` its particles.
   void add(const PairRecord& rec, const Particles& p, PairList& pl);
   /// Hand the own losses of the pairs that interact no more to their particles (after a
   /// pass that the ledger does not book changed the flags: Simulation::state_changed).
@@ -60,6 +66,10 @@ struct LossShares {
   /// Every particle's share now, [kChannels id + c]: flushed + half the own losses of its
   /// current pairs.
   std::vector<double> share_now(const Particles& p, const PairList& pl) const;
+
+ private:
+  /// Pair q's own sums and `e_bb`, half to each of its particles; its own sums back to zero.
+  void flush(std::size_t q, double e_bb, const Particles& p, PairList& pl);
 };
 
 /// Σ over all particles of channel c of `shares` (share_now's layout), in id order.

@@ -46,6 +46,9 @@ void Profiles::begin_cycle(const Particles& p, const Domain& dom) {
   for (auto* v : {&s.e_dn, &s.e_dt, &s.e_sl, &s.e_bb, &s.n_rup, &s.area, &s.mass, &s.mvx, &s.mvy, &s.mvxvy, &s.mvyvy,
                   &s.vir_xy, &s.vir_yy})
     v->assign(nb, 0.0);
+  // the fine cells: at most 0.1 d̄ and an eighth of a bin wide
+  s.fine_cells = nb * static_cast<std::size_t>(std::max(8.0, std::ceil(s.ly / static_cast<double>(nb) / 0.1)));
+  s.fine.assign(kFineFields * s.fine_cells, 0.0);
   if (par_.alpha_bins > 0)
     for (auto* v : {&s.a_dn, &s.a_dt, &s.a_sl, &s.a_bb, &s.a_rup})
       v->assign(static_cast<std::size_t>(2 * par_.alpha_bins) * nb, 0.0);
@@ -56,6 +59,12 @@ void Profiles::begin_cycle(const Particles& p, const Domain& dom) {
     for (auto* v : {&s.m_dn, &s.m_dt, &s.m_sl, &s.m_bb, &s.m_rup, &s.m_area, &s.m_mass, &s.m_mvx, &s.m_mvy})
       v->assign(static_cast<std::size_t>(s.nx) * nb, 0.0);
   }
+  // the pairs' sums (deposited at the last cycle's end: zeros) stay, sized to the list
+  s.pend_dn = std::move(st_.pend_dn);
+  s.pend_dt = std::move(st_.pend_dt);
+  s.pend_sl = std::move(st_.pend_sl);
+  s.pend_bb = std::move(st_.pend_bb);
+  s.pend_rup = std::move(st_.pend_rup);
   st_ = std::move(s);
 }
 
@@ -64,16 +73,43 @@ void Profiles::weights(double y, std::vector<std::pair<std::int32_t, double>>& o
 }
 
 void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec,
-                          int alpha_slot) {
+                          std::int64_t ruptured, int alpha_slot) {
   if (rec.damp_n.size() != pl.size()) return;  // nothing recorded (no pass since the last rebuild)
+  State& s = st_;
+  if (s.pend_any && alpha_slot != s.pend_slot) deposit(p, pl, dom);  // the sums of the last α slot first
+  const std::size_t np = pl.size();
+  if (s.pend_dn.size() != np)  // a new list (the old one's sums were deposited before the rebuild)
+    for (auto* v : {&s.pend_dn, &s.pend_dt, &s.pend_sl, &s.pend_bb, &s.pend_rup}) v->assign(np, 0.0);
+  // each pair's losses of the pass into its sums: no branch, arrays apart (vectorised)
+  const auto accumulate = [np](double* __restrict sum, const double* __restrict loss) {
+    for (std::size_t q = 0; q < np; ++q) sum[q] += loss[q];
+  };
+  accumulate(s.pend_dn.data(), rec.damp_n.data());
+  accumulate(s.pend_dt.data(), rec.damp_t.data());
+  accumulate(s.pend_sl.data(), rec.slip.data());
+  if (ruptured > 0) {  // most passes rupture no bridge: their e_bb and ruptures are zero
+    accumulate(s.pend_bb.data(), rec.e_bb.data());
+    double* __restrict rup = s.pend_rup.data();
+    const double* __restrict ev = rec.event.data();
+    for (std::size_t q = 0; q < np; ++q) rup[q] += ev[q] >= PairRecord::kRuptured ? 1.0 : 0.0;
+  }
+  s.pend_slot = alpha_slot;
+  s.pend_any = true;
+}
+
+void Profiles::deposit(const Particles& p, const PairList& pl, const Domain& dom) {
+  State& s = st_;
+  if (!s.pend_any) return;
+  s.pend_any = false;
+  if (s.pend_dn.size() != pl.size() || s.fine.empty()) return;  // not the list of the sums, or no cycle: nothing
   const KernelAxis ay = y_axis(), ax = x_axis();
-  const std::size_t nb = static_cast<std::size_t>(par_.bins), nx = static_cast<std::size_t>(st_.nx);
-  const bool alpha = alpha_slot >= 0 && !st_.a_dn.empty(), map = !st_.m_dn.empty();
-  const std::size_t a0 = alpha ? static_cast<std::size_t>(alpha_slot) * nb : 0;
+  const std::size_t nb = static_cast<std::size_t>(par_.bins), nx = static_cast<std::size_t>(s.nx);
+  const bool alpha = s.pend_slot >= 0 && !s.a_dn.empty(), map = !s.m_dn.empty();
+  const std::size_t a0 = alpha ? static_cast<std::size_t>(s.pend_slot) * nb : 0;
   for (std::size_t q = 0; q < pl.size(); ++q) {
-    const double dn = rec.damp_n[q], dt = rec.damp_t[q], sl = rec.slip[q], bb = rec.e_bb[q];
-    const bool ruptured = (static_cast<int>(rec.event[q]) >> 1) & 1;
-    if (dn == 0 && dt == 0 && sl == 0 && bb == 0 && !ruptured) continue;
+    const double dn = s.pend_dn[q], dt = s.pend_dt[q], sl = s.pend_sl[q], bb = s.pend_bb[q], nr = s.pend_rup[q];
+    if (dn == 0 && dt == 0 && sl == 0 && bb == 0 && nr == 0) continue;
+    s.pend_dn[q] = s.pend_dt[q] = s.pend_sl[q] = s.pend_bb[q] = s.pend_rup[q] = 0.0;
     const auto i = static_cast<std::size_t>(pl.i[q]), j = static_cast<std::size_t>(pl.j[q]);
     double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
     dom.min_image(dx, dy);
@@ -81,24 +117,26 @@ void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& 
     const double ri = 0.5 * p.d[i], rj = 0.5 * p.d[j];
     // from i towards j (−(dx, dy)/r) by r_i + (r − r_i − r_j)/2
     const double yc = r > 0 ? p.y[i] - dy / r * (ri + 0.5 * (r - ri - rj)) : p.y[i];
+    double* fc = s.fine.data() + fine_cell(yc);
+    const std::size_t nf = s.fine_cells;
+    fc[kFineDn * nf] += dn;
+    fc[kFineDt * nf] += dt;
+    fc[kFineSl * nf] += sl;
+    fc[kFineBb * nf] += bb;
+    fc[kFineRup * nf] += nr;
+    if (!alpha && !map) continue;
     std::size_t nw = 0;
     const BinWeight* wt = ty_.lookup(kern_, ay, yc, nw);
-    for (std::size_t e = 0; e < nw; ++e) {
-      const auto k = static_cast<std::size_t>(wt[e].first);
-      const double w = wt[e].second;
-      st_.e_dn[k] += w * dn;
-      st_.e_dt[k] += w * dt;
-      st_.e_sl[k] += w * sl;
-      st_.e_bb[k] += w * bb;
-      if (ruptured) st_.n_rup[k] += w;
-      if (alpha) {
-        st_.a_dn[a0 + k] += w * dn;
-        st_.a_dt[a0 + k] += w * dt;
-        st_.a_sl[a0 + k] += w * sl;
-        st_.a_bb[a0 + k] += w * bb;
-        if (ruptured) st_.a_rup[a0 + k] += w;
+    if (alpha)
+      for (std::size_t e = 0; e < nw; ++e) {
+        const auto k = a0 + static_cast<std::size_t>(wt[e].first);
+        const double w = wt[e].second;
+        s.a_dn[k] += w * dn;
+        s.a_dt[k] += w * dt;
+        s.a_sl[k] += w * sl;
+        s.a_bb[k] += w * bb;
+        s.a_rup[k] += w * nr;
       }
-    }
     if (!map) continue;
     const double xc = r > 0 ? p.x[i] - dx / r * (ri + 0.5 * (r - ri - rj)) : p.x[i];
     std::size_t mx = 0;
@@ -107,31 +145,28 @@ void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& 
       for (std::size_t f = 0; f < mx; ++f) {
         const std::size_t c = static_cast<std::size_t>(wt[e].first) * nx + static_cast<std::size_t>(wx[f].first);
         const double w = wt[e].second * wx[f].second;
-        st_.m_dn[c] += w * dn;
-        st_.m_dt[c] += w * dt;
-        st_.m_sl[c] += w * sl;
-        st_.m_bb[c] += w * bb;
-        if (ruptured) st_.m_rup[c] += w;
+        s.m_dn[c] += w * dn;
+        s.m_dt[c] += w * dt;
+        s.m_sl[c] += w * sl;
+        s.m_bb[c] += w * bb;
+        s.m_rup[c] += w * nr;
       }
   }
 }
 
 void Profiles::add_sample(const Particles& p, const std::vector<contact::ContactRecord>& contacts) {
-  const KernelAxis ay = y_axis();
+  State& s = st_;
+  if (s.fine.empty()) return;  // no cycle
+  const std::size_t nf = s.fine_cells;
   for (std::size_t k = 0; k < p.n_system; ++k) {
     const double a = 0.25 * std::numbers::pi * p.d[k] * p.d[k], m = p.m[k];
-    std::size_t nw = 0;
-    const BinWeight* wt = ty_.lookup(kern_, ay, p.y[k], nw);
-    for (std::size_t e = 0; e < nw; ++e) {
-      const auto n = static_cast<std::size_t>(wt[e].first);
-      const double w = wt[e].second;
-      st_.area[n] += w * a;
-      st_.mass[n] += w * m;
-      st_.mvx[n] += w * m * p.vx[k];
-      st_.mvy[n] += w * m * p.vy[k];
-      st_.mvxvy[n] += w * m * p.vx[k] * p.vy[k];
-      st_.mvyvy[n] += w * m * p.vy[k] * p.vy[k];
-    }
+    double* f = s.fine.data() + fine_cell(p.y[k]);
+    f[kFineArea * nf] += a;
+    f[kFineMass * nf] += m;
+    f[kFineMvx * nf] += m * p.vx[k];
+    f[kFineMvy * nf] += m * p.vy[k];
+    f[kFineMvxvy * nf] += m * p.vx[k] * p.vy[k];
+    f[kFineMvyvy * nf] += m * p.vy[k] * p.vy[k];
   }
   for (const contact::ContactRecord& c : contacts) {
     const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
@@ -143,17 +178,48 @@ void Profiles::add_sample(const Particles& p, const std::vector<contact::Contact
     const double arm = 0.5 * p.d[i] - 0.5 * c.overlap;  // from the contact point to i's centre
     const bool wall = j >= p.n_system;
     const double lx = wall ? arm * nx : c.dx, ly = wall ? arm * ny : c.dy;
+    double* f = s.fine.data() + fine_cell(p.y[i] - arm * ny);
+    f[kFineVirXy * nf] += 0.5 * (lx * fy + ly * fx);
+    f[kFineVirYy * nf] += ly * fy;
+  }
+  if (!s.m_area.empty()) add_map_sample(p);
+  ++s.n_samples;
+}
+
+std::size_t Profiles::fine_cell(double y) const {
+  double u = y - st_.y0;
+  if (st_.periodic)
+    u -= st_.ly * std::floor(u / st_.ly);
+  else
+    u = std::clamp(u, 0.0, st_.ly);  // outside the range: at its nearest edge
+  const double c = u / st_.ly * static_cast<double>(st_.fine_cells);
+  return c >= 0.0 && c < static_cast<double>(st_.fine_cells) ? static_cast<std::size_t>(c)
+         : c > 0.0                                           ? st_.fine_cells - 1
+                                                             : 0;  // u = ly (or rounding past it); a NaN
+}
+
+void Profiles::spread() {
+  State& s = st_;
+  if (s.fine.empty()) return;
+  const std::size_t nf = s.fine_cells;
+  std::vector<double>* bins[kFineFields] = {&s.e_dn, &s.e_dt, &s.e_sl,  &s.e_bb,  &s.n_rup,  &s.area,  &s.mass,
+                                            &s.mvx,  &s.mvy,  &s.mvxvy, &s.mvyvy, &s.vir_xy, &s.vir_yy};
+  const KernelAxis ay = y_axis();
+  const double h = s.ly / static_cast<double>(nf);
+  for (std::size_t c = 0; c < nf; ++c) {
+    bool any = false;
+    for (std::size_t g = 0; g < kFineFields; ++g) any = any || s.fine[g * nf + c] != 0.0;
+    if (!any) continue;
     std::size_t nw = 0;
-    const BinWeight* wt = ty_.lookup(kern_, ay, p.y[i] - arm * ny, nw);
-    for (std::size_t e = 0; e < nw; ++e) {
-      const auto n = static_cast<std::size_t>(wt[e].first);
-      const double w = wt[e].second;
-      st_.vir_xy[n] += w * 0.5 * (lx * fy + ly * fx);
-      st_.vir_yy[n] += w * ly * fy;
+    const BinWeight* wt = ty_.lookup(kern_, ay, s.y0 + (static_cast<double>(c) + 0.5) * h, nw);
+    for (std::size_t g = 0; g < kFineFields; ++g) {
+      double& v = s.fine[g * nf + c];
+      if (v == 0.0) continue;
+      std::vector<double>& out = *bins[g];
+      for (std::size_t e = 0; e < nw; ++e) out[static_cast<std::size_t>(wt[e].first)] += wt[e].second * v;
+      v = 0.0;
     }
   }
-  if (!st_.m_area.empty()) add_map_sample(p);
-  ++st_.n_samples;
 }
 
 void Profiles::add_map_sample(const Particles& p) {

@@ -11,6 +11,19 @@
 // the same kernel along x. In a scenario without cycles the "cycles" are windows of
 // profiles.every steps (the simulation decides). Reads state only; the accumulators are
 // state between cycle boundaries (checkpointed).
+//
+// What keeps it cheap (output.profiles costs at most some 15 % of a step):
+// - the losses are not spread pair by pair every step: each listed pair sums its losses of
+//   the passes (State::pend_*, one vectorised add per channel per step), and the sums are
+//   deposited at the pair's contact point of the moment (deposit) before the pair list
+//   changes (every neighbour rebuild), when the α slot changes and when the cycle ends.
+//   Between rebuilds no particle moves more than half the Verlet skin, so a deposit lies
+//   within one skin (0.3 d̄ by default) of where each of its losses happened;
+// - a deposit or a sample adds to the fine cells of the height (State::fine: at most
+//   0.1 d̄ and 1/8 of a bin wide), and the kernel spreads each fine cell, as a deposit at
+//   its centre, into the bins once, at the cycle's end (spread). The maps and α rows are
+//   spread at each deposit.
+// The sums of a cycle are all in its rows, so the totals are exact.
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -78,11 +91,19 @@ class Profiles {
   explicit Profiles(const ProfileParams& p = {});
   /// A cycle begins: fix the bins from the particles and the domain now, clear the sums.
   void begin_cycle(const Particles& p, const Domain& dom);
-  /// The losses of the last force pass, each pair's at its contact point (on the line of
-  /// centres, halfway across the gap or overlap; minimum image), in pair order; with
-  /// profiles.alpha also into the α slot `alpha_slot` (branch × alpha_bins + α bin; < 0: none).
+  /// The losses of the last force pass, into each pair's sums, to be deposited at its contact
+  /// point (on the line of centres, halfway across the gap or overlap; minimum image), in
+  /// pair order; with profiles.alpha also into the α slot `alpha_slot` (branch × alpha_bins
+  /// + α bin; < 0: none). A change of slot deposits the sums of the last one first.
+  /// `ruptured`: the pass's number of ruptures (StepTotals::ruptured).
   void add_losses(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec,
-                  int alpha_slot = -1);
+                  std::int64_t ruptured, int alpha_slot = -1);
+  /// Spread the pairs' summed losses (add_losses) at their contact points now and clear the
+  /// sums: before `pl` changes, and before the rows of a cycle are read.
+  void deposit(const Particles& p, const PairList& pl, const Domain& dom);
+  /// The fine cells into the bins (and cleared): after the last deposit of a cycle, before
+  /// its rows are read.
+  void spread();
   /// A sample: the system disks' areas, masses, momenta and their products at their
   /// centres, and each pair's virial ℓ ⊗ F at its contact point (`contacts`: the forces of
   /// the last pass, contact::contact_table; ℓ as in the pass's virial: r_i − r_j, or from
@@ -120,13 +141,28 @@ class Profiles {
     bool periodic_x = false;
     std::int64_t nx = 0;
     std::vector<double> m_dn, m_dt, m_sl, m_bb, m_rup, m_area, m_mass, m_mvx, m_mvy;
+    // each listed pair's losses (and ruptures) not yet deposited, indexed like the pair
+    // list, all of α slot pend_slot; pend_any: something was added since the last deposit
+    std::vector<double> pend_dn, pend_dt, pend_sl, pend_bb, pend_rup;
+    std::int64_t pend_slot = -1;
+    bool pend_any = false;
+    // the fine cells of the height [field × fine_cells + cell], field as kFine*: what the
+    // cycle's deposits and samples added since the last spread
+    std::size_t fine_cells = 0;
+    std::vector<double> fine;
   };
+  // the fields of State::fine: the losses, the ruptures, then the samples' sums
+  static constexpr std::size_t kFineDn = 0, kFineDt = 1, kFineSl = 2, kFineBb = 3, kFineRup = 4, kFineArea = 5,
+                               kFineMass = 6, kFineMvx = 7, kFineMvy = 8, kFineMvxvy = 9, kFineMvyvy = 10,
+                               kFineVirXy = 11, kFineVirYy = 12, kFineFields = 13;
   State& state() { return st_; }
   const State& state() const { return st_; }
   const ProfileParams& params() const { return par_; }
 
  private:
   void add_map_sample(const Particles& p);
+  /// The fine cell of height y (outside a non-periodic range: its nearest edge's).
+  std::size_t fine_cell(double y) const;
   template <class Row>
   void set_bin(Row& r, std::size_t b, double h, const std::vector<double>& dn, const std::vector<double>& dt,
                const std::vector<double>& sl, const std::vector<double>& bb, const std::vector<double>& rup,

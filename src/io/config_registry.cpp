@@ -191,6 +191,9 @@ std::vector<KeyDef> base_keys() {
                       "and OUT/maps.pvd: losses, ruptures, packing fraction, velocity, same kernel in x"));
   r.push_back(integer("profiles.map_bins_x", 0, 0, 100000, "",
                       "number of equal map bins across x (0: cells as wide as the height bins are tall)"));
+  r.push_back(integer("profiles.sample_every", 100, 1, 1e9, "steps",
+                      "steps between the profiles' samples of packing fraction, velocity and stress (the losses "
+                      "are summed every step)"));
   r.push_back(integer("profiles.every", 0, 0, 9.2e18, "steps",
                       "steps per profile window in a scenario without cycles (particles; 0: none, and "
                       "output.profiles is refused there); scenarios with cycles refuse a value > 0"));

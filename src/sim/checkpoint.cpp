@@ -159,8 +159,28 @@ void profile_map_fields(A& a, S& s) {
   a.field("mvy", s.m_mvy);
 }
 
-/// The α-bin and map sections, written only when on and in a cycle (a checkpoint without
-/// them is the one of before).
+/// The pairs' losses not yet deposited (a section of its own after profiles_map), indexed
+/// like the checkpoint's pair list.
+template <class A, class S>
+void profile_pending_fields(A& a, S& s) {
+  a.field("slot", s.pend_slot);
+  a.field("any", s.pend_any);
+  a.field("e_damp_n", s.pend_dn);
+  a.field("e_damp_t", s.pend_dt);
+  a.field("e_slip", s.pend_sl);
+  a.field("e_bb", s.pend_bb);
+  a.field("n_ruptured", s.pend_rup);
+}
+
+/// The fine cells of the profiles (a section of its own after profiles_pending).
+template <class A, class S>
+void profile_fine_fields(A& a, S& s) {
+  a.field("cells", s.fine_cells);
+  a.field("sums", s.fine);
+}
+
+/// The α-bin, map and pending sections, written only when on and in use (a checkpoint
+/// without them is the one of before).
 template <class S>
 void save_profile_extras(io::FieldWriter& w, S& s) {
   if (!s.a_dn.empty()) {
@@ -170,6 +190,14 @@ void save_profile_extras(io::FieldWriter& w, S& s) {
   if (!s.m_dn.empty()) {
     w.section("profiles_map");
     profile_map_fields(w, s);
+  }
+  if (!s.pend_dn.empty()) {
+    w.section("profiles_pending");
+    profile_pending_fields(w, s);
+  }
+  if (!s.fine.empty()) {
+    w.section("profiles_fine");
+    profile_fine_fields(w, s);
   }
 }
 
@@ -183,6 +211,16 @@ void load_profile_extras(io::FieldReader& r, S& s, const ProfileParams& par, boo
   if (r.next_is("profiles_map")) {
     r.section("profiles_map");
     profile_map_fields(r, s);
+  }
+  if (r.next_is("profiles_pending")) {
+    r.section("profiles_pending");
+    profile_pending_fields(r, s);
+  }
+  if (r.next_is("profiles_fine")) {
+    r.section("profiles_fine");
+    profile_fine_fields(r, s);
+    if (s.fine.size() != Profiles::kFineFields * s.fine_cells)
+      throw InputError("checkpoint: the profiles' fine cells do not match their count (corrupted)");
   }
   if (!check || !s.active) return;
   const auto nb = static_cast<std::size_t>(par.bins);
@@ -489,6 +527,9 @@ struct CheckpointIO {
                       "it belongs to another run",
                       has_shares, s.shares_.on));
     if (r.raw().left() != 0) throw InputError("checkpoint: unexpected data after the state (corrupted)");
+    for (const auto* v : {&prof.pend_dn, &prof.pend_dt, &prof.pend_sl, &prof.pend_bb, &prof.pend_rup})
+      if (!v->empty() && v->size() != l.size())
+        throw InputError("checkpoint: the profiles' pending pair sums do not match its pair list (corrupted)");
     if (rx.size() != n || ry.size() != n || d2.x0.size() != d2.y0.size() || ev_keys.size() != ev_births.size())
       throw InputError("checkpoint: inconsistent array sizes (corrupted)");
     if (step < 0 || last_sample_step < 0 || last_sample_step > step)

@@ -146,6 +146,7 @@ SimConfig resolve(const config::Tree& t) {
   c.profile.map_bins_x = t.get_int("profiles.map_bins_x");
   c.profiles_alpha = t.get_bool("profiles.alpha");
   c.profiles_every = t.get_int("profiles.every");
+  c.profiles_sample_every = t.get_int("profiles.sample_every");
   // the keys that add to the profiles need them on
   const std::tuple<const char*, bool, std::string> adds[] = {
       {"profiles.alpha", c.profiles_alpha, "true"},

@@ -52,9 +52,10 @@ struct SimConfig {
   bool dissipation = false;  ///< output.dissipation: per-particle shares of the losses (diag/dissipation.hpp)
   bool profiles = false;     ///< output.profiles: OUT/profiles.csv (diag/profiles.hpp)
   // [profiles]
-  ProfileParams profile;            ///< profiles.bins, .kernel, .width, .map, .map_bins_x
-  bool profiles_alpha = false;      ///< profiles.alpha: OUT/profiles_alpha.csv (the α bins: the simulation's)
-  std::int64_t profiles_every = 0;  ///< profiles.every: steps per window where a scenario has no cycles
+  ProfileParams profile;                     ///< profiles.bins, .kernel, .width, .map, .map_bins_x
+  bool profiles_alpha = false;               ///< profiles.alpha: OUT/profiles_alpha.csv (the α bins: the simulation's)
+  std::int64_t profiles_every = 0;           ///< profiles.every: steps per window where a scenario has no cycles
+  std::int64_t profiles_sample_every = 100;  ///< profiles.sample_every: steps between the profiles' samples
   // [neighbor]
   double skin = 0.3;
   bool sort = true;

@@ -165,7 +165,9 @@ void Simulation::setup_profiles() {
   if (!clk) prof_->begin_cycle(p_, dom_);  // the first window
 }
 
-void Simulation::end_profiles(StepEvents& ev, std::int64_t n, Phase phase) const {
+void Simulation::end_profiles(StepEvents& ev, std::int64_t n, Phase phase) {
+  prof_->deposit(p_, pl_, dom_);  // the cycle's last summed losses
+  prof_->spread();
   prof_->end_cycle(n, phase, ev.profile_rows);
   prof_->alpha_rows(n, phase, ev.profile_alpha_rows);
   if (cfg_.profile.map) {
@@ -174,9 +176,16 @@ void Simulation::end_profiles(StepEvents& ev, std::int64_t n, Phase phase) const
   }
 }
 
-void Simulation::profile_window(StepEvents& ev, bool sample) {
-  prof_->add_losses(p_, pl_, dom_, scratch_.rec);  // the pass's losses, which the ledger booked
-  if (sample) prof_->add_sample(p_, contact::contact_table(p_, pl_, dom_, fp_));
+void Simulation::profile_losses(const StepTotals& tot, int alpha_slot) {
+  prof_->add_losses(p_, pl_, dom_, scratch_.rec, tot.ruptured, alpha_slot);
+  // the pairs' sums wait for the next rebuild, within skin of where they were lost; a skin
+  // wider than d̄ would place them farther: then every step
+  if (cfg_.skin > 1.0) prof_->deposit(p_, pl_, dom_);
+}
+
+void Simulation::profile_window(StepEvents& ev, const StepTotals& tot) {
+  profile_losses(tot, -1);  // the pass's losses, which the ledger booked
+  if (step_ % cfg_.profiles_sample_every == 0) prof_->add_sample(p_, contact::contact_table(p_, pl_, dom_, fp_));
   if (step_ % cfg_.profiles_every != 0) return;
   end_profiles(ev, step_ / cfg_.profiles_every, scen_->phase());
   ev.window_ended = true;
@@ -184,6 +193,7 @@ void Simulation::profile_window(StepEvents& ev, bool sample) {
 }
 
 void Simulation::rebuild() {
+  if (prof_) prof_->deposit(p_, pl_, dom_);  // the pairs' summed losses, while the list is theirs
   nb_.build(p_, dom_, bs_.reach, pl_, perm_);
   contact::setup_bridges(p_, bs_, pl_);
   scratch_.resize(pl_);
@@ -323,6 +333,7 @@ StepEvents Simulation::step() {
   StepTotals tot;
   {
     StageScope sc(timers_, Stage::force);
+    if (shares_.on) shares_.mark(pl_);
     // a rebuild reorders the particles: their records are packed again
     tot = force_pass(p_, pl_, dom_, fp_, scratch_, sample || scen_->needs_virial(n), threads_, !far);
   }
@@ -355,19 +366,18 @@ void Simulation::diagnostics(StepEvents& ev, const StepTotals& tot, double ew, b
     stats_.add_step(tot, ew, clk->alpha_at(step_), clk->rising_at(step_));
     // the same pass's losses, pair by pair (profiles.alpha: into the step's α bin too)
     if (prof_)
-      prof_->add_losses(p_, pl_, dom_, scratch_.rec,
-                        cfg_.profiles_alpha ? (clk->rising_at(step_) ? 0 : 1) * static_cast<int>(cfg_.alpha_bins) +
-                                                  stats_.bin_of(clk->alpha_at(step_))
-                                            : -1);
+      profile_losses(tot, cfg_.profiles_alpha ? (clk->rising_at(step_) ? 0 : 1) * static_cast<int>(cfg_.alpha_bins) +
+                                                    stats_.bin_of(clk->alpha_at(step_))
+                                              : -1);
   }
-  if (prof_ && !clk) profile_window(ev, sample);
+  // the profiles' samples, at their own interval (a sample's kernel sums cost several steps)
+  if (prof_ && cycling && step_ % cfg_.profiles_sample_every == 0)
+    prof_->add_sample(p_, contact::contact_table(p_, pl_, dom_, fp_));
+  if (prof_ && !clk) profile_window(ev, tot);
   if (sample) {
     ev.sampled = true;
     ev.sample = make_sample(tot);
-    if (cycling) {
-      stats_.add_sample(ev.sample, clk->alpha_at(step_), clk->rising_at(step_));
-      if (prof_) prof_->add_sample(p_, contact::contact_table(p_, pl_, dom_, fp_));
-    }
+    if (cycling) stats_.add_sample(ev.sample, clk->alpha_at(step_), clk->rising_at(step_));
     if (scen_->on_sample(p_, step_, static_cast<double>(step_ - last_sample_step_) * cfg_.dt)) {
       // the scenario's clock started: cycle 1 begins
       ev.phase_changed = true;

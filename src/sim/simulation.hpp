@@ -169,6 +169,11 @@ class Simulation {
   /// start does (initial forces). The pair history (tangential springs) is kept: the pass
   /// that computes F(t) does not advance it. The caller checks the new state first.
   void state_changed();
+  /// Before a caller may move particles (and then call state_changed): the profiles' pair
+  /// sums are deposited at the positions of now, where their losses happened.
+  void before_state_write() {
+    if (prof_) prof_->deposit(p_, pl_, dom_);
+  }
 
   // ---- state that checkpoints carry (CheckpointIO is a friend) ----
   struct D2State {
@@ -188,9 +193,11 @@ class Simulation {
   void begin_cycle(std::int64_t cycle, const Stored& s);
   void setup_profiles();
   /// The rows (and map) of the profiles' cycle or window `n`, into `ev`.
-  void end_profiles(StepEvents& ev, std::int64_t n, Phase phase) const;
+  void end_profiles(StepEvents& ev, std::int64_t n, Phase phase);
+  /// The last pass's losses (its totals `tot`) into the profiles (α slot `alpha_slot`, < 0: none).
+  void profile_losses(const StepTotals& tot, int alpha_slot);
   /// profiles.every: the step's deposits of a scenario without cycles, and its window's end.
-  void profile_window(StepEvents& ev, bool sample);
+  void profile_window(StepEvents& ev, const StepTotals& tot);
   SimConfig cfg_;
   std::unique_ptr<Scenario> scen_;
   Particles p_;

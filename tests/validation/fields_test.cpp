@@ -217,12 +217,12 @@ TEST(Fields, ParticlesWindowsSumToTheLedgerIncrementsForEverySlipRuleAndFormatio
     for (const char* form : kFormations) {
       const std::string tag = std::string(slip) + "/" + form;
       SCOPED_TRACE(tag);
-      Simulation sim(
-          test::particles_config({"domain.periodic_x=true", "domain.periodic_y=true", "domain.xhi=14", "domain.yhi=14",
-                                  "time.t_end=100", "capillary.enabled=true", "output.every=20", "output.profiles=true",
-                                  "profiles.every=40", "profiles.map=true", std::string("material.slip_rule=") + slip,
-                                  std::string("capillary.formation=") + form}),
-          specs);
+      Simulation sim(test::particles_config(
+                         {"domain.periodic_x=true", "domain.periodic_y=true", "domain.xhi=14", "domain.yhi=14",
+                          "time.t_end=100", "capillary.enabled=true", "output.every=20", "output.profiles=true",
+                          "profiles.every=40", "profiles.sample_every=20", "profiles.map=true",
+                          std::string("material.slip_rule=") + slip, std::string("capillary.formation=") + form}),
+                     specs);
       Ledger before = sim.ledger();
       int windows = 0;
       double loss = 0;

@@ -127,11 +127,13 @@ TEST(Profiles, LeesEdwardsLossProfilesSumToTheCycleTotals) {
 }
 
 TEST(Profiles, StressProfileHoldsThePassVirial) {
-  // at every sample the pairs' virial deposited over the bins is the force pass's own virial
-  // (the forces recovered from the pair history are the pass's; wall pairs with their arm)
+  // at every sample the pairs' virial deposited (in the fine cells until the cycle's end,
+  // then in the bins) is the force pass's own virial (the forces recovered from the pair
+  // history are the pass's; wall pairs with their arm)
   for (const bool wet : {true, false}) {
     SCOPED_TRACE(wet ? "wet" : "dry");
-    Simulation sim(resolve(test::tree({"output.profiles=true", "protocol.period=100", "protocol.compress_max_time=100",
+    Simulation sim(resolve(test::tree({"output.profiles=true", "profiles.sample_every=10", "analysis.sample_every=10",
+                                       "protocol.period=100", "protocol.compress_max_time=100",
                                        wet ? "capillary.enabled=true" : "capillary.enabled=false"})));
     while (!sim.profiles()->state().active && !sim.finished()) sim.step();
     ASSERT_TRUE(sim.profiles()->state().active);
@@ -141,6 +143,10 @@ TEST(Profiles, StressProfileHoldsThePassVirial) {
       for (std::size_t b = 0; b < st.vir_xy.size(); ++b) {
         xy += st.vir_xy[b];
         yy += st.vir_yy[b];
+      }
+      for (std::size_t c = 0; c < st.fine_cells; ++c) {
+        xy += st.fine[Profiles::kFineVirXy * st.fine_cells + c];
+        yy += st.fine[Profiles::kFineVirYy * st.fine_cells + c];
       }
       return std::pair{xy, yy};
     };
