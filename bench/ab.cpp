@@ -4,7 +4,9 @@
 // variants. `ab_force [dry|wet]` compares the scalar reference loop with the best SIMD
 // loop of this CPU, `ab_force [dry|wet] avx2` (or avx512, neon) with that one, and
 // `ab_force [dry|wet] ledger` the cost of the energy ledger inside the SIMD loop, and
-// `ab_force wet events` that of keeping each pair's bridge event (output.events).
+// `ab_force wet events` that of keeping each pair's bridge event (output.events), and
+// `ab_force [dry|wet] losses` that of keeping each pair's losses (output.dissipation,
+// output.profiles).
 // (Against the previous build: bench/ab_builds.py.)
 #include <algorithm>
 #include <chrono>
@@ -26,8 +28,12 @@ int main(int argc, char** argv) {
   ForceScratch sc;
   ForceParams a = sim.force_params(), b = sim.force_params();
   const std::string what = argc > 2 ? argv[2] : "";
-  const bool ledger_ab = what == "ledger", events_ab = what == "events";
-  if (events_ab) {
+  const bool ledger_ab = what == "ledger", events_ab = what == "events", losses_ab = what == "losses";
+  if (losses_ab) {
+    a.record_losses = a.record_events = false;  // variant A: the loop keeps no per-pair record
+    b.record_losses = true;                     // variant B: it keeps the losses and events (the outputs' loop)
+    b.record_events = true;
+  } else if (events_ab) {
     a.record_events = false;  // variant A: the loop stores no per-pair event
     b.record_events = true;   // variant B: it does (output.events)
   } else if (ledger_ab) {
@@ -43,7 +49,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const char* b_name = events_ab   ? "events kept"
+  const char* b_name = losses_ab   ? "losses kept"
+                       : events_ab ? "events kept"
                        : ledger_ab ? "with ledger"
                                    : (b.kernel ? b.kernel->name : simd_kernel_name());
   std::vector<double> ta, tb;
@@ -64,7 +71,8 @@ int main(int argc, char** argv) {
   const auto [bmin, bmed] = stat(tb);
   std::printf("%s force pass: A (%s) min %.2f median %.2f us | B (%s) min %.2f median %.2f us | B/A median %.3f\n",
               wet ? "wet" : "dry",
-              events_ab   ? "no events"
+              losses_ab   ? "no records"
+              : events_ab ? "no events"
               : ledger_ab ? "no ledger"
                           : "scalar loop",
               amin, amed, b_name, bmin, bmed, bmed / amed);
