@@ -218,23 +218,32 @@ CellGrid make_grid(const Particles& p, const Domain& dom, double extra) {
 }
 
 // 5. + 6. counting sort of all particles into cells, then the rows: for each system
-//    particle i, the j > i within (di+dj)/2 + reach + skin, sorted by j
-void list_rows(const Particles& p, const Domain& dom, const CellGrid& g, const std::vector<std::int64_t>& cell_id,
-               double extra, PairList& nl) {
-  const std::size_t n = p.size(), ns = p.n_system;
-  const std::size_t ncell = static_cast<std::size_t>(g.ncx * g.ncy);
-  std::vector<std::int32_t> cstart(ncell + 1, 0), citems(n);
-  for (std::size_t k = 0; k < n; ++k) ++cstart[static_cast<std::size_t>(cell_id[k]) + 1];
-  for (std::size_t c = 0; c < ncell; ++c) cstart[c + 1] += cstart[c];
-  {
-    std::vector<std::int32_t> fill(cstart.begin(), cstart.end() - 1);
-    for (std::size_t k = 0; k < n; ++k)
-      citems[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_id[k])]++)] = static_cast<std::int32_t>(k);
-  }
-  nl.i.reserve(ns * 4);
-  nl.j.reserve(ns * 4);
+//    particle i, the j > i within (di+dj)/2 + reach + skin, sorted by j. The rows are
+//    independent: with several threads each lists a contiguous range of them into lists
+//    of its own, joined in row order afterwards (the same list as one thread's).
+struct Cells {
+  std::vector<std::int32_t> start, items;  ///< the particles of cell c: items[start[c] .. start[c + 1])
+};
+
+Cells sort_into_cells(const CellGrid& g, const std::vector<std::int64_t>& cell_id) {
+  const std::size_t n = cell_id.size(), ncell = static_cast<std::size_t>(g.ncx * g.ncy);
+  Cells c;
+  c.start.assign(ncell + 1, 0);
+  c.items.resize(n);
+  for (std::size_t k = 0; k < n; ++k) ++c.start[static_cast<std::size_t>(cell_id[k]) + 1];
+  for (std::size_t k = 0; k < ncell; ++k) c.start[k + 1] += c.start[k];
+  std::vector<std::int32_t> fill(c.start.begin(), c.start.end() - 1);
+  for (std::size_t k = 0; k < n; ++k)
+    c.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_id[k])]++)] = static_cast<std::int32_t>(k);
+  return c;
+}
+
+/// The rows of system particles [lo, hi), appended to (li, lj).
+void list_row_range(const Particles& p, const Domain& dom, const CellGrid& g, const Cells& cells,
+                    const std::vector<std::int64_t>& cell_id, double extra, std::size_t lo, std::size_t hi,
+                    std::vector<std::int32_t>& li, std::vector<std::int32_t>& lj) {
   std::vector<std::int32_t> row;
-  for (std::size_t ii = 0; ii < ns; ++ii) {
+  for (std::size_t ii = lo; ii < hi; ++ii) {
     const std::int32_t i = static_cast<std::int32_t>(ii);
     row.clear();
     const std::int64_t c = cell_id[ii];
@@ -256,8 +265,8 @@ void list_rows(const Particles& p, const Domain& dom, const CellGrid& g, const s
           xx = (xx + g.ncx) % g.ncx;
         }
         const std::size_t cc = static_cast<std::size_t>(yy * g.ncx + xx);
-        for (std::int32_t q = cstart[cc]; q < cstart[cc + 1]; ++q) {
-          const std::int32_t jj = citems[static_cast<std::size_t>(q)];
+        for (std::int32_t q = cells.start[cc]; q < cells.start[cc + 1]; ++q) {
+          const std::int32_t jj = cells.items[static_cast<std::size_t>(q)];
           if (jj <= i) continue;
           double dx = p.x[ii] - p.x[jj], dy = p.y[ii] - p.y[jj];
           dom.min_image(dx, dy);
@@ -269,9 +278,44 @@ void list_rows(const Particles& p, const Domain& dom, const CellGrid& g, const s
     std::sort(row.begin(), row.end());
     row.erase(std::unique(row.begin(), row.end()), row.end());
     for (std::int32_t jj : row) {
-      nl.i.push_back(i);
-      nl.j.push_back(jj);
+      li.push_back(i);
+      lj.push_back(jj);
     }
+  }
+}
+
+/// The rows below which one thread lists them all (the threads' start costs more).
+constexpr std::size_t kParallelRows = 4096;
+
+void list_rows(const Particles& p, const Domain& dom, const CellGrid& g, const std::vector<std::int64_t>& cell_id,
+               double extra, int threads, PairList& nl) {
+  const std::size_t ns = p.n_system;
+  const Cells cells = sort_into_cells(g, cell_id);
+  const int nt = threads > 1 && ns >= kParallelRows ? threads : 1;
+  if (nt == 1) {
+    nl.i.reserve(ns * 4);
+    nl.j.reserve(ns * 4);
+    list_row_range(p, dom, g, cells, cell_id, extra, 0, ns, nl.i, nl.j);
+    return;
+  }
+  std::vector<std::vector<std::int32_t>> li(static_cast<std::size_t>(nt)), lj(li.size());
+#pragma omp parallel for num_threads(nt) schedule(static, 1)
+  for (int t = 0; t < nt; ++t) {
+    const std::size_t lo = ns * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+    const std::size_t hi = ns * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
+    auto& ti = li[static_cast<std::size_t>(t)];
+    auto& tj = lj[static_cast<std::size_t>(t)];
+    ti.reserve((hi - lo) * 4);
+    tj.reserve((hi - lo) * 4);
+    list_row_range(p, dom, g, cells, cell_id, extra, lo, hi, ti, tj);
+  }
+  std::size_t np = 0;
+  for (const auto& v : li) np += v.size();
+  nl.i.reserve(np);
+  nl.j.reserve(np);
+  for (std::size_t t = 0; t < li.size(); ++t) {
+    nl.i.insert(nl.i.end(), li[t].begin(), li[t].end());
+    nl.j.insert(nl.j.end(), lj[t].begin(), lj[t].end());
   }
 }
 
@@ -373,7 +417,7 @@ void NeighborBuilder::sort_by_cell(Particles& p, std::vector<std::int64_t>& cell
 }
 
 void NeighborBuilder::build(Particles& p, const Domain& dom, double reach, PairList& pl,
-                            std::vector<std::int32_t>& perm) {
+                            std::vector<std::int32_t>& perm, int threads) {
   const std::size_t n = p.size();
   perm.clear();
   std::vector<OldState> carried = remember_history(p, pl);
@@ -397,7 +441,7 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, double reach, PairL
   sort_by_cell(p, cell_id, perm);
   PairList nl;
   nl.own_losses = pl.own_losses;
-  list_rows(p, dom, grid, cell_id, extra, nl);
+  list_rows(p, dom, grid, cell_id, extra, threads, nl);
   set_pair_constants(p, nl);
   carry_history(p, carried, nl);
   carry_own(p, carried_own, nl);

@@ -103,8 +103,10 @@ class NeighborBuilder {
   /// Rebuild `pl` for the current positions. May permute system particles of `p`
   /// (spatial sort); then `perm` (new -> old) is returned non-empty. History is carried.
   /// Periodic directions are wrapped into the box first. `reach`: the largest interaction
-  /// distance beyond contact (list cutoff (di+dj)/2 + reach + skin).
-  void build(Particles& p, const Domain& dom, double reach, PairList& pl, std::vector<std::int32_t>& perm);
+  /// distance beyond contact (list cutoff (di+dj)/2 + reach + skin). `threads`: the rows of
+  /// a large pack are listed on that many threads (the same list as on one).
+  void build(Particles& p, const Domain& dom, double reach, PairList& pl, std::vector<std::int32_t>& perm,
+             int threads = 1);
 
   /// The rebuild check of the step, to be run by rows (count_far) inside another pass over
   /// the particles (the fused kick_drift stage, integrate/velocity_verlet.hpp): has some

@@ -194,7 +194,7 @@ void Simulation::profile_window(StepEvents& ev, const StepTotals& tot) {
 
 void Simulation::rebuild() {
   if (prof_) prof_->deposit(p_, pl_, dom_);  // the pairs' summed losses, while the list is theirs
-  nb_.build(p_, dom_, bs_.reach, pl_, perm_);
+  nb_.build(p_, dom_, bs_.reach, pl_, perm_, threads_);
   contact::setup_bridges(p_, bs_, pl_);
   scratch_.resize(pl_);
 }

@@ -85,6 +85,30 @@ INSTANTIATE_TEST_SUITE_P(Configurations, VerletVsBruteForce,
                                            std::make_tuple(true, 0.0, true), std::make_tuple(true, 0.25, false),
                                            std::make_tuple(false, 0.0, false)));
 
+TEST(Verlet, TwoThreadsListTheSamePairsInTheSameOrder) {
+  // enough system particles that the rows are listed on both threads (pair_list.cpp,
+  // kParallelRows), in a periodic and an open box
+  for (const bool periodic : {false, true}) {
+    SCOPED_TRACE(periodic ? "periodic" : "open");
+    Domain dom;
+    dom.periodic_x = dom.periodic_y = periodic;
+    dom.xhi = 110;
+    dom.yhi = 90;
+    Particles p1 = random_particles(11, 9000, 110.0, 90.0, 0.5, 1.5, periodic ? 0 : 200), p2 = p1;
+    NeighborBuilder nb1(0.3, true), nb2(0.3, true);
+    PairList l1, l2;
+    std::vector<std::int32_t> perm1, perm2;
+    nb1.build(p1, dom, 0.2, l1, perm1, 1);
+    nb2.build(p2, dom, 0.2, l2, perm2, 2);
+    ASSERT_GT(l1.size(), 9000u);
+    EXPECT_EQ(perm1, perm2);
+    EXPECT_EQ(p1.id, p2.id);
+    EXPECT_EQ(l1.i, l2.i);
+    EXPECT_EQ(l1.j, l2.j);
+    EXPECT_EQ(listed(p2, l2), brute_force(p2, dom, 0.2 + 0.3));
+  }
+}
+
 TEST(Verlet, RebuildTriggerIsHalfTheSkin) {
   Particles p = random_particles(7, 100, 20, 20, 0.8, 1.2, 0);
   Domain dom;
