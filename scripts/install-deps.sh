@@ -5,12 +5,13 @@
 # The Python module (python/wetdem) needs pybind11-dev, python3-dev and python3-pandas; its
 # notebook test needs python3-nbclient and python3-ipykernel (the python3 Jupyter kernel).
 # The trajectory tests read trajectory.gsd with python3-gsd and trajectory.h5 with
-# python3-h5py; help2man makes the man page at build time.
+# python3-h5py; help2man makes the man page at build time; scripts/ci_sanitize.sh builds
+# with Ninja (ninja-build) when it is there.
 set -euo pipefail
 SUDO=""
 [ "$(id -u)" = 0 ] || SUDO="sudo"
 PKGS=(
-  g++ cmake make git pkg-config
+  g++ cmake make ninja-build git pkg-config
   libtomlplusplus-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
