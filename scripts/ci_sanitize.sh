@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# CI sanitizer step: build everything with AddressSanitizer + UndefinedBehaviorSanitizer
-# (the `asan` preset: RelWithDebInfo, WETDEM_SANITIZE=ON) and run the unit, validation and
-# regression tests except those labelled slow. Any sanitizer report fails the step.
+# CI sanitizer step: build wetdem and its tests with AddressSanitizer + UndefinedBehaviorSanitizer
+# (the `asan` preset's RelWithDebInfo, WETDEM_SANITIZE=ON) and run the unit, validation and
+# regression tests except those labelled slow and a few long ones listed below. Any
+# sanitizer report fails the step. On the 2-core CI machine without ccache: the build
+# 932 s with Ninja and the AVX2 loop only, 1555 s with Make and both loops (the same targets).
 #
-#   scripts/ci_sanitize.sh            (BUILD_DIR=build/asan, JOBS=2, SIMD=avx2 on x86-64 by default)
+#   scripts/ci_sanitize.sh            (BUILD_DIR=build/asan, JOBS=2, SIMD=avx512 or avx2 on x86-64)
 #
 # abort_on_error: a sanitizer report aborts (SIGABRT) instead of exiting 1, which the
 # tests could mistake for wetdem's own exit code 1 (a failed run). The tests start the
@@ -17,10 +19,6 @@ cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build/asan}
 jobs=${JOBS:-2}
 
-# Only what the sanitized tests run: the binary they start and the three fast test
-# executables. Not the *_slow_tests (labelled slow, not run here), the man page (help2man
-# on the instrumented binary) nor the benchmarks; the Python module is off with the
-# sanitizer anyway (CMakeLists.txt). The release pass builds and runs all of them.
 # Ninja where it is installed (scripts/install-deps.sh installs it) and the directory is new
 # or already Ninja's: it compiles the upper layers' files while the long pair loops
 # (src/contact/arch/kernels_*.cpp, minutes each under ASan) still compile; Make would wait
@@ -29,18 +27,26 @@ gen=()
 if command -v ninja >/dev/null && { [ ! -f "$build/CMakeCache.txt" ] || grep -q "^CMAKE_GENERATOR:INTERNAL=Ninja$" "$build/CMakeCache.txt"; }; then
   gen=(-G Ninja)
 fi
-# One SIMD pair loop on x86-64 (AVX2, besides the scalar reference, always built): each
-# kernels_*.cpp takes 11 to 13 min to compile under ASan on the 2-core CI machine, and
-# AVX-512 and AVX2 are one template (contact/pair_loop.hpp) at 8 and 4 lanes. Under ASan
-# here every whole run then goes through the AVX2 loop, and SimdKernel.* checks it against
-# the scalar one; the release pass runs both loops (AVX-512 in every run on an AVX-512
-# machine). SIMD=auto (or avx512) to build them all.
+# One SIMD pair loop on x86-64 besides the scalar reference (always built): AVX-512 where
+# the CPU has it, else AVX2 (SIMD=auto builds both). Each kernels_*.cpp takes 11 to 15 min
+# to compile under ASan on the 2-core CI machine (AVX2 662 s, AVX-512 876 s, measured with
+# a timing compiler launcher); they are one template (contact/pair_loop.hpp) at 8 and 4
+# lanes. Every whole run under ASan goes through that loop and SimdKernel.* checks it
+# against the scalar one; the release pass runs both. Not AVX2 alone on an AVX-512 machine:
+# a short shear cell took 141 s under ASan with it against 88-98 s with AVX-512.
 simd=${SIMD:-}
 if [ -z "$simd" ]; then
-  case "$(uname -m)" in x86_64 | amd64) simd=avx2 ;; *) simd=auto ;; esac
+  case "$(uname -m)" in
+    x86_64 | amd64) if grep -q avx512bw /proc/cpuinfo 2>/dev/null; then simd=avx512; else simd=avx2; fi ;;
+    *) simd=auto ;;
+  esac
 fi
 cmake -S . -B "$build" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWETDEM_SANITIZE=ON -DWETDEM_BUILD_BENCH=OFF \
   -DWETDEM_SIMD="$simd"
+# Only what the sanitized tests run: the binary they start and the three fast test
+# executables. Not the *_slow_tests (labelled slow, not run here), the man page (help2man
+# on the instrumented binary) nor the benchmarks; the Python module is off with the
+# sanitizer anyway (CMakeLists.txt). The release pass builds and runs all of them.
 cmake --build "$build" -j"$jobs" --target wetdem unit_tests validation_tests regression_tests
 
 # Not detect_stack_use_after_return: with -march=native on an AVX-512 machine GCC 12 keeps
