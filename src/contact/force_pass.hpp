@@ -49,6 +49,12 @@ struct PairRecord {
   std::size_t size() const { return event.size(); }
 };
 
+/// sum[q] += rec[q] for q < n: a record array of a pass added to per-pair sums (the
+/// arrays apart, no branch: vectorised). The shares and the profiles sum their pairs so.
+inline void add_record(double* __restrict sum, const double* __restrict rec, std::size_t n) {
+  for (std::size_t q = 0; q < n; ++q) sum[q] += rec[q];
+}
+
 /// Scratch space of the force pass, sized at rebuilds (no allocation in the step loop):
 /// the packed particle records, and the share of j of every pair whose j lies in a later
 /// block, written by the pair loop and added by the spill phase.

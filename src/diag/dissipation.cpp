@@ -43,13 +43,10 @@ void LossShares::add(const PairRecord& rec, const Particles& p, PairList& pl) {
   const std::size_t np = pl.size();
   const double *ln = rec.damp_n.data(), *lt = rec.damp_t.data(), *ls = rec.slip.data(), *lb = rec.e_bb.data();
   double *on_ = pl.own_damp_n.data(), *ot = pl.own_damp_t.data(), *os = pl.own_slip.data();
-  // every pair's losses of the pass into its own sums (no branch, arrays apart: vectorised)
-  const auto accumulate = [np](double* __restrict own, const double* __restrict loss) {
-    for (std::size_t q = 0; q < np; ++q) own[q] += loss[q];
-  };
-  accumulate(on_, ln);
-  accumulate(ot, lt);
-  accumulate(os, ls);
+  // every pair's losses of the pass into its own sums
+  add_record(on_, ln, np);
+  add_record(ot, lt, np);
+  add_record(os, ls, np);
   // a pair that interacted at the pass's start (mark) and interacts no more hands its own
   // sums and its rupture energy to its particles. One that interacted at neither has no
   // loss in the pass: the dashpots and slip act in contact, a rupture ends a bridge. The

@@ -80,15 +80,12 @@ void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& 
   const std::size_t np = pl.size();
   if (s.pend_dn.size() != np)  // a new list (the old one's sums were deposited before the rebuild)
     for (auto* v : {&s.pend_dn, &s.pend_dt, &s.pend_sl, &s.pend_bb, &s.pend_rup}) v->assign(np, 0.0);
-  // each pair's losses of the pass into its sums: no branch, arrays apart (vectorised)
-  const auto accumulate = [np](double* __restrict sum, const double* __restrict loss) {
-    for (std::size_t q = 0; q < np; ++q) sum[q] += loss[q];
-  };
-  accumulate(s.pend_dn.data(), rec.damp_n.data());
-  accumulate(s.pend_dt.data(), rec.damp_t.data());
-  accumulate(s.pend_sl.data(), rec.slip.data());
+  // each pair's losses of the pass into its sums
+  add_record(s.pend_dn.data(), rec.damp_n.data(), np);
+  add_record(s.pend_dt.data(), rec.damp_t.data(), np);
+  add_record(s.pend_sl.data(), rec.slip.data(), np);
   if (ruptured > 0) {  // most passes rupture no bridge: their e_bb and ruptures are zero
-    accumulate(s.pend_bb.data(), rec.e_bb.data());
+    add_record(s.pend_bb.data(), rec.e_bb.data(), np);
     double* __restrict rup = s.pend_rup.data();
     const double* __restrict ev = rec.event.data();
     for (std::size_t q = 0; q < np; ++q) rup[q] += ev[q] >= PairRecord::kRuptured ? 1.0 : 0.0;
