@@ -31,8 +31,10 @@ int main(int argc, char** argv) {
   const bool ledger_ab = what == "ledger", events_ab = what == "events", losses_ab = what == "losses";
   if (losses_ab) {
     a.record_losses = a.record_events = false;  // variant A: the loop keeps no per-pair record
-    b.record_losses = true;                     // variant B: it keeps the losses and events (the outputs' loop)
-    b.record_events = true;
+    b.record_losses = true;                     // variant B: it adds the losses to the pairs' own sums and
+    b.record_events = true;                     // keeps the events (the outputs' loop)
+    pl.own_losses = true;
+    for (auto* v : own_loss_arrays(pl)) v->assign(pl.size(), 0.0);
   } else if (events_ab) {
     a.record_events = false;  // variant A: the loop stores no per-pair event
     b.record_events = true;   // variant B: it does (output.events)

@@ -24,12 +24,10 @@ void ForceScratch::resize(const PairList& pl) {
   block_totals.assign(pl.n_blocks(), StepTotals{});
 }
 
-void PairRecord::resize(std::size_t n_pairs, bool losses, bool with_e_bf) {
-  // zeros: a dry pass writes no event, e_bb or e_bf
+void PairRecord::resize(std::size_t n_pairs, bool with_e_bf) {
+  // zeros: a dry pass writes no event or e_bf
   event.assign(n_pairs, 0.0);
-  e_bf.assign(losses || with_e_bf ? n_pairs : 0, 0.0);
-  e_bb.assign(losses ? n_pairs : 0, 0.0);
-  for (auto* v : {&damp_n, &damp_t, &slip}) v->resize(losses ? n_pairs : 0);
+  e_bf.assign(with_e_bf ? n_pairs : 0, 0.0);
 }
 
 namespace contact {
@@ -125,22 +123,22 @@ contact::KernelArgs kernel_args(Particles& p, PairList& pl, const Domain& dom, c
   a.ledger = fp.ledger;
   a.prefetch = p.size() >= fp.prefetch_min_particles;
   if (fp.record_events || fp.record_losses) {
-    // e_bf is 0 unless bridges form apart: then only the losses' record keeps it
+    // e_bf is 0 unless bridges form apart: only then is it kept
     const bool with_e_bf = fp.law.wet && fp.law.bridge.formation == capillary::Formation::distance;
-    const std::size_t n_loss = fp.record_losses ? pl.size() : 0;
-    const std::size_t n_bf = fp.record_losses || with_e_bf ? pl.size() : 0;
-    if (sc.rec.size() != pl.size() || sc.rec.damp_n.size() != n_loss || sc.rec.e_bf.size() != n_bf ||
-        sc.rec.wet != fp.law.wet) {
-      sc.rec.resize(pl.size(), fp.record_losses, with_e_bf);
+    const std::size_t n_bf = with_e_bf ? pl.size() : 0;
+    if (sc.rec.size() != pl.size() || sc.rec.e_bf.size() != n_bf || sc.rec.wet != fp.law.wet) {
+      sc.rec.resize(pl.size(), with_e_bf);
       sc.rec.wet = fp.law.wet;
     }
     a.rec_event = sc.rec.event.data();
     if (n_bf) a.rec_e_bf = sc.rec.e_bf.data();
     if (fp.record_losses) {
-      a.rec_e_bb = sc.rec.e_bb.data();
-      a.rec_damp_n = sc.rec.damp_n.data();
-      a.rec_damp_t = sc.rec.damp_t.data();
-      a.rec_slip = sc.rec.slip.data();
+      if (!pl.own_losses || pl.own_damp_n.size() != pl.size() || pl.own_damp_t.size() != pl.size() ||
+          pl.own_slip.size() != pl.size())
+        throw RuntimeError("force_pass: record_losses needs the pairs' own sums (PairList::own_losses)");
+      a.rec_damp_n = pl.own_damp_n.data();
+      a.rec_damp_t = pl.own_damp_t.data();
+      a.rec_slip = pl.own_slip.data();
     }
   }
   return a;

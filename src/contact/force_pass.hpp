@@ -32,28 +32,23 @@ const char* simd_kernel_name();
 std::vector<const contact::KernelTable*> simd_kernels_here();
 
 /// What each listed pair did in the last force pass: its bridge event, and e_bf when
-/// bridges form apart (ForceParams::record_events; a rupture's e_bb is the pair's
-/// PairList::ec_smax, the very number the pass books), and its losses in each channel of
-/// the ledger (record_losses); exactly the terms the pass's StepTotals sum (docs/model.md §5).
-/// Indexed like the pair list of that pass (valid until the next rebuild); arrays not
-/// asked for stay empty. The event is a double so that the SIMD loops store it as they
-/// store the losses.
+/// bridges form apart (ForceParams::record_events or record_losses; a rupture's e_bb is the
+/// pair's PairList::ec_smax, the very number the pass books). Its losses in the ledger's
+/// other channels go to the pair's own sums (record_losses: PairList::own_*), exactly the
+/// terms the pass's StepTotals sum (docs/model.md §5). Indexed like the pair list of that
+/// pass (valid until the next rebuild); arrays not asked for stay empty. The event is a
+/// double so that the SIMD loops store it as they store the forces.
 struct PairRecord {
-  static constexpr double kFormed = 1.0;     ///< a bridge formed in the pass
-  static constexpr double kRuptured = 2.0;   ///< a bridge ruptured in the pass
-  std::vector<double> damp_n, damp_t, slip;  ///< dashpots and Coulomb slip (with the turn terms)
-  std::vector<double> e_bb, e_bf;            ///< rupture E_c(S_max); energy of a bridge formed apart
-  std::vector<double> event;                 ///< 0, kFormed, kRuptured (or their sum)
-  bool wet = false;                          ///< written by wet passes (a dry one leaves event, e_bb zero)
-  void resize(std::size_t n_pairs, bool losses, bool e_bf);
+  static constexpr double kFormed = 1.0;    ///< a bridge formed in the pass
+  static constexpr double kRuptured = 2.0;  ///< a bridge ruptured in the pass
+  std::vector<double> e_bf;                 ///< energy of a bridge formed apart
+  std::vector<double> event;                ///< 0, kFormed, kRuptured (or their sum)
+  bool wet = false;                         ///< written by wet passes (a dry one leaves event zero)
+  void resize(std::size_t n_pairs, bool e_bf);
   std::size_t size() const { return event.size(); }
+  /// The rupture energy pair q's pass booked: its ec_smax if its bridge ruptured, else 0.
+  double e_bb(std::size_t q, const PairList& pl) const { return event[q] >= kRuptured ? pl.ec_smax[q] : 0.0; }
 };
-
-/// sum[q] += rec[q] for q < n: a record array of a pass added to per-pair sums (the
-/// arrays apart, no branch: vectorised). The shares and the profiles sum their pairs so.
-inline void add_record(double* __restrict sum, const double* __restrict rec, std::size_t n) {
-  for (std::size_t q = 0; q < n; ++q) sum[q] += rec[q];
-}
 
 /// Scratch space of the force pass, sized at rebuilds (no allocation in the step loop):
 /// the packed particle records, and the share of j of every pair whose j lies in a later

@@ -49,9 +49,10 @@ struct KernelArgs {
   double le_shift = 0, le_vx = 0, le_vy = 0;
   bool ledger = true;  ///< sum the losses (false only to measure their cost)
   // ForceParams::record_events: per pair, its bridge event (PairRecord::kFormed +
-  // PairRecord::kRuptured), and e_bf when bridges form apart; record_losses: also e_bb,
-  // e_bf and its dashpot and slip losses (the terms the ledger sums). Null when off.
-  double *rec_event = nullptr, *rec_e_bb = nullptr, *rec_e_bf = nullptr;
+  // PairRecord::kRuptured), and e_bf when bridges form apart; record_losses: the pair's
+  // own sums (PairList::own_*) to which the pass adds its dashpot and slip losses (the
+  // terms the ledger sums). Null when off.
+  double *rec_event = nullptr, *rec_e_bf = nullptr;
   double *rec_damp_n = nullptr, *rec_damp_t = nullptr, *rec_slip = nullptr;
   bool prefetch = false;  ///< prefetch pairs and j records ahead (large packs; contact/pair_loop.hpp)
 };

@@ -475,17 +475,18 @@ WETDEM_INLINE void finish_pairs(const KernelArgs& a, std::int32_t q, const Fetch
   L::store(ch.tq_j, q - ch.base, o.tq_j);
   // ForceParams::record_events / record_losses: only the loops compiled with Rec test for
   // them (pair_loop picks those when a record is asked for, and on sampling steps)
-  // (a dry pass has no bridge event: its event and e_bb records stay the zeros of resize)
+  // (a dry pass has no bridge event: its event record stays the zeros of resize). The
+  // losses are added to the pairs' own sums (PairList::own_*), in pair order as the
+  // ledger's terms; a rupture's E_c is the pair's ec_smax, which the consumers read.
   if (Rec && a.rec_event) {
     if constexpr (Capillary) {
       L::store(a.rec_event, q, simd::select(o.formed, T(1.0), T(0.0)) + simd::select(o.ruptured, T(2.0), T(0.0)));
       if (a.rec_e_bf) L::store(a.rec_e_bf, q, o.e_bf);
-      if (a.rec_damp_n) L::store(a.rec_e_bb, q, o.e_bb);
     }
     if (a.rec_damp_n) {
-      L::store(a.rec_damp_n, q, o.damp_n);
-      L::store(a.rec_damp_t, q, o.damp_t);
-      L::store(a.rec_slip, q, o.slip);
+      L::store(a.rec_damp_n, q, L::load(a.rec_damp_n, q) + o.damp_n);
+      L::store(a.rec_damp_t, q, L::load(a.rec_damp_t, q) + o.damp_t);
+      L::store(a.rec_slip, q, L::load(a.rec_slip, q) + o.slip);
     }
   }
   if (a.ledger) {

@@ -15,8 +15,8 @@ void LossShares::enable(std::size_t n_ids, PairList& pl) {
 
 void LossShares::reset(PairList& pl) {
   std::fill(flushed.begin(), flushed.end(), 0.0);
-  pl.own_losses = on;
-  for (auto* v : own_loss_arrays(pl)) v->assign(on ? pl.size() : 0, 0.0);
+  ended_.clear();
+  for (auto* v : own_loss_arrays(pl)) v->assign(pl.own_losses ? pl.size() : 0, 0.0);
 }
 
 void LossShares::flush(std::size_t q, double e_bb, const Particles& p, PairList& pl) {
@@ -39,19 +39,15 @@ void LossShares::mark(const PairList& pl) {
   start_flags.assign(pl.flags.begin(), pl.flags.end());
 }
 
-void LossShares::add(const PairRecord& rec, const Particles& p, PairList& pl) {
-  const std::size_t np = pl.size();
-  const double *ln = rec.damp_n.data(), *lt = rec.damp_t.data(), *ls = rec.slip.data(), *lb = rec.e_bb.data();
-  double *on_ = pl.own_damp_n.data(), *ot = pl.own_damp_t.data(), *os = pl.own_slip.data();
-  // every pair's losses of the pass into its own sums
-  add_record(on_, ln, np);
-  add_record(ot, lt, np);
-  add_record(os, ls, np);
+void LossShares::find_ended(const PairList& pl) {
   // a pair that interacted at the pass's start (mark) and interacts no more hands its own
   // sums and its rupture energy to its particles. One that interacted at neither has no
   // loss in the pass: the dashpots and slip act in contact, a rupture ends a bridge. The
   // pairs are scanned in blocks, a byte test per pair; the rare block with an end is
   // walked again pair by pair, in pair order.
+  ended_.clear();
+  const std::size_t np = pl.size();
+  if (start_flags.size() != np) return;  // no marked pass
   constexpr std::uint8_t live = pairflag::contact | pairflag::bridge;
   constexpr std::size_t kBlock = 64;
   const std::uint8_t *f0 = start_flags.data(), *f1 = pl.flags.data();
@@ -62,13 +58,22 @@ void LossShares::add(const PairRecord& rec, const Particles& p, PairList& pl) {
     if (!ended) [[likely]]
       continue;
     for (std::size_t q = b; q < e; ++q)
-      if ((f0[q] & live) && !(f1[q] & live)) flush(q, lb[q], p, pl);
+      if ((f0[q] & live) && !(f1[q] & live)) ended_.push_back(static_cast<std::int32_t>(q));
   }
+}
+
+void LossShares::hand_out(const PairRecord& rec, const Particles& p, PairList& pl) {
+  const bool events = rec.size() == pl.size();
+  for (const std::int32_t q : ended_) {
+    const auto k = static_cast<std::size_t>(q);
+    flush(k, events ? rec.e_bb(k, pl) : 0.0, p, pl);
+  }
+  ended_.clear();
 }
 
 std::vector<double> LossShares::share_now(const Particles& p, const PairList& pl) const {
   std::vector<double> s = flushed;
-  if (!pl.own_losses) return s;
+  if (!on || !pl.own_losses) return s;
   for (std::size_t q = 0; q < pl.size(); ++q) {
     const double h[kOwnChannels] = {0.5 * pl.own_damp_n[q], 0.5 * pl.own_damp_t[q], 0.5 * pl.own_slip[q]};
     for (const std::int32_t k : {pl.i[q], pl.j[q]}) {

@@ -59,12 +59,12 @@ void Profiles::begin_cycle(const Particles& p, const Domain& dom) {
     for (auto* v : {&s.m_dn, &s.m_dt, &s.m_sl, &s.m_bb, &s.m_rup, &s.m_area, &s.m_mass, &s.m_mvx, &s.m_mvy})
       v->assign(static_cast<std::size_t>(s.nx) * nb, 0.0);
   }
-  // the pairs' sums (deposited at the last cycle's end: zeros) stay, sized to the list
-  s.pend_dn = std::move(st_.pend_dn);
-  s.pend_dt = std::move(st_.pend_dt);
-  s.pend_sl = std::move(st_.pend_sl);
-  s.pend_bb = std::move(st_.pend_bb);
-  s.pend_rup = std::move(st_.pend_rup);
+  // the pairs' deposited marks stay (with what is pending: the passes of the last cycle
+  // were deposited at its end, and passes outside cycles are dropped before the next pass)
+  s.dep_dn = std::move(st_.dep_dn);
+  s.dep_dt = std::move(st_.dep_dt);
+  s.dep_sl = std::move(st_.dep_sl);
+  s.stale = st_.stale;
   st_ = std::move(s);
 }
 
@@ -72,83 +72,119 @@ void Profiles::weights(double y, std::vector<std::pair<std::int32_t, double>>& o
   kern_.weights(y_axis(), y, out);
 }
 
-void Profiles::add_losses(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec,
-                          std::int64_t ruptured, int alpha_slot) {
-  if (rec.damp_n.size() != pl.size()) return;  // nothing recorded (no pass since the last rebuild)
+void Profiles::sync(const PairList& pl) {
   State& s = st_;
-  if (s.pend_any && alpha_slot != s.pend_slot) deposit(p, pl, dom);  // the sums of the last α slot first
-  const std::size_t np = pl.size();
-  if (s.pend_dn.size() != np)  // a new list (the old one's sums were deposited before the rebuild)
-    for (auto* v : {&s.pend_dn, &s.pend_dt, &s.pend_sl, &s.pend_bb, &s.pend_rup}) v->assign(np, 0.0);
-  // each pair's losses of the pass into its sums
-  add_record(s.pend_dn.data(), rec.damp_n.data(), np);
-  add_record(s.pend_dt.data(), rec.damp_t.data(), np);
-  add_record(s.pend_sl.data(), rec.slip.data(), np);
-  if (ruptured > 0) {  // most passes rupture no bridge: their e_bb and ruptures are zero
-    add_record(s.pend_bb.data(), rec.e_bb.data(), np);
-    double* __restrict rup = s.pend_rup.data();
-    const double* __restrict ev = rec.event.data();
-    for (std::size_t q = 0; q < np; ++q) rup[q] += ev[q] >= PairRecord::kRuptured ? 1.0 : 0.0;
+  if (pl.own_damp_n.size() != pl.size()) {  // the pass keeps no own sums: nothing to deposit
+    for (auto* v : {&s.dep_dn, &s.dep_dt, &s.dep_sl}) v->clear();
+    return;
   }
+  s.dep_dn = pl.own_damp_n;
+  s.dep_dt = pl.own_damp_t;
+  s.dep_sl = pl.own_slip;
+  s.pend_any = false;
+  s.stale = false;
+}
+
+void Profiles::before_pass(const Particles& p, const PairList& pl, const Domain& dom, bool counting, int alpha_slot) {
+  State& s = st_;
+  if (!counting) {
+    s.stale = true;
+    return;
+  }
+  if (s.stale || s.dep_dn.size() != pl.size()) sync(pl);             // the passes outside cycles are dropped
+  if (s.pend_any && alpha_slot != s.pend_slot) deposit(p, pl, dom);  // the sums of the last α slot first
   s.pend_slot = alpha_slot;
+}
+
+void Profiles::after_pass(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec,
+                          std::int64_t ruptured, bool counting, const std::vector<std::int32_t>* ended) {
+  State& s = st_;
+  if (!counting) {
+    if (ended && s.dep_dn.size() == pl.size())  // their own sums go to zero: so does their mark
+      for (const std::int32_t q : *ended) s.dep_dn[q] = s.dep_dt[q] = s.dep_sl[q] = 0.0;
+    return;
+  }
   s.pend_any = true;
+  if (s.dep_dn.size() != pl.size()) return;  // no own sums
+  // most passes rupture no bridge; one that does books each at the pair, where it happens
+  if (ruptured > 0 && rec.size() == pl.size())
+    for (std::size_t q = 0; q < pl.size(); ++q)
+      if (rec.event[q] >= PairRecord::kRuptured) deposit_pair(p, pl, dom, q, 0.0, 0.0, 0.0, rec.e_bb(q, pl), 1.0);
+  if (!ended) return;
+  for (const std::int32_t qi : *ended) {
+    const auto q = static_cast<std::size_t>(qi);
+    const double dn = pl.own_damp_n[q] - s.dep_dn[q], dt = pl.own_damp_t[q] - s.dep_dt[q],
+                 sl = pl.own_slip[q] - s.dep_sl[q];
+    s.dep_dn[q] = s.dep_dt[q] = s.dep_sl[q] = 0.0;  // the shares zero the own sums next
+    if (dn != 0 || dt != 0 || sl != 0) deposit_pair(p, pl, dom, q, dn, dt, sl, 0.0, 0.0);
+  }
 }
 
 void Profiles::deposit(const Particles& p, const PairList& pl, const Domain& dom) {
   State& s = st_;
   if (!s.pend_any) return;
   s.pend_any = false;
-  if (s.pend_dn.size() != pl.size() || s.fine.empty()) return;  // not the list of the sums, or no cycle: nothing
+  if (s.dep_dn.size() != pl.size() || pl.own_damp_n.size() != pl.size()) return;  // not the list of the marks
+  const double *on = pl.own_damp_n.data(), *ot = pl.own_damp_t.data(), *os = pl.own_slip.data();
+  for (std::size_t q = 0; q < pl.size(); ++q) {
+    const double dn = on[q] - s.dep_dn[q], dt = ot[q] - s.dep_dt[q], sl = os[q] - s.dep_sl[q];
+    if (dn == 0 && dt == 0 && sl == 0) continue;
+    s.dep_dn[q] = on[q];
+    s.dep_dt[q] = ot[q];
+    s.dep_sl[q] = os[q];
+    deposit_pair(p, pl, dom, q, dn, dt, sl, 0.0, 0.0);
+  }
+}
+
+void Profiles::deposit_pair(const Particles& p, const PairList& pl, const Domain& dom, std::size_t q, double dn,
+                            double dt, double sl, double bb, double nr) {
+  State& s = st_;
+  if (s.fine.empty()) return;  // no cycle
   const KernelAxis ay = y_axis(), ax = x_axis();
   const std::size_t nb = static_cast<std::size_t>(par_.bins), nx = static_cast<std::size_t>(s.nx);
   const bool alpha = s.pend_slot >= 0 && !s.a_dn.empty(), map = !s.m_dn.empty();
   const std::size_t a0 = alpha ? static_cast<std::size_t>(s.pend_slot) * nb : 0;
-  for (std::size_t q = 0; q < pl.size(); ++q) {
-    const double dn = s.pend_dn[q], dt = s.pend_dt[q], sl = s.pend_sl[q], bb = s.pend_bb[q], nr = s.pend_rup[q];
-    if (dn == 0 && dt == 0 && sl == 0 && bb == 0 && nr == 0) continue;
-    s.pend_dn[q] = s.pend_dt[q] = s.pend_sl[q] = s.pend_bb[q] = s.pend_rup[q] = 0.0;
-    const auto i = static_cast<std::size_t>(pl.i[q]), j = static_cast<std::size_t>(pl.j[q]);
-    double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
-    dom.min_image(dx, dy);
-    const double r = std::sqrt(dx * dx + dy * dy);
-    const double ri = 0.5 * p.d[i], rj = 0.5 * p.d[j];
-    // from i towards j (−(dx, dy)/r) by r_i + (r − r_i − r_j)/2
-    const double yc = r > 0 ? p.y[i] - dy / r * (ri + 0.5 * (r - ri - rj)) : p.y[i];
-    double* fc = s.fine.data() + fine_cell(yc);
-    const std::size_t nf = s.fine_cells;
-    fc[kFineDn * nf] += dn;
-    fc[kFineDt * nf] += dt;
-    fc[kFineSl * nf] += sl;
-    fc[kFineBb * nf] += bb;
-    fc[kFineRup * nf] += nr;
-    if (!alpha && !map) continue;
-    std::size_t nw = 0;
-    const BinWeight* wt = ty_.lookup(kern_, ay, yc, nw);
-    if (alpha)
-      for (std::size_t e = 0; e < nw; ++e) {
-        const auto k = a0 + static_cast<std::size_t>(wt[e].first);
-        const double w = wt[e].second;
-        s.a_dn[k] += w * dn;
-        s.a_dt[k] += w * dt;
-        s.a_sl[k] += w * sl;
-        s.a_bb[k] += w * bb;
-        s.a_rup[k] += w * nr;
-      }
-    if (!map) continue;
-    const double xc = r > 0 ? p.x[i] - dx / r * (ri + 0.5 * (r - ri - rj)) : p.x[i];
-    std::size_t mx = 0;
-    const BinWeight* wx = tx_.lookup(kern_, ax, xc, mx);
-    for (std::size_t e = 0; e < nw; ++e)
-      for (std::size_t f = 0; f < mx; ++f) {
-        const std::size_t c = static_cast<std::size_t>(wt[e].first) * nx + static_cast<std::size_t>(wx[f].first);
-        const double w = wt[e].second * wx[f].second;
-        s.m_dn[c] += w * dn;
-        s.m_dt[c] += w * dt;
-        s.m_sl[c] += w * sl;
-        s.m_bb[c] += w * bb;
-        s.m_rup[c] += w * nr;
-      }
-  }
+  const auto i = static_cast<std::size_t>(pl.i[q]), j = static_cast<std::size_t>(pl.j[q]);
+  double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+  dom.min_image(dx, dy);
+  const double r = std::sqrt(dx * dx + dy * dy);
+  const double ri = 0.5 * p.d[i], rj = 0.5 * p.d[j];
+  // from i towards j (−(dx, dy)/r) by r_i + (r − r_i − r_j)/2
+  const double yc = r > 0 ? p.y[i] - dy / r * (ri + 0.5 * (r - ri - rj)) : p.y[i];
+  double* fc = s.fine.data() + fine_cell(yc);
+  const std::size_t nf = s.fine_cells;
+  fc[kFineDn * nf] += dn;
+  fc[kFineDt * nf] += dt;
+  fc[kFineSl * nf] += sl;
+  fc[kFineBb * nf] += bb;
+  fc[kFineRup * nf] += nr;
+  if (!alpha && !map) return;
+  std::size_t nw = 0;
+  const BinWeight* wt = ty_.lookup(kern_, ay, yc, nw);
+  if (alpha)
+    for (std::size_t e = 0; e < nw; ++e) {
+      const auto k = a0 + static_cast<std::size_t>(wt[e].first);
+      const double w = wt[e].second;
+      s.a_dn[k] += w * dn;
+      s.a_dt[k] += w * dt;
+      s.a_sl[k] += w * sl;
+      s.a_bb[k] += w * bb;
+      s.a_rup[k] += w * nr;
+    }
+  if (!map) return;
+  const double xc = r > 0 ? p.x[i] - dx / r * (ri + 0.5 * (r - ri - rj)) : p.x[i];
+  std::size_t mx = 0;
+  const BinWeight* wx = tx_.lookup(kern_, ax, xc, mx);
+  for (std::size_t e = 0; e < nw; ++e)
+    for (std::size_t f = 0; f < mx; ++f) {
+      const std::size_t c = static_cast<std::size_t>(wt[e].first) * nx + static_cast<std::size_t>(wx[f].first);
+      const double w = wt[e].second * wx[f].second;
+      s.m_dn[c] += w * dn;
+      s.m_dt[c] += w * dt;
+      s.m_sl[c] += w * sl;
+      s.m_bb[c] += w * bb;
+      s.m_rup[c] += w * nr;
+    }
 }
 
 void Profiles::add_sample(const Particles& p, const std::vector<contact::ContactRecord>& contacts) {

@@ -13,12 +13,15 @@
 // state between cycle boundaries (checkpointed).
 //
 // What keeps it cheap (output.profiles costs at most some 15 % of a step):
-// - the losses are not spread pair by pair every step: each listed pair sums its losses of
-//   the passes (State::pend_*, one vectorised add per channel per step), and the sums are
-//   deposited at the pair's contact point of the moment (deposit) before the pair list
-//   changes (every neighbour rebuild), when the α slot changes and when the cycle ends.
-//   Between rebuilds no particle moves more than half the Verlet skin, so a deposit lies
-//   within one skin (0.3 d̄ by default) of where each of its losses happened;
+// - the losses are not spread pair by pair every step: the force pass adds each pair's
+//   losses to the pair's own sums (PairList::own_*, ForceParams::record_losses), and what
+//   those sums gained since the pair's last deposit (own − State::dep_*) is deposited at
+//   its contact point of the moment (deposit) before the pair list changes (every
+//   neighbour rebuild), when the α slot changes and when the cycle ends; a pair whose own
+//   sums the shares are about to hand out (output.dissipation) is deposited then. Between
+//   rebuilds no particle moves more than half the Verlet skin, so a deposit lies within
+//   one skin (0.3 d̄ by default) of where each of its losses happened. A rupture is
+//   deposited in the pass that books it, where it happens;
 // - a deposit or a sample adds to the fine cells of the height (State::fine: at most
 //   0.1 d̄ and 1/8 of a bin wide), and the kernel spreads each fine cell, as a deposit at
 //   its centre, into the bins once, at the cycle's end (spread). The maps and α rows are
@@ -91,16 +94,24 @@ class Profiles {
   explicit Profiles(const ProfileParams& p = {});
   /// A cycle begins: fix the bins from the particles and the domain now, clear the sums.
   void begin_cycle(const Particles& p, const Domain& dom);
-  /// The losses of the last force pass, into each pair's sums, to be deposited at its contact
-  /// point (on the line of centres, halfway across the gap or overlap; minimum image), in
-  /// pair order; with profiles.alpha also into the α slot `alpha_slot` (branch × alpha_bins
-  /// + α bin; < 0: none). A change of slot deposits the sums of the last one first.
-  /// `ruptured`: the pass's number of ruptures (StepTotals::ruptured).
-  void add_losses(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec,
-                  std::int64_t ruptured, int alpha_slot = -1);
-  /// Spread the pairs' summed losses (add_losses) at their contact points now and clear the
-  /// sums: before `pl` changes, and before the rows of a cycle are read.
+  /// Before a force pass (after any rebuild) whose losses go to α slot `alpha_slot`
+  /// (profiles.alpha: branch × alpha_bins + α bin; < 0: none), if `counting` (the pass is
+  /// in a cycle or window); with another slot than the pending sums', those are deposited
+  /// first. After passes that did not count, their losses are dropped: nothing is pending.
+  void before_pass(const Particles& p, const PairList& pl, const Domain& dom, bool counting, int alpha_slot);
+  /// After that pass (its losses added to the pairs' own sums): its ruptures deposited where
+  /// they happen (`rec`: the pass's events; `ruptured`: StepTotals::ruptured), and the
+  /// pending sums of the pairs in `ended` (pairs whose own sums are handed out and zeroed
+  /// next: LossShares::ended) deposited now.
+  void after_pass(const Particles& p, const PairList& pl, const Domain& dom, const PairRecord& rec,
+                  std::int64_t ruptured, bool counting, const std::vector<std::int32_t>* ended);
+  /// What the pairs' own sums gained since their last deposit, deposited at their contact
+  /// points now (on the line of centres, halfway across the gap or overlap; minimum image),
+  /// in pair order: before `pl` changes, and before the rows of a cycle are read.
   void deposit(const Particles& p, const PairList& pl, const Domain& dom);
+  /// The pairs' own sums as they are now count as deposited (a new list, or own sums the
+  /// shares changed outside a pass): nothing is pending.
+  void sync(const PairList& pl);
   /// The fine cells into the bins (and cleared): after the last deposit of a cycle, before
   /// its rows are read.
   void spread();
@@ -141,11 +152,14 @@ class Profiles {
     bool periodic_x = false;
     std::int64_t nx = 0;
     std::vector<double> m_dn, m_dt, m_sl, m_bb, m_rup, m_area, m_mass, m_mvx, m_mvy;
-    // each listed pair's losses (and ruptures) not yet deposited, indexed like the pair
-    // list, all of α slot pend_slot; pend_any: something was added since the last deposit
-    std::vector<double> pend_dn, pend_dt, pend_sl, pend_bb, pend_rup;
+    // each listed pair's own sums (PairList::own_*) at its last deposit, indexed like the
+    // pair list: what they gained since is pending, all of α slot pend_slot; pend_any: a
+    // pass counted since the last deposit; stale: the last pass did not count (its losses
+    // are dropped before the next that does)
+    std::vector<double> dep_dn, dep_dt, dep_sl;
     std::int64_t pend_slot = -1;
     bool pend_any = false;
+    bool stale = false;
     // the fine cells of the height [field × fine_cells + cell], field as kFine*: what the
     // cycle's deposits and samples added since the last spread
     std::size_t fine_cells = 0;
@@ -158,6 +172,11 @@ class Profiles {
   State& state() { return st_; }
   const State& state() const { return st_; }
   const ProfileParams& params() const { return par_; }
+
+  /// Losses (and ruptures) deposited at pair q's contact point now, into the cycle's fine
+  /// cells and, with profiles.alpha or profiles.map, into α slot pend_slot's rows and the map.
+  void deposit_pair(const Particles& p, const PairList& pl, const Domain& dom, std::size_t q, double dn, double dt,
+                    double sl, double bb, double nr);
 
  private:
   void add_map_sample(const Particles& p);

@@ -159,30 +159,67 @@ void profile_map_fields(A& a, S& s) {
   a.field("mvy", s.m_mvy);
 }
 
-/// The pairs' losses not yet deposited (a section of its own after profiles_map), indexed
-/// like the checkpoint's pair list.
-template <class A, class S>
-void profile_pending_fields(A& a, S& s) {
-  a.field("slot", s.pend_slot);
-  a.field("any", s.pend_any);
-  a.field("e_damp_n", s.pend_dn);
-  a.field("e_damp_t", s.pend_dt);
-  a.field("e_slip", s.pend_sl);
-  a.field("e_bb", s.pend_bb);
-  a.field("n_ruptured", s.pend_rup);
+/// The pairs' own sums at their last deposit (a section of its own after profiles_map),
+/// indexed like the checkpoint's pair list, and the own sums themselves (PairList::own_*:
+/// without output.dissipation nothing else keeps them).
+void save_profile_deposited(io::FieldWriter& w, const Profiles::State& s, const PairList& pl) {
+  w.section("profiles_deposited");
+  w.field("slot", s.pend_slot);
+  w.field("any", s.pend_any);
+  w.field("stale", s.stale);
+  w.field("dep_e_damp_n", s.dep_dn);
+  w.field("dep_e_damp_t", s.dep_dt);
+  w.field("dep_e_slip", s.dep_sl);
+  w.field("own_e_damp_n", pl.own_damp_n);
+  w.field("own_e_damp_t", pl.own_damp_t);
+  w.field("own_e_slip", pl.own_slip);
 }
 
-/// The fine cells of the profiles (a section of its own after profiles_pending).
+/// What a checkpoint says of the pairs' pending profile sums: its own sums (profiles_deposited),
+/// or the sums of the earlier layout (profiles_pending: each pair's losses not yet deposited).
+struct ProfilePairSums {
+  bool present = false, legacy = false;
+  std::array<std::vector<double>, 3> own;   ///< profiles_deposited: PairList::own_*
+  std::vector<double> dn, dt, sl, bb, rup;  ///< profiles_pending
+};
+
+void load_profile_pairs(io::FieldReader& r, Profiles::State& s, ProfilePairSums& ps) {
+  if (r.next_is("profiles_deposited")) {
+    r.section("profiles_deposited");
+    ps.present = true;
+    r.field("slot", s.pend_slot);
+    r.field("any", s.pend_any);
+    r.field("stale", s.stale);
+    r.field("dep_e_damp_n", s.dep_dn);
+    r.field("dep_e_damp_t", s.dep_dt);
+    r.field("dep_e_slip", s.dep_sl);
+    r.field("own_e_damp_n", ps.own[0]);
+    r.field("own_e_damp_t", ps.own[1]);
+    r.field("own_e_slip", ps.own[2]);
+  } else if (r.next_is("profiles_pending")) {
+    r.section("profiles_pending");
+    ps.present = ps.legacy = true;
+    r.field("slot", s.pend_slot);
+    r.field("any", s.pend_any);
+    r.field("e_damp_n", ps.dn);
+    r.field("e_damp_t", ps.dt);
+    r.field("e_slip", ps.sl);
+    r.field("e_bb", ps.bb);
+    r.field("n_ruptured", ps.rup);
+  }
+}
+
+/// The fine cells of the profiles (a section of its own after profiles_deposited).
 template <class A, class S>
 void profile_fine_fields(A& a, S& s) {
   a.field("cells", s.fine_cells);
   a.field("sums", s.fine);
 }
 
-/// The α-bin, map and pending sections, written only when on and in use (a checkpoint
-/// without them is the one of before).
+/// The α-bin, map, pair-sum and fine sections, written only when on and in use (a
+/// checkpoint without them is the one of before).
 template <class S>
-void save_profile_extras(io::FieldWriter& w, S& s) {
+void save_profile_extras(io::FieldWriter& w, S& s, const PairList& pl) {
   if (!s.a_dn.empty()) {
     w.section("profiles_alpha");
     profile_alpha_fields(w, s);
@@ -191,10 +228,7 @@ void save_profile_extras(io::FieldWriter& w, S& s) {
     w.section("profiles_map");
     profile_map_fields(w, s);
   }
-  if (!s.pend_dn.empty()) {
-    w.section("profiles_pending");
-    profile_pending_fields(w, s);
-  }
+  if (!s.dep_dn.empty()) save_profile_deposited(w, s, pl);
   if (!s.fine.empty()) {
     w.section("profiles_fine");
     profile_fine_fields(w, s);
@@ -203,7 +237,7 @@ void save_profile_extras(io::FieldWriter& w, S& s) {
 
 /// The sections of save_profile_extras, where present, checked against the run's keys.
 template <class S>
-void load_profile_extras(io::FieldReader& r, S& s, const ProfileParams& par, bool check) {
+void load_profile_extras(io::FieldReader& r, S& s, ProfilePairSums& ps, const ProfileParams& par, bool check) {
   if (r.next_is("profiles_alpha")) {
     r.section("profiles_alpha");
     profile_alpha_fields(r, s);
@@ -212,10 +246,7 @@ void load_profile_extras(io::FieldReader& r, S& s, const ProfileParams& par, boo
     r.section("profiles_map");
     profile_map_fields(r, s);
   }
-  if (r.next_is("profiles_pending")) {
-    r.section("profiles_pending");
-    profile_pending_fields(r, s);
-  }
+  load_profile_pairs(r, s, ps);
   if (r.next_is("profiles_fine")) {
     r.section("profiles_fine");
     profile_fine_fields(r, s);
@@ -352,7 +383,7 @@ struct CheckpointIO {
     if (s.prof_) {  // only with output.profiles: the checkpoint of a run without it is unchanged
       w.section("profiles");
       profile_fields(w, s.prof_->state());
-      save_profile_extras(w, s.prof_->state());
+      save_profile_extras(w, s.prof_->state(), s.pl_);
     }
     if (s.shares_.on) save_shares(w, s.shares_, s.pl_);
   }
@@ -499,11 +530,12 @@ struct CheckpointIO {
     r.field("pairs", ev_keys);
     r.field("births", ev_births);
     Profiles::State prof;
+    ProfilePairSums prof_pairs;
     const bool has_prof = r.next_is("profiles");
     if (has_prof) {
       r.section("profiles");
       profile_fields(r, prof);
-      load_profile_extras(r, prof, s.prof_ ? s.prof_->params() : ProfileParams{}, !new_run && s.prof_);
+      load_profile_extras(r, prof, prof_pairs, s.prof_ ? s.prof_->params() : ProfileParams{}, !new_run && s.prof_);
     }
     if (!new_run && has_prof != s.prof_.has_value())
       throw InputError(
@@ -527,9 +559,16 @@ struct CheckpointIO {
                       "it belongs to another run",
                       has_shares, s.shares_.on));
     if (r.raw().left() != 0) throw InputError("checkpoint: unexpected data after the state (corrupted)");
-    for (const auto* v : {&prof.pend_dn, &prof.pend_dt, &prof.pend_sl, &prof.pend_bb, &prof.pend_rup})
+    for (const auto* v :
+         {&prof.dep_dn, &prof.dep_dt, &prof.dep_sl, &prof_pairs.own[0], &prof_pairs.own[1], &prof_pairs.own[2],
+          &prof_pairs.dn, &prof_pairs.dt, &prof_pairs.sl, &prof_pairs.bb, &prof_pairs.rup})
       if (!v->empty() && v->size() != l.size())
         throw InputError("checkpoint: the profiles' pending pair sums do not match its pair list (corrupted)");
+    if (prof_pairs.present && !prof_pairs.legacy &&
+        (prof.dep_dn.size() != prof.dep_dt.size() || prof.dep_dn.size() != prof.dep_sl.size() ||
+         prof_pairs.own[0].size() != l.size() || prof_pairs.own[1].size() != l.size() ||
+         prof_pairs.own[2].size() != l.size()))
+      throw InputError("checkpoint: the profiles' pending pair sums do not match its pair list (corrupted)");
     if (rx.size() != n || ry.size() != n || d2.x0.size() != d2.y0.size() || ev_keys.size() != ev_births.size())
       throw InputError("checkpoint: inconsistent array sizes (corrupted)");
     if (step < 0 || last_sample_step < 0 || last_sample_step > step)
@@ -539,6 +578,8 @@ struct CheckpointIO {
     if (new_run) {
       s.p_ = std::move(p);
       s.pl_ = std::move(l);
+      s.pl_.own_losses = s.shares_.on || s.prof_.has_value();  // this run's own sums (zero: a new run)
+      for (auto* v : own_loss_arrays(s.pl_)) v->assign(s.pl_.own_losses ? s.pl_.size() : 0, 0.0);
       s.nb_.set_reference(std::move(rx), std::move(ry));
       s.scen_ = std::move(scen);
       s.dom_ = s.scen_->domain();
@@ -569,8 +610,42 @@ struct CheckpointIO {
       const auto dst = own_loss_arrays(s.pl_);
       for (std::size_t c = 0; c < LossShares::kOwnChannels; ++c) *dst[c] = std::move(own[c]);
     }
-    if (s.prof_) s.prof_->state() = std::move(prof);
+    if (s.prof_) commit_profile_pairs(s, std::move(prof), std::move(prof_pairs), has_shares);
     s.scratch_.resize(s.pl_);
+  }
+
+  /// The profiles' state, with their pair sums: the own sums of the profiles' section where
+  /// the shares' section has none; a checkpoint of the earlier layout (each pair's pending
+  /// losses) read as own sums that far above their marks, its ruptures deposited now.
+  static void commit_profile_pairs(Simulation& s, Profiles::State prof, ProfilePairSums ps, bool has_shares) {
+    PairList& pl = s.pl_;
+    const std::size_t np = pl.size();
+    pl.own_losses = true;
+    const auto own = own_loss_arrays(pl);
+    if (!ps.legacy) {
+      if (!has_shares)
+        for (std::size_t c = 0; c < 3; ++c) *own[c] = ps.present ? std::move(ps.own[c]) : std::vector<double>(np, 0.0);
+      if (!ps.present) {  // none: nothing was pending
+        prof.dep_dn = pl.own_damp_n;
+        prof.dep_dt = pl.own_damp_t;
+        prof.dep_sl = pl.own_slip;
+      }
+      s.prof_->state() = std::move(prof);
+      return;
+    }
+    const std::vector<double>* pend[3] = {&ps.dn, &ps.dt, &ps.sl};
+    std::vector<double>* dep[3] = {&prof.dep_dn, &prof.dep_dt, &prof.dep_sl};
+    for (std::size_t c = 0; c < 3; ++c) {
+      if (!has_shares) own[c]->assign(np, 0.0);
+      const std::vector<double>& pc = *pend[c];
+      dep[c]->resize(np);
+      for (std::size_t q = 0; q < np; ++q) (*dep[c])[q] = (*own[c])[q] - (pc.empty() ? 0.0 : pc[q]);
+    }
+    s.prof_->state() = std::move(prof);
+    for (std::size_t q = 0; q < np; ++q) {
+      const double bb = ps.bb.empty() ? 0.0 : ps.bb[q], nr = ps.rup.empty() ? 0.0 : ps.rup[q];
+      if (bb != 0.0 || nr != 0.0) s.prof_->deposit_pair(s.p_, pl, s.dom_, q, 0.0, 0.0, 0.0, bb, nr);
+    }
   }
 };
 

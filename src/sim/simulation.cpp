@@ -161,7 +161,8 @@ void Simulation::setup_profiles() {
     par.alpha_max = clk->amplitude();
   }
   prof_.emplace(par);
-  fp_.record_losses = true;                // each pair's losses, deposited where they happened
+  fp_.record_losses = true;  // each pair's losses into its own sums, deposited where they happened
+  pl_.own_losses = true;
   if (!clk) prof_->begin_cycle(p_, dom_);  // the first window
 }
 
@@ -176,15 +177,18 @@ void Simulation::end_profiles(StepEvents& ev, std::int64_t n, Phase phase) {
   }
 }
 
-void Simulation::profile_losses(const StepTotals& tot, int alpha_slot) {
-  prof_->add_losses(p_, pl_, dom_, scratch_.rec, tot.ruptured, alpha_slot);
-  // the pairs' sums wait for the next rebuild, within skin of where they were lost; a skin
-  // wider than d̄ would place them farther: then every step
-  if (cfg_.skin > 1.0) prof_->deposit(p_, pl_, dom_);
+bool Simulation::profile_counts() const {
+  const CycleClock* clk = clock();
+  return !clk || stats_.active();
 }
 
-void Simulation::profile_window(StepEvents& ev, const StepTotals& tot) {
-  profile_losses(tot, -1);  // the pass's losses, which the ledger booked
+int Simulation::profile_slot(std::int64_t step) const {
+  const CycleClock* clk = clock();
+  if (!cfg_.profiles_alpha || !clk) return -1;
+  return (clk->rising_at(step) ? 0 : 1) * static_cast<int>(cfg_.alpha_bins) + stats_.bin_of(clk->alpha_at(step));
+}
+
+void Simulation::profile_window(StepEvents& ev) {
   if (step_ % cfg_.profiles_sample_every == 0) prof_->add_sample(p_, contact::contact_table(p_, pl_, dom_, fp_));
   if (step_ % cfg_.profiles_every != 0) return;
   end_profiles(ev, step_ / cfg_.profiles_every, scen_->phase());
@@ -197,11 +201,15 @@ void Simulation::rebuild() {
   nb_.build(p_, dom_, bs_.reach, pl_, perm_, threads_);
   contact::setup_bridges(p_, bs_, pl_);
   scratch_.resize(pl_);
+  if (prof_) prof_->sync(pl_);  // the new list's own sums (carried) are deposited
 }
 
 void Simulation::initial_forces() {
-  // F(0) for the first half kick; bridges of pairs touching at t = 0 form here.
-  const StepTotals t = force_pass(p_, pl_, dom_, fp_, scratch_, false, threads_);
+  // F(0) for the first half kick; bridges of pairs touching at t = 0 form here. The ledger
+  // books no loss of this pass: nor do the pairs' own sums.
+  ForceParams fp = fp_;
+  fp.record_losses = false;
+  const StepTotals t = force_pass(p_, pl_, dom_, fp, scratch_, false, threads_);
   ledger_.formed += t.formed;
   collect_events(step_, false);  // the ledger books no e_bf here: the start's stored energy holds it
   (void)scen_->ledger(p_, dom_, t, true);
@@ -221,6 +229,7 @@ void Simulation::state_changed() {
   initial_forces();
   pl_.xi = xi;
   if (shares_.on) shares_.settle(p_, pl_);  // pairs the new state parted keep their losses
+  if (prof_) prof_->sync(pl_);              // and the profiles had them at the rebuild
 }
 
 bool Simulation::want_sample(std::int64_t step) const {
@@ -331,6 +340,12 @@ StepEvents Simulation::step() {
   }
   const bool sample = want_sample(n + 1);
   StepTotals tot;
+  const bool counts = prof_ && profile_counts();
+  const int slot = prof_ ? profile_slot(n + 1) : -1;
+  if (prof_) {
+    StageScope sc(timers_, Stage::diagnostics);
+    prof_->before_pass(p_, pl_, dom_, counts, slot);
+  }
   {
     StageScope sc(timers_, Stage::force);
     if (shares_.on) shares_.mark(pl_);
@@ -347,7 +362,14 @@ StepEvents Simulation::step() {
     StageScope sc(timers_, Stage::ledger);
     ew = scen_->ledger(p_, dom_, tot, false);
     ledger_.add(tot, ew);
-    if (shares_.on) shares_.add(scratch_.rec, p_, pl_);
+    if (shares_.on) shares_.find_ended(pl_);
+    if (prof_) {
+      // the pass's ruptures, and the pairs whose own sums the shares hand out, deposited
+      // now; a skin wider than d̄ would place the others farther than that: then every step
+      prof_->after_pass(p_, pl_, dom_, scratch_.rec, tot.ruptured, counts, shares_.on ? &shares_.ended() : nullptr);
+      if (cfg_.skin > 1.0) prof_->deposit(p_, pl_, dom_);
+    }
+    if (shares_.on) shares_.hand_out(scratch_.rec, p_, pl_);
   }
   last_tot_ = tot;
   step_ = n + 1;
@@ -364,16 +386,11 @@ void Simulation::diagnostics(StepEvents& ev, const StepTotals& tot, double ew, b
   const bool cycling = clk && stats_.active();
   if (cycling) {
     stats_.add_step(tot, ew, clk->alpha_at(step_), clk->rising_at(step_));
-    // the same pass's losses, pair by pair (profiles.alpha: into the step's α bin too)
-    if (prof_)
-      profile_losses(tot, cfg_.profiles_alpha ? (clk->rising_at(step_) ? 0 : 1) * static_cast<int>(cfg_.alpha_bins) +
-                                                    stats_.bin_of(clk->alpha_at(step_))
-                                              : -1);
   }
   // the profiles' samples, at their own interval (a sample's kernel sums cost several steps)
   if (prof_ && cycling && step_ % cfg_.profiles_sample_every == 0)
     prof_->add_sample(p_, contact::contact_table(p_, pl_, dom_, fp_));
-  if (prof_ && !clk) profile_window(ev, tot);
+  if (prof_ && !clk) profile_window(ev);
   if (sample) {
     ev.sampled = true;
     ev.sample = make_sample(tot);

@@ -129,10 +129,11 @@ class Simulation {
   /// output.events: the bridge events of the last force pass (the last step, or the
   /// initial pass at the start), with the births of the live bridges.
   const BridgeEventLog& bridge_events() const { return events_; }
-  /// Each listed pair's event and losses in the last force pass (ForceParams::record_events,
+  /// Each listed pair's bridge event in the last force pass (ForceParams::record_events,
   /// record_losses: on with output.events, output.dissipation or output.profiles), indexed
-  /// like pairs(); the arrays not asked for are empty. Read only (tests: the per-pair energy
-  /// balance of tests/validation/residual_test.cpp).
+  /// like pairs(); the arrays not asked for are empty. Its losses are in the pairs' own sums
+  /// (pairs().own_*). Read only (tests: the per-pair energy balance of
+  /// tests/validation/residual_test.cpp).
   const PairRecord& last_pair_record() const { return scratch_.rec; }
   /// output.dissipation: each particle's cumulative share of every loss (off: `on` false).
   const LossShares& loss_shares() const { return shares_; }
@@ -194,10 +195,12 @@ class Simulation {
   void setup_profiles();
   /// The rows (and map) of the profiles' cycle or window `n`, into `ev`.
   void end_profiles(StepEvents& ev, std::int64_t n, Phase phase);
-  /// The last pass's losses (its totals `tot`) into the profiles (α slot `alpha_slot`, < 0: none).
-  void profile_losses(const StepTotals& tot, int alpha_slot);
-  /// profiles.every: the step's deposits of a scenario without cycles, and its window's end.
-  void profile_window(StepEvents& ev, const StepTotals& tot);
+  /// Whether the pass of step `step` counts in the profiles (in a cycle, or a window of a
+  /// scenario without cycles), and its α slot (profiles.alpha; else −1).
+  bool profile_counts() const;
+  int profile_slot(std::int64_t step) const;
+  /// profiles.every: the samples of a scenario without cycles, and its window's end.
+  void profile_window(StepEvents& ev);
   SimConfig cfg_;
   std::unique_ptr<Scenario> scen_;
   Particles p_;

@@ -424,10 +424,11 @@ TEST(Restart, ProfilesAreByteIdenticalOnTwoThreadsAndAfterAKillAndResume) {
 }
 
 TEST(Restart, ProfileWindowsOfTheParticlesScenarioAreByteIdenticalOnTwoThreadsAndAfterAKill) {
+  // with output.dissipation too: the pairs' own sums that both read, and the profiles' marks
   const std::string base = temp_dir("restart_windows_input");
   std::vector<std::string> sets = particles_sets(base);
-  for (const char* s :
-       {"time.t_end=300", "output.profiles=true", "profiles.every=2500", "profiles.map=true", "capillary.enabled=true"})
+  for (const char* s : {"time.t_end=300", "output.profiles=true", "profiles.every=2500", "profiles.map=true",
+                        "capillary.enabled=true", "output.dissipation=true"})
     sets.push_back(s);
   check_profiles("windows", sets, 4242, {"profiles.csv", "maps.pvd", "maps/window_000001.vti"});
   if (!::testing::Test::HasFailure()) fs::remove_all(base);

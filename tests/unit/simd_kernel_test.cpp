@@ -38,29 +38,32 @@ struct TwoPasses {
 
 TwoPasses two_passes(Simulation& sim, const ForceParams& fa, const ForceParams& fb, bool sample) {
   TwoPasses r{sim.particles(), sim.particles(), sim.pairs(), sim.pairs(), {}, {}, {}, {}};
+  for (PairList* l : {&r.la, &r.lb}) {  // the pairs' own sums from zero: the pass's losses alone
+    l->own_losses = true;
+    for (auto* v : own_loss_arrays(*l)) v->assign(l->size(), 0.0);
+  }
   r.ta = force_pass(r.pa, r.la, sim.domain(), fa, r.sa, sample, 1);
   r.tb = force_pass(r.pb, r.lb, sim.domain(), fb, r.sb, sample, 1);
   return r;
 }
 
-/// The record of each pair's losses and events (ForceParams::record_events, record_losses) against the pass's
-/// totals: the same terms, summed in pair order here (to rounding), the events counted.
-void expect_record_sums_to_totals(const PairRecord& rec, const StepTotals& t, std::size_t n_pairs) {
+/// Each pair's losses (ForceParams::record_losses: added to its own sums, zero before the pass) and events
+/// (record_events) against the pass's totals: the same terms, summed in pair order here (to rounding), the
+/// events counted, a rupture's energy its ec_smax.
+void expect_record_sums_to_totals(const PairRecord& rec, const PairList& pl, const StepTotals& t, std::size_t n_pairs) {
   ASSERT_EQ(rec.size(), n_pairs);
+  ASSERT_EQ(pl.own_damp_n.size(), n_pairs);
   double dn = 0, dt = 0, sl = 0, bb = 0, bf = 0;
   std::int64_t formed = 0, ruptured = 0;
   for (std::size_t q = 0; q < n_pairs; ++q) {
-    dn += rec.damp_n[q];
-    dt += rec.damp_t[q];
-    sl += rec.slip[q];
-    bb += rec.e_bb[q];
-    bf += rec.e_bf[q];
+    dn += pl.own_damp_n[q];
+    dt += pl.own_damp_t[q];
+    sl += pl.own_slip[q];
+    bb += rec.e_bb(q, pl);
+    if (!rec.e_bf.empty()) bf += rec.e_bf[q];
     const auto ev = static_cast<int>(rec.event[q]);
     formed += ev & 1;
     ruptured += (ev >> 1) & 1;
-    if (!(ev & 2)) {
-      EXPECT_EQ(rec.e_bb[q], 0.0) << "pair " << q << ": a rupture energy without a rupture";
-    }
   }
   auto near = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * (std::fabs(a) + std::fabs(b)) + 1e-300; };
   EXPECT_TRUE(near(dn, t.damp_n)) << dn << " " << t.damp_n;
@@ -175,10 +178,10 @@ int compare_all(bool periodic, bool wet, const std::vector<std::string>& laws) {
       expect_same_bits(r);
       expect_same_totals(ta, tb);
       // each pair's record: the same numbers in both loops, and the totals' terms
-      for (auto f : {&PairRecord::damp_n, &PairRecord::damp_t, &PairRecord::slip, &PairRecord::e_bb, &PairRecord::e_bf,
-                     &PairRecord::event})
+      for (auto f : {&PairRecord::e_bf, &PairRecord::event})
         EXPECT_EQ(r.sa.rec.*f, r.sb.rec.*f);  // as numbers: a zero's sign may differ between the loops
-      expect_record_sums_to_totals(r.sa.rec, ta, la.size());
+      for (auto f : {&PairList::own_damp_n, &PairList::own_damp_t, &PairList::own_slip}) EXPECT_EQ(r.la.*f, r.lb.*f);
+      expect_record_sums_to_totals(r.sa.rec, la, ta, la.size());
       if (sample) {
         EXPECT_NE(ta.vxx, 0.0);  // the virial was summed
       }
@@ -261,8 +264,8 @@ TEST(SimdKernel, LeesEdwardsImagesAreBitIdenticalToTheScalarReference) {
 }
 
 TEST(SimdKernel, RecordingEachPairChangesNoBitOfTheStep) {
-  // ForceParams::record_losses only stores: forces, history, flags and totals are those of a pass
-  // without it, on the reference loop and on the best SIMD loop
+  // ForceParams::record_losses only stores events and adds to the pairs' own sums: forces, history,
+  // flags and totals are those of a pass without it, on the reference loop and on the best SIMD loop
   for (bool wet : {false, true}) {
     const auto specs = test::random_gas(13, 800, 36.0, 36.0, 0.8, 1.2, 0.6);
     Simulation sim(test::particles_config({wet ? "capillary.enabled=true" : "capillary.enabled=false",
@@ -279,7 +282,9 @@ TEST(SimdKernel, RecordingEachPairChangesNoBitOfTheStep) {
       StepTotals::for_each_field([](const char* name, const auto& a, const auto& b) { EXPECT_EQ(a, b) << name; }, r.ta,
                                  r.tb);
       EXPECT_EQ(r.sa.rec.size(), 0u);  // off: nothing kept
-      expect_record_sums_to_totals(r.sb.rec, r.tb, r.lb.size());
+      expect_record_sums_to_totals(r.sb.rec, r.lb, r.tb, r.lb.size());
+      for (auto f : {&PairList::own_damp_n, &PairList::own_damp_t, &PairList::own_slip})
+        for (const double v : r.la.*f) EXPECT_EQ(v, 0.0);  // off: nothing added
     }
   }
 }

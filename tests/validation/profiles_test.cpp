@@ -113,17 +113,28 @@ TEST(Profiles, KernelWeightsSumToOneAndStayWithinTheSupport) {
 }
 
 TEST(Profiles, WetShearCellLossProfilesSumToTheCycleTotals) {
-  const int ruptures = expect_profiles_sum_to_cycles(
-      "profiles_shear", {"protocol.period=100", "protocol.compress_max_time=100", "protocol.servo_max_cycles=1",
-                         "protocol.fixed_max_cycles=1", "protocol.measure_cycles=1"});
-  EXPECT_GT(ruptures, 0);  // the rupture density was tested on ruptures
+  // alone, and with output.dissipation (whose shares take a parting pair's own sums: the
+  // profiles deposit them first)
+  for (const bool shares : {false, true}) {
+    SCOPED_TRACE(shares ? "with output.dissipation" : "alone");
+    const int ruptures = expect_profiles_sum_to_cycles(
+        shares ? "profiles_shear_shares" : "profiles_shear",
+        {"protocol.period=100", "protocol.compress_max_time=100", "protocol.servo_max_cycles=1",
+         "protocol.fixed_max_cycles=1", "protocol.measure_cycles=1",
+         shares ? "output.dissipation=true" : "output.dissipation=false"});
+    EXPECT_GT(ruptures, 0);  // the rupture density was tested on ruptures
+  }
 }
 
 TEST(Profiles, LeesEdwardsLossProfilesSumToTheCycleTotals) {
-  expect_profiles_sum_to_cycles(
-      "profiles_le", {"scenario.type=lees_edwards", "lees_edwards.n_particles=150", "lees_edwards.window=0.05",
-                      "lees_edwards.compress_max_time=200", "lees_edwards.settle_cycles=1",
-                      "lees_edwards.measure_cycles=2", "lees_edwards.shear_rate=2e-3"});
+  for (const bool shares : {false, true}) {
+    SCOPED_TRACE(shares ? "with output.dissipation" : "alone");
+    expect_profiles_sum_to_cycles(
+        shares ? "profiles_le_shares" : "profiles_le",
+        {"scenario.type=lees_edwards", "lees_edwards.n_particles=150", "lees_edwards.window=0.05",
+         "lees_edwards.compress_max_time=200", "lees_edwards.settle_cycles=1", "lees_edwards.measure_cycles=2",
+         "lees_edwards.shear_rate=2e-3", shares ? "output.dissipation=true" : "output.dissipation=false"});
+  }
 }
 
 TEST(Profiles, StressProfileHoldsThePassVirial) {

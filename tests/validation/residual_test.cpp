@@ -17,8 +17,9 @@
 //       F_t the tangential force (both torques are −R F_t);
 //   U   its stored energy, kn x²/2 + kt ξ²/2 while touching plus its bridge's E_c
 //       (diag/energy.cpp, the same functions);
-//   and its own losses of the step, exactly the terms the pass sums into the ledger
-//       (Simulation::last_pair_record, ForceParams::record_losses).
+//   and its own losses of the step, exactly the terms the pass sums into the ledger: what the
+//       step added to the pair's own sums (PairList::own_*, ForceParams::record_losses), its
+//       rupture's ec_smax and its e_bf (Simulation::last_pair_record).
 // The pair's force is rebuilt from its state after the pass: (kn x + f_dn − F_c) n +
 // (−kt ξ + f_dt) t (under every slip rule the tangential force is −kt ξ plus the
 // non-spring part the history keeps, contact/laws/tangential.hpp). The test checks first
@@ -152,6 +153,9 @@ class PairBalance {
   void positions(const Particles& p);
   void predict(const Simulation& sim, std::size_t q, Kind kind, bool wall, bool closes, const Overlaps& ov);
   std::unordered_map<std::uint64_t, PairNow> prev_;
+  // each listed pair's own sums (damp_n + damp_t + slip) before the step, and the list's builds
+  std::unordered_map<std::uint64_t, double> own_prev_;
+  std::int64_t builds_ = 0;
   std::vector<double> x_, y_;             // by id, before the step
   std::vector<double> ddx_, ddy_, rdth_;  // by id: the step's displacement, R Δθ
 };
@@ -172,11 +176,16 @@ void PairBalance::snapshot(const Simulation& sim) {
   for (std::size_t k = 0; k < p.size(); ++k) ASSERT_LT(static_cast<std::size_t>(p.id[k]), p.size());
   positions(p);
   prev_.clear();
+  own_prev_.clear();
+  ASSERT_EQ(pl.own_damp_n.size(), pl.size())
+      << "the pairs' own sums are kept with output.profiles = true (ForceParams::record_losses)";
   for (std::size_t q = 0; q < pl.size(); ++q) {
     const PairNow c = pair_now(sim, q);
     const auto i = static_cast<std::size_t>(pl.i[q]), j = static_cast<std::size_t>(pl.j[q]);
     if (c.touch || c.bridge) prev_[key(p.id[i], p.id[j])] = c;
+    own_prev_[key(p.id[i], p.id[j])] = pl.own_damp_n[q] + pl.own_damp_t[q] + pl.own_slip[q];
   }
+  builds_ = sim.neighbor().stats().builds;
 }
 
 void PairBalance::predict(const Simulation& sim, std::size_t q, Kind kind, bool wall, bool closes, const Overlaps& ov) {
@@ -214,8 +223,13 @@ void PairBalance::book(const Simulation& sim) {
   const PairList& pl = sim.pairs();
   const PairRecord& rec = sim.last_pair_record();
   const double dt = sim.config().dt;
-  ASSERT_EQ(rec.damp_n.size(), pl.size())
-      << "the per-pair losses are kept with output.profiles = true (ForceParams::record_losses)";
+  ASSERT_EQ(pl.own_damp_n.size(), pl.size())
+      << "the pairs' own sums are kept with output.profiles = true (ForceParams::record_losses)";
+  ASSERT_EQ(rec.size(), pl.size());
+  // a rebuild before the pass kept the own sums of the pairs that interacted (the others start at zero)
+  const bool rebuilt = sim.neighbor().stats().builds != builds_;
+  builds_ = sim.neighbor().stats().builds;
+  std::unordered_map<std::uint64_t, double> own_now;
   const std::size_t n = p.size();
   ddx_.assign(n, 0.0);
   ddy_.assign(n, 0.0);
@@ -251,7 +265,11 @@ void PairBalance::book(const Simulation& sim) {
       o = it->second;
       prev_.erase(it);
     }
-    const double loss = rec.damp_n[q] + rec.damp_t[q] + rec.slip[q] + rec.e_bb[q] - rec.e_bf[q];
+    const double own = pl.own_damp_n[q] + pl.own_damp_t[q] + pl.own_slip[q];
+    own_now[kq] = own;
+    const auto ot = own_prev_.find(kq);
+    const double own0 = (rebuilt && !was) || ot == own_prev_.end() ? 0.0 : ot->second;
+    const double loss = own - own0 + rec.e_bb(q, pl) - (rec.e_bf.empty() ? 0.0 : rec.e_bf[q]);
     if (!was && !c.touch && !c.bridge && loss == 0.0) continue;
     const bool wall = (pl.flags[q] & pairflag::wall) != 0;
     Kind kind = kStick;
@@ -278,6 +296,7 @@ void PairBalance::book(const Simulation& sim) {
         0.0);
   }
   prev_ = std::move(now);
+  own_prev_ = std::move(own_now);
   positions(p);
 }
 
