@@ -162,17 +162,17 @@ void profile_map_fields(A& a, S& s) {
 /// The pairs' own sums at their last deposit (a section of its own after profiles_map),
 /// indexed like the checkpoint's pair list, and the own sums themselves (PairList::own_*:
 /// without output.dissipation nothing else keeps them).
-void save_profile_deposited(io::FieldWriter& w, const Profiles::State& s, const PairList& pl) {
-  w.section("profiles_deposited");
-  w.field("slot", s.pend_slot);
-  w.field("any", s.pend_any);
-  w.field("stale", s.stale);
-  w.field("dep_e_damp_n", s.dep_dn);
-  w.field("dep_e_damp_t", s.dep_dt);
-  w.field("dep_e_slip", s.dep_sl);
-  w.field("own_e_damp_n", pl.own_damp_n);
-  w.field("own_e_damp_t", pl.own_damp_t);
-  w.field("own_e_slip", pl.own_slip);
+template <class A, class S, class V>
+void profile_deposited_fields(A& a, S& s, V& own_dn, V& own_dt, V& own_sl) {
+  a.field("slot", s.pend_slot);
+  a.field("any", s.pend_any);
+  a.field("stale", s.stale);
+  a.field("dep_e_damp_n", s.dep_dn);
+  a.field("dep_e_damp_t", s.dep_dt);
+  a.field("dep_e_slip", s.dep_sl);
+  a.field("own_e_damp_n", own_dn);
+  a.field("own_e_damp_t", own_dt);
+  a.field("own_e_slip", own_sl);
 }
 
 /// What a checkpoint says of the pairs' pending profile sums: its own sums (profiles_deposited),
@@ -187,15 +187,7 @@ void load_profile_pairs(io::FieldReader& r, Profiles::State& s, ProfilePairSums&
   if (r.next_is("profiles_deposited")) {
     r.section("profiles_deposited");
     ps.present = true;
-    r.field("slot", s.pend_slot);
-    r.field("any", s.pend_any);
-    r.field("stale", s.stale);
-    r.field("dep_e_damp_n", s.dep_dn);
-    r.field("dep_e_damp_t", s.dep_dt);
-    r.field("dep_e_slip", s.dep_sl);
-    r.field("own_e_damp_n", ps.own[0]);
-    r.field("own_e_damp_t", ps.own[1]);
-    r.field("own_e_slip", ps.own[2]);
+    profile_deposited_fields(r, s, ps.own[0], ps.own[1], ps.own[2]);
   } else if (r.next_is("profiles_pending")) {
     r.section("profiles_pending");
     ps.present = ps.legacy = true;
@@ -228,7 +220,10 @@ void save_profile_extras(io::FieldWriter& w, S& s, const PairList& pl) {
     w.section("profiles_map");
     profile_map_fields(w, s);
   }
-  if (!s.dep_dn.empty()) save_profile_deposited(w, s, pl);
+  if (!s.dep_dn.empty()) {
+    w.section("profiles_deposited");
+    profile_deposited_fields(w, s, pl.own_damp_n, pl.own_damp_t, pl.own_slip);
+  }
   if (!s.fine.empty()) {
     w.section("profiles_fine");
     profile_fine_fields(w, s);
