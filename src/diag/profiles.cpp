@@ -7,6 +7,20 @@
 
 namespace wetdem {
 
+namespace {
+
+/// Each map cell that a deposit with weights (wy, ny) along y and (wx, mx) along x reaches
+/// (cells [iy × nx + ix]): f(cell, weight), the weight the product of the two.
+template <class F>
+void for_map_cells(const BinWeight* wy, std::size_t ny, const BinWeight* wx, std::size_t mx, std::size_t nx, F&& f) {
+  for (std::size_t e = 0; e < ny; ++e)
+    for (std::size_t g = 0; g < mx; ++g)
+      f(static_cast<std::size_t>(wy[e].first) * nx + static_cast<std::size_t>(wx[g].first),
+        wy[e].second * wx[g].second);
+}
+
+}  // namespace
+
 Profiles::Profiles(const ProfileParams& p) : par_(p), kern_(p.kernel, p.width) {}
 
 void Profiles::begin_cycle(const Particles& p, const Domain& dom) {
@@ -175,16 +189,13 @@ void Profiles::deposit_pair(const Particles& p, const PairList& pl, const Domain
   const double xc = r > 0 ? p.x[i] - dx / r * (ri + 0.5 * (r - ri - rj)) : p.x[i];
   std::size_t mx = 0;
   const BinWeight* wx = tx_.lookup(kern_, ax, xc, mx);
-  for (std::size_t e = 0; e < nw; ++e)
-    for (std::size_t f = 0; f < mx; ++f) {
-      const std::size_t c = static_cast<std::size_t>(wt[e].first) * nx + static_cast<std::size_t>(wx[f].first);
-      const double w = wt[e].second * wx[f].second;
-      s.m_dn[c] += w * dn;
-      s.m_dt[c] += w * dt;
-      s.m_sl[c] += w * sl;
-      s.m_bb[c] += w * bb;
-      s.m_rup[c] += w * nr;
-    }
+  for_map_cells(wt, nw, wx, mx, nx, [&](std::size_t c, double w) {
+    s.m_dn[c] += w * dn;
+    s.m_dt[c] += w * dt;
+    s.m_sl[c] += w * sl;
+    s.m_bb[c] += w * bb;
+    s.m_rup[c] += w * nr;
+  });
 }
 
 void Profiles::add_sample(const Particles& p, const std::vector<contact::ContactRecord>& contacts) {
@@ -263,15 +274,12 @@ void Profiles::add_map_sample(const Particles& p) {
     std::size_t ny = 0, mx = 0;
     const BinWeight* wy = ty_.lookup(kern_, ay, p.y[k], ny);
     const BinWeight* wx = tx_.lookup(kern_, ax, p.x[k], mx);
-    for (std::size_t e = 0; e < ny; ++e)
-      for (std::size_t f = 0; f < mx; ++f) {
-        const std::size_t c = static_cast<std::size_t>(wy[e].first) * nx + static_cast<std::size_t>(wx[f].first);
-        const double w = wy[e].second * wx[f].second;
-        st_.m_area[c] += w * a;
-        st_.m_mass[c] += w * m;
-        st_.m_mvx[c] += w * m * p.vx[k];
-        st_.m_mvy[c] += w * m * p.vy[k];
-      }
+    for_map_cells(wy, ny, wx, mx, nx, [&](std::size_t c, double w) {
+      st_.m_area[c] += w * a;
+      st_.m_mass[c] += w * m;
+      st_.m_mvx[c] += w * m * p.vx[k];
+      st_.m_mvy[c] += w * m * p.vy[k];
+    });
   }
 }
 
