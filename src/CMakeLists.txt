@@ -99,10 +99,16 @@ endif()
 set(_kernel_flags -fno-tree-slp-vectorize)
 # Sanitizer builds (CI's asan step, RelWithDebInfo): line tables only for the pair loops.
 # With full -g, GCC 12 runs out of its variable-tracking limit on each inlined loop
-# variant and compiles them all a second time: kernels_avx512.cpp alone took 482 s
-# under ASan on the 2-core CI machine, 271 s with -g1 (reports still name file and line).
+# variant and compiles them all a second time. And no redzones or scope poisoning for
+# the SIMD loops' stack variables: each variant inlines thousands of short-lived locals
+# (SIMD packs, the chunk of forces), and instrumenting them made a SIMD loop file most of
+# the sanitizer build's time. Every load and store of the particle, pair and spill arrays
+# is still checked; the reference loop (kernels_scalar.cpp) keeps the stack checks too,
+# and SimdKernel.* holds every SIMD loop to its bits. Times: docs/reliability.md,
+# "Sanitizers".
 if(WETDEM_SANITIZE)
   list(APPEND _kernel_flags -g1)
+  set(_kernel_asan_heap_only -fno-sanitize-address-use-after-scope --param=asan-stack=0)
 endif()
 set_source_files_properties(contact/arch/kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "${_kernel_flags}")
 set(_flags_avx512 -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl)
@@ -110,7 +116,8 @@ set(_flags_avx2 -mavx2 -mno-avx512f)
 set(_flags_neon "")
 foreach(set_name ${_simd_sets})
   target_sources(wd_contact PRIVATE contact/arch/kernels_${set_name}.cpp)
-  set_source_files_properties(contact/arch/kernels_${set_name}.cpp PROPERTIES COMPILE_OPTIONS "${_kernel_flags};${_flags_${set_name}}")
+  set_source_files_properties(contact/arch/kernels_${set_name}.cpp PROPERTIES COMPILE_OPTIONS
+                                                                     "${_kernel_flags};${_kernel_asan_heap_only};${_flags_${set_name}}")
   string(TOUPPER ${set_name} _up)
   target_compile_definitions(wd_contact PRIVATE WETDEM_SIMD_${_up}=1)
 endforeach()
