@@ -141,12 +141,9 @@ include(GNUInstallDirs)
 include(cmake/WetdemVersion.cmake)
 add_subdirectory(src)
 add_subdirectory(apps/wetdem)
-include(GNUInstallDirs)
 if(WETDEM_PYTHON)
   add_subdirectory(python)
 endif()
-
-install(TARGETS wetdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(WETDEM_BUILD_TESTS)
   enable_testing()
