@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "contact/laws/capillary.hpp"
+#include "core/parallel.hpp"
 
 namespace wetdem::contact {
 
@@ -23,21 +24,22 @@ BridgeSetup make_bridge_setup(const Particles& p, bool enabled, bool wall_bridge
   return bs;
 }
 
-void setup_bridges(const Particles& p, const BridgeSetup& bs, PairList& pl) {
-  const std::size_t np = pl.size();
-  for (std::size_t q = 0; q < np; ++q) {
-    const std::int32_t a = pl.i[q], b = pl.j[q];
-    const double dr = capillary::reduced_diameter(p.d[a], p.d[b]);
-    pl.cap_d[q] = dr;
-    const bool wallpair = (pl.flags[q] & pairflag::wall) != 0;
-    if (bs.enabled && (!wallpair || bs.wall_bridges)) {
-      pl.flags[q] |= pairflag::bridge_allowed;
-      pl.cap_f0[q] = capillary::force_at_contact(dr, bs.params);
-      pl.cap_k[q] = capillary::separation_scale(dr, bs.params);
-      pl.s_max[q] = capillary::s_max(dr, bs.params);
-      pl.ec_smax[q] = capillary::energy(pl.s_max[q], dr, bs.params);
+void setup_bridges(const Particles& p, const BridgeSetup& bs, PairList& pl, int threads) {
+  par::for_ranges(pl.size(), threads, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t q = lo; q < hi; ++q) {
+      const std::int32_t a = pl.i[q], b = pl.j[q];
+      const double dr = capillary::reduced_diameter(p.d[a], p.d[b]);
+      pl.cap_d[q] = dr;
+      const bool wallpair = (pl.flags[q] & pairflag::wall) != 0;
+      if (bs.enabled && (!wallpair || bs.wall_bridges)) {
+        pl.flags[q] |= pairflag::bridge_allowed;
+        pl.cap_f0[q] = capillary::force_at_contact(dr, bs.params);
+        pl.cap_k[q] = capillary::separation_scale(dr, bs.params);
+        pl.s_max[q] = capillary::s_max(dr, bs.params);
+        pl.ec_smax[q] = capillary::energy(pl.s_max[q], dr, bs.params);
+      }
     }
-  }
+  });
 }
 
 }  // namespace wetdem::contact

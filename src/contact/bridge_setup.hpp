@@ -22,7 +22,8 @@ struct BridgeSetup {
 /// a bridge (S_max is monotonic in the reduced diameter, so the extreme diameters bound it).
 BridgeSetup make_bridge_setup(const Particles& p, bool enabled, bool wall_bridges, const capillary::Params& params);
 
-/// Set the bridge_allowed flags and the capillary constants of every pair of pl.
-void setup_bridges(const Particles& p, const BridgeSetup& bs, PairList& pl);
+/// Set the bridge_allowed flags and the capillary constants of every pair of pl (on
+/// `threads` threads for a large list: each pair's constants are its own).
+void setup_bridges(const Particles& p, const BridgeSetup& bs, PairList& pl, int threads = 1);
 
 }  // namespace wetdem::contact

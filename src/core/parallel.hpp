@@ -52,4 +52,32 @@ void for_blocks(std::size_t n_total, std::size_t n_work, int threads, F&& f) {
   }
 }
 
+/// Below this many items for_ranges runs one range on the calling thread: starting the
+/// threads would cost more than they save.
+inline constexpr std::size_t kRangeMin = 4096;
+
+/// How many ranges for_ranges cuts n items into: `threads`, or 1 below kRangeMin.
+inline int range_count(std::size_t n, int threads) {
+  return threads > 1 && n >= kRangeMin ? threads : 1;
+}
+
+/// f(lo, hi, t) for the t-th of range_count(n, threads) equal ranges [lo, hi) of [0, n),
+/// one range per thread. For the loops of the neighbour build, whose result does not depend
+/// on the cut: element-wise, or per-range results joined in range order. (The stages of a
+/// step use for_blocks: the same particles on the same thread every step.)
+template <class F>
+void for_ranges(std::size_t n, int threads, F&& f) {
+  const int nt = range_count(n, threads);
+  if (nt == 1) {
+    if (n > 0) f(std::size_t{0}, n, 0);
+    return;
+  }
+  const auto un = static_cast<std::size_t>(nt);
+#pragma omp parallel for num_threads(nt) schedule(static, 1)
+  for (int t = 0; t < nt; ++t) {
+    const auto ut = static_cast<std::size_t>(t);
+    f(n * ut / un, n * (ut + 1) / un, t);
+  }
+}
+
 }  // namespace wetdem::par

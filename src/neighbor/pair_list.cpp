@@ -75,85 +75,122 @@ bool NeighborBuilder::needs_rebuild(const Particles& p, const Domain* dom) const
   return c.always || count_far(p.x.data(), p.y.data(), c, 0, p.size()) != 0;
 }
 
-void build_blocks(PairList& pl, std::size_t n_particles) {
+namespace {
+
+/// The items f(lo, hi, out) appends for the ranges [lo, hi) of [0, n), joined in range
+/// order: the same vector whatever the number of threads.
+template <class T, class F>
+std::vector<T> gather(std::size_t n, int threads, F&& f) {
+  std::vector<T> out;
+  const int nt = par::range_count(n, threads);
+  if (nt == 1) {
+    if (n > 0) f(std::size_t{0}, n, out);
+    return out;
+  }
+  std::vector<std::vector<T>> parts(static_cast<std::size_t>(nt));
+  par::for_ranges(n, threads,
+                  [&](std::size_t lo, std::size_t hi, int t) { f(lo, hi, parts[static_cast<std::size_t>(t)]); });
+  std::size_t total = 0;
+  for (const auto& v : parts) total += v.size();
+  out.reserve(total);
+  for (const auto& v : parts) out.insert(out.end(), v.begin(), v.end());
+  return out;
+}
+
+}  // namespace
+
+void build_blocks(PairList& pl, std::size_t n_particles, int threads) {
   const std::size_t nb = par::n_blocks(n_particles);
   pl.block_rows = static_cast<std::int32_t>(par::block_rows(n_particles));
   const std::int32_t B = pl.block_rows;
-  pl.block_pair_begin.assign(nb + 1, 0);
   const std::size_t np = pl.size();
   // pairs are sorted by i: block b owns pairs with i in [b B, (b+1) B)
-  std::size_t p = 0;
+  pl.block_pair_begin.assign(nb + 1, 0);
   for (std::size_t b = 0; b < nb; ++b) {
-    pl.block_pair_begin[b] = static_cast<std::int32_t>(p);
-    const std::int64_t hi = static_cast<std::int64_t>(b + 1) * B;
-    while (p < np && pl.i[p] < hi) ++p;
+    const std::int64_t first_row = static_cast<std::int64_t>(b) * B;
+    const auto at = std::partition_point(pl.i.begin(), pl.i.end(), [&](std::int32_t i) { return i < first_row; });
+    pl.block_pair_begin[b] = static_cast<std::int32_t>(at - pl.i.begin());
   }
   pl.block_pair_begin[nb] = static_cast<std::int32_t>(np);
-  pl.spill_slot.assign(np, -1);
-  pl.spill_target.clear();
-  pl.spill_pair.clear();
-  std::int32_t ns = 0;
-  for (std::size_t q = 0; q < np; ++q) {
-    if (pl.i[q] / B != pl.j[q] / B) {
-      pl.spill_slot[q] = ns++;
-      pl.spill_target.push_back(pl.j[q]);
-      pl.spill_pair.push_back(static_cast<std::int32_t>(q));
+  // the pairs whose j is in another block than i get spill slots, numbered in pair order
+  const auto crosses = [&](std::size_t q) { return pl.i[q] / B != pl.j[q] / B; };
+  const int nt = par::range_count(np, threads);
+  std::vector<std::int32_t> first_slot(static_cast<std::size_t>(nt) + 1, 0);
+  par::for_ranges(np, threads, [&](std::size_t lo, std::size_t hi, int t) {
+    std::int32_t c = 0;
+    for (std::size_t q = lo; q < hi; ++q) c += crosses(q) ? 1 : 0;
+    first_slot[static_cast<std::size_t>(t) + 1] = c;
+  });
+  for (std::size_t t = 0; t < static_cast<std::size_t>(nt); ++t) first_slot[t + 1] += first_slot[t];
+  const std::int32_t ns = first_slot.back();
+  pl.spill_slot.resize(np);
+  pl.spill_target.resize(static_cast<std::size_t>(ns));
+  pl.spill_pair.resize(static_cast<std::size_t>(ns));
+  par::for_ranges(np, threads, [&](std::size_t lo, std::size_t hi, int t) {
+    std::int32_t slot = first_slot[static_cast<std::size_t>(t)];
+    for (std::size_t q = lo; q < hi; ++q) {
+      if (!crosses(q)) {
+        pl.spill_slot[q] = -1;
+        continue;
+      }
+      pl.spill_slot[q] = slot;
+      pl.spill_target[static_cast<std::size_t>(slot)] = pl.j[q];
+      pl.spill_pair[static_cast<std::size_t>(slot)] = static_cast<std::int32_t>(q);
+      ++slot;
     }
-  }
+  });
   pl.n_spill = ns;
-  pl.spill_order.resize(static_cast<std::size_t>(ns));
-  std::iota(pl.spill_order.begin(), pl.spill_order.end(), 0);
-  std::stable_sort(pl.spill_order.begin(), pl.spill_order.end(),
-                   [&](std::int32_t a, std::int32_t b) { return pl.spill_target[a] < pl.spill_target[b]; });
+  // the slots by (target particle, slot): a counting sort over the targets
+  std::vector<std::int32_t> start(n_particles + 1, 0);
+  for (std::int32_t s = 0; s < ns; ++s)
+    ++start[static_cast<std::size_t>(pl.spill_target[static_cast<std::size_t>(s)]) + 1];
+  for (std::size_t k = 0; k < n_particles; ++k) start[k + 1] += start[k];
   pl.spill_block_begin.assign(nb + 1, 0);
-  std::size_t s = 0;
-  for (std::size_t b = 0; b < nb; ++b) {
-    pl.spill_block_begin[b] = static_cast<std::int32_t>(s);
-    const std::int64_t hi = static_cast<std::int64_t>(b + 1) * B;
-    while (s < pl.spill_order.size() && pl.spill_target[pl.spill_order[s]] < hi) ++s;
-  }
+  for (std::size_t b = 0; b < nb; ++b)
+    pl.spill_block_begin[b] = start[std::min(b * static_cast<std::size_t>(B), n_particles)];
   pl.spill_block_begin[nb] = ns;
+  pl.spill_order.resize(static_cast<std::size_t>(ns));
+  for (std::int32_t s = 0; s < ns; ++s)
+    pl.spill_order[static_cast<std::size_t>(
+        start[static_cast<std::size_t>(pl.spill_target[static_cast<std::size_t>(s)])]++)] = s;
 }
 
 namespace {
 
 struct OldState {
-  std::int64_t key;
+  std::int32_t id_a, id_b;  ///< the particles' stable ids
   double xi, fdn, fdt;
   std::uint8_t flags;
 };
 /// PairList::own_* of a touching or bridged pair (only when own_losses: off, the rebuild
 /// does nothing more)
 struct OldOwn {
-  std::int64_t key;
+  std::int32_t id_a, id_b;
   double own[3];
 };
 
-inline std::int64_t pair_key(std::int32_t a, std::int32_t b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::int64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+constexpr std::uint8_t kCarried = pairflag::contact | pairflag::bridge;
+
+// 1. the history of touching / bridged pairs, by the particles' stable ids
+std::vector<OldState> remember_history(const Particles& p, const PairList& pl, int threads) {
+  return gather<OldState>(pl.size(), threads, [&](std::size_t lo, std::size_t hi, std::vector<OldState>& out) {
+    for (std::size_t q = lo; q < hi; ++q) {
+      const std::uint8_t f = pl.flags[q];
+      if (!(f & kCarried)) continue;
+      out.push_back(
+          {p.id[pl.i[q]], p.id[pl.j[q]], pl.xi[q], pl.fdn[q], pl.fdt[q], static_cast<std::uint8_t>(f & kCarried)});
+    }
+  });
 }
 
-// 1. the history of touching / bridged pairs, keyed by the particles' stable ids
-std::vector<OldState> remember_history(const Particles& p, const PairList& pl) {
-  std::vector<OldState> carried;
-  for (std::size_t q = 0; q < pl.size(); ++q) {
-    const std::uint8_t f = pl.flags[q];
-    if (!(f & (pairflag::contact | pairflag::bridge))) continue;
-    carried.push_back({pair_key(p.id[pl.i[q]], p.id[pl.j[q]]), pl.xi[q], pl.fdn[q], pl.fdt[q],
-                       static_cast<std::uint8_t>(f & (pairflag::contact | pairflag::bridge))});
-  }
-  return carried;
-}
-
-// 1b. their own losses (PairList::own_losses), keyed alike
-std::vector<OldOwn> remember_own(const Particles& p, const PairList& pl) {
-  std::vector<OldOwn> carried;
-  if (!pl.own_losses) return carried;
-  for (std::size_t q = 0; q < pl.size(); ++q)
-    if (pl.flags[q] & (pairflag::contact | pairflag::bridge))
-      carried.push_back({pair_key(p.id[pl.i[q]], p.id[pl.j[q]]), {pl.own_damp_n[q], pl.own_damp_t[q], pl.own_slip[q]}});
-  return carried;
+// 1b. their own losses (PairList::own_losses), alike
+std::vector<OldOwn> remember_own(const Particles& p, const PairList& pl, int threads) {
+  if (!pl.own_losses) return {};
+  return gather<OldOwn>(pl.size(), threads, [&](std::size_t lo, std::size_t hi, std::vector<OldOwn>& out) {
+    for (std::size_t q = lo; q < hi; ++q)
+      if (pl.flags[q] & kCarried)
+        out.push_back({p.id[pl.i[q]], p.id[pl.j[q]], {pl.own_damp_n[q], pl.own_damp_t[q], pl.own_slip[q]}});
+  });
 }
 
 // 3. the cell grid over the particles (cells at least `cell` wide; the box when periodic)
@@ -165,6 +202,7 @@ struct CellGrid {
     const std::int64_t cy = std::clamp<std::int64_t>(static_cast<std::int64_t>((y - y0) / cwy), 0, ncy - 1);
     return cy * ncx + cx;
   }
+  std::size_t cells() const { return static_cast<std::size_t>(ncx * ncy); }
 };
 
 [[noreturn]] void escaped(double xmin, double xmax, double ymin, double ymax) {
@@ -174,29 +212,56 @@ struct CellGrid {
                   xmin, xmax, ymin, ymax));
 }
 
-CellGrid make_grid(const Particles& p, const Domain& dom, double extra) {
-  const std::size_t n = p.size();
+/// The particles' extent and largest diameter (min and max are exact in any order, so the
+/// ranges' results combine to the one-thread result).
+struct Extent {
   double dmax = 0.0;
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
-  for (std::size_t k = 0; k < n; ++k) {
-    dmax = std::max(dmax, p.d[k]);
-    xmin = std::min(xmin, p.x[k]);
-    xmax = std::max(xmax, p.x[k]);
-    ymin = std::min(ymin, p.y[k]);
-    ymax = std::max(ymax, p.y[k]);
+  bool finite = true;
+  void add(const Extent& o) {
+    dmax = std::max(dmax, o.dmax);
+    xmin = std::min(xmin, o.xmin);
+    xmax = std::max(xmax, o.xmax);
+    ymin = std::min(ymin, o.ymin);
+    ymax = std::max(ymax, o.ymax);
+    finite = finite && o.finite;
   }
-  // std::min/max skip NaN: test every position (a NaN would otherwise pass unnoticed)
-  for (std::size_t k = 0; k < n; ++k)
-    if (!std::isfinite(p.x[k]) || !std::isfinite(p.y[k]))
-      throw RuntimeError(
-          fmt::format("neighbour build: particle id {} has a non-finite position ({}, {}): the "
-                      "integration blew up; reduce time.dt",
-                      p.id[k], p.x[k], p.y[k]));
-  const double cell = dmax + extra;  // ≥ the largest list cutoff (di+dj)/2 + reach + skin
+};
+
+Extent extent_of(const Particles& p, int threads) {
+  const std::size_t n = p.size();
+  std::vector<Extent> part(static_cast<std::size_t>(par::range_count(n, threads)));
+  par::for_ranges(n, threads, [&](std::size_t lo, std::size_t hi, int t) {
+    Extent e;
+    for (std::size_t k = lo; k < hi; ++k) {
+      e.dmax = std::max(e.dmax, p.d[k]);
+      e.xmin = std::min(e.xmin, p.x[k]);
+      e.xmax = std::max(e.xmax, p.x[k]);
+      e.ymin = std::min(e.ymin, p.y[k]);
+      e.ymax = std::max(e.ymax, p.y[k]);
+      // std::min/max skip NaN: test every position (a NaN would otherwise pass unnoticed)
+      e.finite = e.finite && std::isfinite(p.x[k]) && std::isfinite(p.y[k]);
+    }
+    part[static_cast<std::size_t>(t)] = e;
+  });
+  Extent all;
+  for (const auto& e : part) all.add(e);
+  if (!all.finite)
+    for (std::size_t k = 0; k < n; ++k)
+      if (!std::isfinite(p.x[k]) || !std::isfinite(p.y[k]))
+        throw RuntimeError(
+            fmt::format("neighbour build: particle id {} has a non-finite position ({}, {}): the "
+                        "integration blew up; reduce time.dt",
+                        p.id[k], p.x[k], p.y[k]));
+  return all;
+}
+
+CellGrid make_grid(const Extent& e, std::size_t n, const Domain& dom, double extra) {
+  const double cell = e.dmax + extra;  // ≥ the largest list cutoff (di+dj)/2 + reach + skin
   CellGrid g;
-  g.x0 = xmin;
-  g.y0 = ymin;
-  double lx = xmax - xmin, ly = ymax - ymin;
+  g.x0 = e.xmin;
+  g.y0 = e.ymin;
+  double lx = e.xmax - e.xmin, ly = e.ymax - e.ymin;
   if (dom.periodic_x) {
     g.x0 = dom.xlo;
     lx = dom.lx();
@@ -207,26 +272,23 @@ CellGrid make_grid(const Particles& p, const Domain& dom, double extra) {
   }
   // bound the extent before any cast to an integer (a runaway particle could be at 1e300)
   const double cells_x = std::floor(lx / cell), cells_y = std::floor(ly / cell);
-  if (!(cells_x * cells_y <= 64.0 * static_cast<double>(n) + 1e6)) escaped(xmin, xmax, ymin, ymax);
+  if (!(cells_x * cells_y <= 64.0 * static_cast<double>(n) + 1e6)) escaped(e.xmin, e.xmax, e.ymin, e.ymax);
   g.ncx = std::max<std::int64_t>(1, static_cast<std::int64_t>(cells_x));
   g.ncy = std::max<std::int64_t>(1, static_cast<std::int64_t>(cells_y));
   if (static_cast<double>(g.ncx) * static_cast<double>(g.ncy) > 64.0 * static_cast<double>(n) + 1e6)
-    escaped(xmin, xmax, ymin, ymax);
+    escaped(e.xmin, e.xmax, e.ymin, e.ymax);
   g.cwx = (dom.periodic_x ? lx / static_cast<double>(g.ncx) : std::max(lx / static_cast<double>(g.ncx), cell));
   g.cwy = (dom.periodic_y ? ly / static_cast<double>(g.ncy) : std::max(ly / static_cast<double>(g.ncy), cell));
   return g;
 }
 
-// 5. + 6. counting sort of all particles into cells, then the rows: for each system
-//    particle i, the j > i within (di+dj)/2 + reach + skin, sorted by j. The rows are
-//    independent: with several threads each lists a contiguous range of them into lists
-//    of its own, joined in row order afterwards (the same list as one thread's).
+/// The particles [0, n) by cell, each cell's in index order (a counting sort: what a stable
+/// sort by cell gives): the particles of cell c are items[start[c] .. start[c + 1]).
 struct Cells {
-  std::vector<std::int32_t> start, items;  ///< the particles of cell c: items[start[c] .. start[c + 1])
+  std::vector<std::int32_t> start, items;
 };
 
-Cells sort_into_cells(const CellGrid& g, const std::vector<std::int64_t>& cell_id) {
-  const std::size_t n = cell_id.size(), ncell = static_cast<std::size_t>(g.ncx * g.ncy);
+Cells sort_into_cells(std::size_t ncell, const std::vector<std::int64_t>& cell_id, std::size_t n) {
   Cells c;
   c.start.assign(ncell + 1, 0);
   c.items.resize(n);
@@ -238,10 +300,15 @@ Cells sort_into_cells(const CellGrid& g, const std::vector<std::int64_t>& cell_i
   return c;
 }
 
-/// The rows of system particles [lo, hi), appended to (li, lj).
+// 6. the rows: for each system particle i, the j > i within (di+dj)/2 + reach + skin,
+//    sorted by j. The rows are independent: with several threads each lists a contiguous
+//    range of them into lists of its own, joined in row order afterwards (the same list as
+//    one thread's).
+
+/// The rows of system particles [lo, hi), appended to (li, lj); row_n[i]: row i's length.
 void list_row_range(const Particles& p, const Domain& dom, const CellGrid& g, const Cells& cells,
                     const std::vector<std::int64_t>& cell_id, double extra, std::size_t lo, std::size_t hi,
-                    std::vector<std::int32_t>& li, std::vector<std::int32_t>& lj) {
+                    std::vector<std::int32_t>& li, std::vector<std::int32_t>& lj, std::vector<std::int32_t>& row_n) {
   std::vector<std::int32_t> row;
   for (std::size_t ii = lo; ii < hi; ++ii) {
     const std::int32_t i = static_cast<std::int32_t>(ii);
@@ -281,137 +348,165 @@ void list_row_range(const Particles& p, const Domain& dom, const CellGrid& g, co
       li.push_back(i);
       lj.push_back(jj);
     }
+    row_n[ii] = static_cast<std::int32_t>(row.size());
   }
 }
 
-/// The rows below which one thread lists them all (the threads' start costs more).
-constexpr std::size_t kParallelRows = 4096;
-
-void list_rows(const Particles& p, const Domain& dom, const CellGrid& g, const std::vector<std::int64_t>& cell_id,
-               double extra, int threads, PairList& nl) {
+/// The list's rows into nl.i, nl.j; returns where each row begins (size n_system + 1).
+std::vector<std::int32_t> list_rows(const Particles& p, const Domain& dom, const CellGrid& g,
+                                    const std::vector<std::int64_t>& cell_id, double extra, int threads, PairList& nl) {
   const std::size_t ns = p.n_system;
-  const Cells cells = sort_into_cells(g, cell_id);
-  const int nt = threads > 1 && ns >= kParallelRows ? threads : 1;
+  const Cells cells = sort_into_cells(g.cells(), cell_id, p.size());
+  std::vector<std::int32_t> row_begin(ns + 1, 0);
+  const int nt = par::range_count(ns, threads);
   if (nt == 1) {
     nl.i.reserve(ns * 4);
     nl.j.reserve(ns * 4);
-    list_row_range(p, dom, g, cells, cell_id, extra, 0, ns, nl.i, nl.j);
-    return;
+    list_row_range(p, dom, g, cells, cell_id, extra, 0, ns, nl.i, nl.j, row_begin);
+  } else {
+    const auto unt = static_cast<std::size_t>(nt);
+    std::vector<std::vector<std::int32_t>> li(unt), lj(unt);
+    par::for_ranges(ns, threads, [&](std::size_t lo, std::size_t hi, int t) {
+      auto& ti = li[static_cast<std::size_t>(t)];
+      auto& tj = lj[static_cast<std::size_t>(t)];
+      ti.reserve((hi - lo) * 4);
+      tj.reserve((hi - lo) * 4);
+      list_row_range(p, dom, g, cells, cell_id, extra, lo, hi, ti, tj, row_begin);
+    });
+    // joined in row order, each range copied by its thread
+    std::vector<std::size_t> at(unt + 1, 0);
+    for (std::size_t t = 0; t < unt; ++t) at[t + 1] = at[t] + li[t].size();
+    nl.i.resize(at[unt]);
+    nl.j.resize(at[unt]);
+    par::for_ranges(ns, threads, [&](std::size_t, std::size_t, int t) {
+      const auto ut = static_cast<std::size_t>(t);
+      std::copy(li[ut].begin(), li[ut].end(), nl.i.begin() + static_cast<std::ptrdiff_t>(at[ut]));
+      std::copy(lj[ut].begin(), lj[ut].end(), nl.j.begin() + static_cast<std::ptrdiff_t>(at[ut]));
+    });
   }
-  std::vector<std::vector<std::int32_t>> li(static_cast<std::size_t>(nt)), lj(li.size());
-#pragma omp parallel for num_threads(nt) schedule(static, 1)
-  for (int t = 0; t < nt; ++t) {
-    const std::size_t lo = ns * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
-    const std::size_t hi = ns * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
-    auto& ti = li[static_cast<std::size_t>(t)];
-    auto& tj = lj[static_cast<std::size_t>(t)];
-    ti.reserve((hi - lo) * 4);
-    tj.reserve((hi - lo) * 4);
-    list_row_range(p, dom, g, cells, cell_id, extra, lo, hi, ti, tj);
+  // the row lengths to where each row begins
+  std::int32_t sum = 0;
+  for (std::size_t k = 0; k < ns; ++k) {
+    const std::int32_t len = row_begin[k];
+    row_begin[k] = sum;
+    sum += len;
   }
-  std::size_t np = 0;
-  for (const auto& v : li) np += v.size();
-  nl.i.reserve(np);
-  nl.j.reserve(np);
-  for (std::size_t t = 0; t < li.size(); ++t) {
-    nl.i.insert(nl.i.end(), li[t].begin(), li[t].end());
-    nl.j.insert(nl.j.end(), lj[t].begin(), lj[t].end());
-  }
+  row_begin[ns] = sum;
+  return row_begin;
 }
 
 // 7. per-pair constants of geometry and inertia, zero history (the capillary constants
 //    are the contact layer's: contact::setup_bridges)
-void set_pair_constants(const Particles& p, PairList& nl) {
+void set_pair_constants(const Particles& p, PairList& nl, int threads) {
   const std::size_t np = nl.i.size();
   nl.dsum_half.resize(np);
   nl.m_red.resize(np);
   for (auto* v : {&nl.cap_d, &nl.cap_f0, &nl.cap_k, &nl.s_max, &nl.ec_smax, &nl.xi, &nl.fdn, &nl.fdt})
     v->assign(np, 0.0);
-  nl.flags.assign(np, 0);
+  nl.flags.resize(np);
   if (nl.own_losses)
     for (auto* v : own_loss_arrays(nl)) v->assign(np, 0.0);
-  for (std::size_t q = 0; q < np; ++q) {
-    const std::int32_t a = nl.i[q], b = nl.j[q];
-    nl.dsum_half[q] = 0.5 * (p.d[a] + p.d[b]);
-    nl.m_red[q] = p.m[a] * p.m[b] / (p.m[a] + p.m[b]);
-    if (p.group[b] != Group::system) nl.flags[q] = pairflag::wall;
-  }
+  par::for_ranges(np, threads, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t q = lo; q < hi; ++q) {
+      const std::int32_t a = nl.i[q], b = nl.j[q];
+      nl.dsum_half[q] = 0.5 * (p.d[a] + p.d[b]);
+      nl.m_red[q] = p.m[a] * p.m[b] / (p.m[a] + p.m[b]);
+      nl.flags[q] = p.group[b] != Group::system ? pairflag::wall : std::uint8_t{0};
+    }
+  });
 }
 
-/// The keys of `carried` from particle ids to the new indices, sorted.
-template <class Old>
-void keys_to_indices(const Particles& p, std::vector<Old>& carried) {
+/// The new index of each particle id.
+std::vector<std::int32_t> index_of_ids(const Particles& p) {
   const std::size_t n = p.size();
   std::int32_t maxid = 0;
   for (std::size_t k = 0; k < n; ++k) maxid = std::max(maxid, p.id[k]);
   std::vector<std::int32_t> index_of_id(static_cast<std::size_t>(maxid) + 1, -1);
   for (std::size_t k = 0; k < n; ++k) index_of_id[static_cast<std::size_t>(p.id[k])] = static_cast<std::int32_t>(k);
-  for (auto& c : carried) {
-    const auto ida = static_cast<std::int32_t>(c.key >> 32);
-    const auto idb = static_cast<std::int32_t>(c.key & 0xffffffff);
-    c.key = pair_key(index_of_id[static_cast<std::size_t>(ida)], index_of_id[static_cast<std::size_t>(idb)]);
-  }
-  std::sort(carried.begin(), carried.end(), [](const Old& a, const Old& b) { return a.key < b.key; });
+  return index_of_id;
 }
 
-// 8. carry the history: ids -> new indices, then merge with the (sorted) new list
-void carry_history(const Particles& p, std::vector<OldState>& carried, PairList& nl) {
-  if (carried.empty()) return;
-  const std::size_t np = nl.size();
-  keys_to_indices(p, carried);
-  std::size_t q = 0, lost = 0;
-  for (const auto& c : carried) {
-    while (q < np && pair_key(nl.i[q], nl.j[q]) < c.key) ++q;
-    if (q < np && pair_key(nl.i[q], nl.j[q]) == c.key) {
-      nl.xi[q] = c.xi;
-      nl.fdn[q] = c.fdn;
-      nl.fdt[q] = c.fdt;
-      nl.flags[q] |= c.flags;
-    } else {
-      ++lost;
+/// The new list's pair of the particles with ids (id_a, id_b), or -1 if it is not listed:
+/// the lower index is the row (only system particles have rows), whose j are sorted.
+std::ptrdiff_t find_pair(const PairList& nl, const std::vector<std::int32_t>& row_begin,
+                         const std::vector<std::int32_t>& index_of_id, std::int32_t id_a, std::int32_t id_b) {
+  const auto index = [&](std::int32_t id) {
+    return id >= 0 && static_cast<std::size_t>(id) < index_of_id.size() ? index_of_id[static_cast<std::size_t>(id)]
+                                                                        : -1;
+  };
+  std::int32_t a = index(id_a), b = index(id_b);
+  if (a < 0 || b < 0) return -1;
+  if (a > b) std::swap(a, b);
+  if (a < 0 || static_cast<std::size_t>(a) + 1 >= row_begin.size()) return -1;
+  const auto first = nl.j.begin() + row_begin[static_cast<std::size_t>(a)];
+  const auto last = nl.j.begin() + row_begin[static_cast<std::size_t>(a) + 1];
+  const auto it = std::lower_bound(first, last, b);
+  return it != last && *it == b ? it - nl.j.begin() : -1;
+}
+
+// 8. carry the history to the new list (each carried pair to its own slot: in parallel)
+void carry_history(const std::vector<OldState>& carried, const std::vector<std::int32_t>& row_begin,
+                   const std::vector<std::int32_t>& index_of_id, int threads, PairList& nl) {
+  std::vector<std::size_t> lost(static_cast<std::size_t>(par::range_count(carried.size(), threads)), 0);
+  par::for_ranges(carried.size(), threads, [&](std::size_t lo, std::size_t hi, int t) {
+    for (std::size_t k = lo; k < hi; ++k) {
+      const OldState& c = carried[k];
+      const std::ptrdiff_t q = find_pair(nl, row_begin, index_of_id, c.id_a, c.id_b);
+      if (q < 0) {
+        ++lost[static_cast<std::size_t>(t)];
+        continue;
+      }
+      const auto uq = static_cast<std::size_t>(q);
+      nl.xi[uq] = c.xi;
+      nl.fdn[uq] = c.fdn;
+      nl.fdt[uq] = c.fdt;
+      nl.flags[uq] |= c.flags;
     }
-  }
-  if (lost)
-    throw RuntimeError("neighbour rebuild lost the history of " + std::to_string(lost) +
+  });
+  const std::size_t n_lost = std::accumulate(lost.begin(), lost.end(), std::size_t{0});
+  if (n_lost)
+    throw RuntimeError("neighbour rebuild lost the history of " + std::to_string(n_lost) +
                        " touching or bridged pair(s): a particle moved more than the skin in one step "
                        "(reduce time.dt or raise neighbor.skin)");
 }
 
 // 8b. and their own losses (a pair not found was counted as lost by carry_history)
-void carry_own(const Particles& p, std::vector<OldOwn>& carried, PairList& nl) {
-  if (carried.empty()) return;
-  const std::size_t np = nl.size();
-  keys_to_indices(p, carried);
-  std::size_t q = 0;
-  for (const auto& c : carried) {
-    while (q < np && pair_key(nl.i[q], nl.j[q]) < c.key) ++q;
-    if (q < np && pair_key(nl.i[q], nl.j[q]) == c.key) {
-      nl.own_damp_n[q] = c.own[0];
-      nl.own_damp_t[q] = c.own[1];
-      nl.own_slip[q] = c.own[2];
+void carry_own(const std::vector<OldOwn>& carried, const std::vector<std::int32_t>& row_begin,
+               const std::vector<std::int32_t>& index_of_id, int threads, PairList& nl) {
+  par::for_ranges(carried.size(), threads, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t k = lo; k < hi; ++k) {
+      const OldOwn& c = carried[k];
+      const std::ptrdiff_t q = find_pair(nl, row_begin, index_of_id, c.id_a, c.id_b);
+      if (q < 0) continue;
+      const auto uq = static_cast<std::size_t>(q);
+      nl.own_damp_n[uq] = c.own[0];
+      nl.own_damp_t[uq] = c.own[1];
+      nl.own_slip[uq] = c.own[2];
     }
-  }
+  });
 }
 
 }  // namespace
 
-// 4. spatial sort of system particles by cell (stable): neighbours in memory are
-//    neighbours in space, and blocks of rows are compact bands of the domain.
-void NeighborBuilder::sort_by_cell(Particles& p, std::vector<std::int64_t>& cell_id, std::vector<std::int32_t>& perm) {
+// 4. spatial sort of system particles by cell (a counting sort, stable): neighbours in
+//    memory are neighbours in space, and blocks of rows are compact bands of the domain.
+void NeighborBuilder::sort_by_cell(Particles& p, std::size_t ncell, std::vector<std::int64_t>& cell_id,
+                                   std::vector<std::int32_t>& perm, int threads) {
   const std::size_t n = p.size(), ns = p.n_system;
   if (!sort_ || ns <= 1) return;
-  std::vector<std::int32_t> order(ns);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return cell_id[a] < cell_id[b]; });
+  const Cells by_cell = sort_into_cells(ncell, cell_id, ns);
+  const std::vector<std::int32_t>& order = by_cell.items;
   bool identity = true;
-  for (std::size_t k = 0; k < ns; ++k) identity &= (order[k] == static_cast<std::int32_t>(k));
+  for (std::size_t k = 0; k < ns && identity; ++k) identity = order[k] == static_cast<std::int32_t>(k);
   if (identity) return;
   perm.resize(n);
-  for (std::size_t k = 0; k < ns; ++k) perm[k] = order[k];
+  std::copy(order.begin(), order.end(), perm.begin());
   for (std::size_t k = ns; k < n; ++k) perm[k] = static_cast<std::int32_t>(k);
-  p.permute(perm);
+  p.permute(perm, threads);
   std::vector<std::int64_t> c2(n);
-  for (std::size_t k = 0; k < n; ++k) c2[k] = cell_id[perm[k]];
+  par::for_ranges(n, threads, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t k = lo; k < hi; ++k) c2[k] = cell_id[static_cast<std::size_t>(perm[k])];
+  });
   cell_id.swap(c2);
   ++stats_.sorts;
 }
@@ -420,32 +515,40 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, double reach, PairL
                             std::vector<std::int32_t>& perm, int threads) {
   const std::size_t n = p.size();
   perm.clear();
-  std::vector<OldState> carried = remember_history(p, pl);
-  std::vector<OldOwn> carried_own = remember_own(p, pl);
+  const std::vector<OldState> carried = remember_history(p, pl, threads);
+  const std::vector<OldOwn> carried_own = remember_own(p, pl, threads);
   // 2. wrap periodic coordinates
-  if (dom.periodic()) {
-    for (std::size_t k = 0; k < n; ++k) {
-      p.x[k] = dom.wrap_x(p.x[k]);
-      p.y[k] = dom.wrap_y(p.y[k]);
-    }
-  }
+  if (dom.periodic())
+    par::for_ranges(n, threads, [&](std::size_t lo, std::size_t hi, int) {
+      for (std::size_t k = lo; k < hi; ++k) {
+        p.x[k] = dom.wrap_x(p.x[k]);
+        p.y[k] = dom.wrap_y(p.y[k]);
+      }
+    });
   if (n == 0) {
     pl.clear();
     build_blocks(pl, 0);
     return;
   }
   const double extra = reach + skin_;
-  const CellGrid grid = make_grid(p, dom, extra);
+  const CellGrid grid = make_grid(extent_of(p, threads), n, dom, extra);
   std::vector<std::int64_t> cell_id(n);
-  for (std::size_t k = 0; k < n; ++k) cell_id[k] = grid.cell_of(p.x[k], p.y[k]);
-  sort_by_cell(p, cell_id, perm);
-  PairList nl;
-  nl.own_losses = pl.own_losses;
-  list_rows(p, dom, grid, cell_id, extra, threads, nl);
-  set_pair_constants(p, nl);
-  carry_history(p, carried, nl);
-  carry_own(p, carried_own, nl);
-  build_blocks(nl, n);
+  par::for_ranges(n, threads, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t k = lo; k < hi; ++k) cell_id[k] = grid.cell_of(p.x[k], p.y[k]);
+  });
+  sort_by_cell(p, grid.cells(), cell_id, perm, threads);
+  // the new list reuses the old one's arrays (its history is in `carried`): fresh arrays of
+  // a 10^6-particle list would cost hundreds of MB of page faults every rebuild
+  PairList nl = std::move(pl);
+  nl.clear();
+  const std::vector<std::int32_t> row_begin = list_rows(p, dom, grid, cell_id, extra, threads, nl);
+  set_pair_constants(p, nl, threads);
+  if (!carried.empty() || !carried_own.empty()) {
+    const std::vector<std::int32_t> index_of_id = index_of_ids(p);
+    carry_history(carried, row_begin, index_of_id, threads, nl);
+    carry_own(carried_own, row_begin, index_of_id, threads, nl);
+  }
+  build_blocks(nl, n, threads);
   pl = std::move(nl);
   ref_x_ = p.x;
   ref_y_ = p.y;

@@ -103,8 +103,9 @@ class NeighborBuilder {
   /// Rebuild `pl` for the current positions. May permute system particles of `p`
   /// (spatial sort); then `perm` (new -> old) is returned non-empty. History is carried.
   /// Periodic directions are wrapped into the box first. `reach`: the largest interaction
-  /// distance beyond contact (list cutoff (di+dj)/2 + reach + skin). `threads`: the rows of
-  /// a large pack are listed on that many threads (the same list as on one).
+  /// distance beyond contact (list cutoff (di+dj)/2 + reach + skin). `threads`: every pass
+  /// of the build over a large pack's particles or pairs runs on that many threads (the
+  /// same list, order and history as on one).
   void build(Particles& p, const Domain& dom, double reach, PairList& pl, std::vector<std::int32_t>& perm,
              int threads = 1);
 
@@ -131,7 +132,8 @@ class NeighborBuilder {
   }
 
  private:
-  void sort_by_cell(Particles& p, std::vector<std::int64_t>& cell_id, std::vector<std::int32_t>& perm);
+  void sort_by_cell(Particles& p, std::size_t ncell, std::vector<std::int64_t>& cell_id,
+                    std::vector<std::int32_t>& perm, int threads);
   double skin_ = 0.3;
   bool sort_ = true;
   std::vector<double> ref_x_, ref_y_;
@@ -140,6 +142,7 @@ class NeighborBuilder {
 };
 
 /// Build the spill structure (block scatter) for the current list; exposed for tests.
-void build_blocks(PairList& pl, std::size_t n_particles);
+/// `threads`: a large list's slots are numbered on that many threads (the same structure).
+void build_blocks(PairList& pl, std::size_t n_particles, int threads = 1);
 
 }  // namespace wetdem

@@ -199,7 +199,7 @@ void Simulation::profile_window(StepEvents& ev) {
 void Simulation::rebuild() {
   if (prof_) prof_->deposit(p_, pl_, dom_);  // the pairs' summed losses, while the list is theirs
   nb_.build(p_, dom_, bs_.reach, pl_, perm_, threads_);
-  contact::setup_bridges(p_, bs_, pl_);
+  contact::setup_bridges(p_, bs_, pl_, threads_);
   scratch_.resize(pl_);
   if (prof_) prof_->sync(pl_);  // the new list's own sums (carried) are deposited
 }

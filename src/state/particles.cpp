@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/parallel.hpp"
+
 namespace wetdem {
 
 const char* group_name(Group g) {
@@ -23,18 +25,25 @@ void Particles::resize(std::size_t n) {
   id.resize(n, 0);
 }
 
+/// v[perm[k]] into v[k], through `spare`: on return spare holds v's old array, which the
+/// next array of the same type reuses (one allocation per type, not one per array).
 template <class T>
-static void apply_perm(std::vector<T>& v, const std::vector<std::int32_t>& perm) {
-  std::vector<T> out(perm.size());
-  for (std::size_t k = 0; k < perm.size(); ++k) out[k] = v[static_cast<std::size_t>(perm[k])];
-  v.swap(out);
+static void apply_perm(std::vector<T>& v, const std::vector<std::int32_t>& perm, int threads, std::vector<T>& spare) {
+  spare.resize(perm.size());
+  par::for_ranges(perm.size(), threads, [&](std::size_t lo, std::size_t hi, int) {
+    for (std::size_t k = lo; k < hi; ++k) spare[k] = v[static_cast<std::size_t>(perm[k])];
+  });
+  v.swap(spare);
 }
 
-void Particles::permute(const std::vector<std::int32_t>& perm) {
-  for (auto* v : {&x, &y, &vx, &vy, &omega, &fx, &fy, &tq, &d, &m, &inv_m, &inv_I}) apply_perm(*v, perm);
-  apply_perm(group, perm);
-  apply_perm(wall, perm);
-  apply_perm(id, perm);
+void Particles::permute(const std::vector<std::int32_t>& perm, int threads) {
+  std::vector<double> spare_d;
+  for (auto* v : {&x, &y, &vx, &vy, &omega, &fx, &fy, &tq, &d, &m, &inv_m, &inv_I})
+    apply_perm(*v, perm, threads, spare_d);
+  std::vector<std::int32_t> spare_i;
+  for (auto* v : {&wall, &id}) apply_perm(*v, perm, threads, spare_i);
+  std::vector<Group> spare_g;
+  apply_perm(group, perm, threads, spare_g);
 }
 
 Particles make_particles(const std::vector<ParticleSpec>& specs, MassScaling scaling) {

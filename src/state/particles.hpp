@@ -34,8 +34,9 @@ struct Particles {
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);
-  /// Apply a permutation to every per-particle array: new[k] = old[perm[k]].
-  void permute(const std::vector<std::int32_t>& perm);
+  /// Apply a permutation to every per-particle array: new[k] = old[perm[k]] (on `threads`
+  /// threads for many particles).
+  void permute(const std::vector<std::int32_t>& perm, int threads = 1);
 };
 
 /// One particle as given by a scenario (input CSV or shear-cell builder).

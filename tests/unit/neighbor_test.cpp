@@ -87,7 +87,7 @@ INSTANTIATE_TEST_SUITE_P(Configurations, VerletVsBruteForce,
 
 TEST(Verlet, TwoThreadsListTheSamePairsInTheSameOrder) {
   // enough system particles that the rows are listed on both threads (pair_list.cpp,
-  // kParallelRows), in a periodic and an open box
+  // par::kRangeMin), in a periodic and an open box
   for (const bool periodic : {false, true}) {
     SCOPED_TRACE(periodic ? "periodic" : "open");
     Domain dom;
@@ -107,6 +107,86 @@ TEST(Verlet, TwoThreadsListTheSamePairsInTheSameOrder) {
     EXPECT_EQ(l1.j, l2.j);
     EXPECT_EQ(listed(p2, l2), brute_force(p2, dom, 0.2 + 0.3));
   }
+}
+
+TEST(Verlet, TwoThreadsRebuildTheSameListHistoryAndBlocks) {
+  // every pass of a rebuild (history kept, spatial sort, constants, history carried, the
+  // block scatter) on 2 threads gives what 1 thread gives, with walls and own losses
+  Domain dom;
+  dom.xhi = 110;
+  dom.yhi = 90;
+  Particles p0 = random_particles(13, 9000, 110.0, 90.0, 0.5, 1.5, 300);
+  NeighborBuilder nb0(0.3, true);
+  PairList l0;
+  l0.own_losses = true;
+  std::vector<std::int32_t> perm0;
+  nb0.build(p0, dom, 0.2, l0, perm0, 1);
+  // history on every third pair within reach (walls among them), then the particles move
+  // less than half the skin
+  std::size_t wall_pairs = 0;
+  for (std::size_t q = 0; q < l0.size(); q += 3) {
+    const double dx = p0.x[l0.i[q]] - p0.x[l0.j[q]], dy = p0.y[l0.i[q]] - p0.y[l0.j[q]];
+    if (std::hypot(dx, dy) > l0.dsum_half[q] + 0.2) continue;
+    l0.flags[q] |= (q % 2) ? pairflag::contact : (pairflag::contact | pairflag::bridge);
+    l0.xi[q] = 1e-3 * static_cast<double>(q);
+    l0.fdn[q] = -0.5 * static_cast<double>(q);
+    l0.fdt[q] = 0.25 * static_cast<double>(q);
+    l0.own_damp_n[q] = 2.0 * static_cast<double>(q);
+    l0.own_slip[q] = 3.0 * static_cast<double>(q);
+    wall_pairs += (l0.flags[q] & pairflag::wall) ? 1 : 0;
+  }
+  ASSERT_GT(wall_pairs, 0u);
+  Rng rng(4);
+  for (std::size_t k = 0; k < p0.n_system; ++k) {
+    p0.x[k] += rng.uniform(-0.1, 0.1);
+    p0.y[k] += rng.uniform(-0.1, 0.1);  // |Δr| < 0.15: a pair parts by < 0.3, the skin
+  }
+  Particles p1 = p0, p2 = p0;
+  PairList l1 = l0, l2 = l0;
+  NeighborBuilder nb1 = nb0, nb2 = nb0;
+  std::vector<std::int32_t> perm1, perm2;
+  nb1.build(p1, dom, 0.2, l1, perm1, 1);
+  nb2.build(p2, dom, 0.2, l2, perm2, 2);
+  ASSERT_GT(l1.n_spill, 0);
+  EXPECT_EQ(perm1, perm2);
+  EXPECT_EQ(p1.id, p2.id);
+  EXPECT_EQ(p1.x, p2.x);
+  EXPECT_EQ(p1.vx, p2.vx);
+  EXPECT_EQ(l1.i, l2.i);
+  EXPECT_EQ(l1.j, l2.j);
+  for (auto [a, b] : {std::pair{&l1.dsum_half, &l2.dsum_half},
+                      {&l1.m_red, &l2.m_red},
+                      {&l1.xi, &l2.xi},
+                      {&l1.fdn, &l2.fdn},
+                      {&l1.fdt, &l2.fdt},
+                      {&l1.own_damp_n, &l2.own_damp_n},
+                      {&l1.own_damp_t, &l2.own_damp_t},
+                      {&l1.own_slip, &l2.own_slip}})
+    EXPECT_EQ(*a, *b);
+  EXPECT_EQ(l1.flags, l2.flags);
+  EXPECT_EQ(l1.block_pair_begin, l2.block_pair_begin);
+  EXPECT_EQ(l1.spill_slot, l2.spill_slot);
+  EXPECT_EQ(l1.spill_order, l2.spill_order);
+  EXPECT_EQ(l1.spill_target, l2.spill_target);
+  EXPECT_EQ(l1.spill_pair, l2.spill_pair);
+  EXPECT_EQ(l1.spill_block_begin, l2.spill_block_begin);
+  // the history arrived: as many carried pairs, with their sums
+  const auto carried = [](const PairList& l) {
+    return std::count_if(l.flags.begin(), l.flags.end(),
+                         [](std::uint8_t f) { return (f & (pairflag::contact | pairflag::bridge)) != 0; });
+  };
+  ASSERT_GE(static_cast<std::size_t>(carried(l0)), par::kRangeMin);  // the carry runs on both threads
+  EXPECT_EQ(carried(l2), carried(l0));
+  double own0 = 0, own2 = 0;
+  for (std::size_t q = 0; q < l0.size(); ++q) own0 += l0.own_damp_n[q] + l0.own_slip[q];
+  for (std::size_t q = 0; q < l2.size(); ++q) own2 += l2.own_damp_n[q] + l2.own_slip[q];
+  EXPECT_DOUBLE_EQ(own2, own0);
+  // and a pair torn apart is an error on 2 threads too
+  std::size_t q = 0;
+  while (q < l2.size() && !(l2.flags[q] & pairflag::contact)) ++q;
+  ASSERT_LT(q, l2.size());
+  p2.x[static_cast<std::size_t>(l2.i[q])] += 5.0;
+  EXPECT_THROW(nb2.build(p2, dom, 0.2, l2, perm2, 2), RuntimeError);
 }
 
 TEST(Verlet, RebuildTriggerIsHalfTheSkin) {
