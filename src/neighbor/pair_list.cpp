@@ -437,33 +437,40 @@ std::ptrdiff_t find_pair(const PairList& nl, const std::vector<std::int32_t>& ro
   std::int32_t a = index(id_a), b = index(id_b);
   if (a < 0 || b < 0) return -1;
   if (a > b) std::swap(a, b);
-  if (a < 0 || static_cast<std::size_t>(a) + 1 >= row_begin.size()) return -1;
+  if (static_cast<std::size_t>(a) + 1 >= row_begin.size()) return -1;
   const auto first = nl.j.begin() + row_begin[static_cast<std::size_t>(a)];
   const auto last = nl.j.begin() + row_begin[static_cast<std::size_t>(a) + 1];
   const auto it = std::lower_bound(first, last, b);
   return it != last && *it == b ? it - nl.j.begin() : -1;
 }
 
-// 8. carry the history to the new list (each carried pair to its own slot: in parallel)
-void carry_history(const std::vector<OldState>& carried, const std::vector<std::int32_t>& row_begin,
-                   const std::vector<std::int32_t>& index_of_id, int threads, PairList& nl) {
+/// f(c, q) for each carried pair c and its new pair q (each to its own slot: in parallel);
+/// returns how many were not found.
+template <class Old, class F>
+std::size_t carry(const std::vector<Old>& carried, const std::vector<std::int32_t>& row_begin,
+                  const std::vector<std::int32_t>& index_of_id, int threads, const PairList& nl, F&& f) {
   std::vector<std::size_t> lost(static_cast<std::size_t>(par::range_count(carried.size(), threads)), 0);
   par::for_ranges(carried.size(), threads, [&](std::size_t lo, std::size_t hi, int t) {
     for (std::size_t k = lo; k < hi; ++k) {
-      const OldState& c = carried[k];
-      const std::ptrdiff_t q = find_pair(nl, row_begin, index_of_id, c.id_a, c.id_b);
-      if (q < 0) {
+      const std::ptrdiff_t q = find_pair(nl, row_begin, index_of_id, carried[k].id_a, carried[k].id_b);
+      if (q < 0)
         ++lost[static_cast<std::size_t>(t)];
-        continue;
-      }
-      const auto uq = static_cast<std::size_t>(q);
-      nl.xi[uq] = c.xi;
-      nl.fdn[uq] = c.fdn;
-      nl.fdt[uq] = c.fdt;
-      nl.flags[uq] |= c.flags;
+      else
+        f(carried[k], static_cast<std::size_t>(q));
     }
   });
-  const std::size_t n_lost = std::accumulate(lost.begin(), lost.end(), std::size_t{0});
+  return std::accumulate(lost.begin(), lost.end(), std::size_t{0});
+}
+
+// 8. carry the history to the new list
+void carry_history(const std::vector<OldState>& carried, const std::vector<std::int32_t>& row_begin,
+                   const std::vector<std::int32_t>& index_of_id, int threads, PairList& nl) {
+  const std::size_t n_lost = carry(carried, row_begin, index_of_id, threads, nl, [&](const OldState& c, std::size_t q) {
+    nl.xi[q] = c.xi;
+    nl.fdn[q] = c.fdn;
+    nl.fdt[q] = c.fdt;
+    nl.flags[q] |= c.flags;
+  });
   if (n_lost)
     throw RuntimeError("neighbour rebuild lost the history of " + std::to_string(n_lost) +
                        " touching or bridged pair(s): a particle moved more than the skin in one step "
@@ -473,16 +480,10 @@ void carry_history(const std::vector<OldState>& carried, const std::vector<std::
 // 8b. and their own losses (a pair not found was counted as lost by carry_history)
 void carry_own(const std::vector<OldOwn>& carried, const std::vector<std::int32_t>& row_begin,
                const std::vector<std::int32_t>& index_of_id, int threads, PairList& nl) {
-  par::for_ranges(carried.size(), threads, [&](std::size_t lo, std::size_t hi, int) {
-    for (std::size_t k = lo; k < hi; ++k) {
-      const OldOwn& c = carried[k];
-      const std::ptrdiff_t q = find_pair(nl, row_begin, index_of_id, c.id_a, c.id_b);
-      if (q < 0) continue;
-      const auto uq = static_cast<std::size_t>(q);
-      nl.own_damp_n[uq] = c.own[0];
-      nl.own_damp_t[uq] = c.own[1];
-      nl.own_slip[uq] = c.own[2];
-    }
+  carry(carried, row_begin, index_of_id, threads, nl, [&](const OldOwn& c, std::size_t q) {
+    nl.own_damp_n[q] = c.own[0];
+    nl.own_damp_t[q] = c.own[1];
+    nl.own_slip[q] = c.own[2];
   });
 }
 
