@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <tuple>
 
@@ -37,6 +38,18 @@ void PairList::clear() {
 }
 
 namespace {
+
+/// v resized to n for a pass that writes every element: when n is past its capacity the old
+/// contents are dropped first (not copied) and room is left for an eighth more, so the
+/// arrays a build leaves are reused by the next, whose list is a little longer or shorter.
+template <class V>
+void resize_for_overwrite(V& v, std::size_t n) {
+  if (v.capacity() < n) {
+    v.clear();
+    v.reserve(n + n / 8);
+  }
+  v.resize(n);
+}
 
 // branch-free and restrict-qualified so the loop vectorises
 std::size_t count_far_rows(const double* __restrict x, const double* __restrict y, const double* __restrict rx,
@@ -77,24 +90,26 @@ bool NeighborBuilder::needs_rebuild(const Particles& p, const Domain* dom) const
 
 namespace {
 
-/// The items f(lo, hi, out) appends for the ranges [lo, hi) of [0, n), joined in range
-/// order: the same vector whatever the number of threads.
+/// Into `out`, the items f(lo, hi, part) appends for the ranges [lo, hi) of [0, n), joined
+/// in range order: the same vector whatever the number of threads. `parts`: the ranges' own
+/// vectors, kept with their capacity for the next call, as `out` is.
 template <class T, class F>
-std::vector<T> gather(std::size_t n, int threads, F&& f) {
-  std::vector<T> out;
+void gather(std::size_t n, int threads, std::vector<T>& out, std::vector<std::vector<T>>& parts, F&& f) {
+  out.clear();
   const int nt = par::range_count(n, threads);
   if (nt == 1) {
     if (n > 0) f(std::size_t{0}, n, out);
-    return out;
+    return;
   }
-  std::vector<std::vector<T>> parts(static_cast<std::size_t>(nt));
+  const auto unt = static_cast<std::size_t>(nt);
+  if (parts.size() < unt) parts.resize(unt);
+  for (std::size_t t = 0; t < unt; ++t) parts[t].clear();
   par::for_ranges(n, threads,
                   [&](std::size_t lo, std::size_t hi, int t) { f(lo, hi, parts[static_cast<std::size_t>(t)]); });
   std::size_t total = 0;
-  for (const auto& v : parts) total += v.size();
-  out.reserve(total);
-  for (const auto& v : parts) out.insert(out.end(), v.begin(), v.end());
-  return out;
+  for (std::size_t t = 0; t < unt; ++t) total += parts[t].size();
+  if (out.capacity() < total) out.reserve(total + total / 8);
+  for (std::size_t t = 0; t < unt; ++t) out.insert(out.end(), parts[t].begin(), parts[t].end());
 }
 
 }  // namespace
@@ -123,9 +138,9 @@ void build_blocks(PairList& pl, std::size_t n_particles, int threads) {
   });
   for (std::size_t t = 0; t < static_cast<std::size_t>(nt); ++t) first_slot[t + 1] += first_slot[t];
   const std::int32_t ns = first_slot.back();
-  pl.spill_slot.resize(np);
-  pl.spill_target.resize(static_cast<std::size_t>(ns));
-  pl.spill_pair.resize(static_cast<std::size_t>(ns));
+  resize_for_overwrite(pl.spill_slot, np);
+  resize_for_overwrite(pl.spill_target, static_cast<std::size_t>(ns));
+  resize_for_overwrite(pl.spill_pair, static_cast<std::size_t>(ns));
   par::for_ranges(np, threads, [&](std::size_t lo, std::size_t hi, int t) {
     std::int32_t slot = first_slot[static_cast<std::size_t>(t)];
     for (std::size_t q = lo; q < hi; ++q) {
@@ -149,7 +164,7 @@ void build_blocks(PairList& pl, std::size_t n_particles, int threads) {
   for (std::size_t b = 0; b < nb; ++b)
     pl.spill_block_begin[b] = start[std::min(b * static_cast<std::size_t>(B), n_particles)];
   pl.spill_block_begin[nb] = ns;
-  pl.spill_order.resize(static_cast<std::size_t>(ns));
+  resize_for_overwrite(pl.spill_order, static_cast<std::size_t>(ns));
   for (std::int32_t s = 0; s < ns; ++s)
     pl.spill_order[static_cast<std::size_t>(
         start[static_cast<std::size_t>(pl.spill_target[static_cast<std::size_t>(s)])]++)] = s;
@@ -172,8 +187,9 @@ struct OldOwn {
 constexpr std::uint8_t kCarried = pairflag::contact | pairflag::bridge;
 
 // 1. the history of touching / bridged pairs, by the particles' stable ids
-std::vector<OldState> remember_history(const Particles& p, const PairList& pl, int threads) {
-  return gather<OldState>(pl.size(), threads, [&](std::size_t lo, std::size_t hi, std::vector<OldState>& out) {
+void remember_history(const Particles& p, const PairList& pl, int threads, std::vector<OldState>& carried,
+                      std::vector<std::vector<OldState>>& parts) {
+  gather(pl.size(), threads, carried, parts, [&](std::size_t lo, std::size_t hi, std::vector<OldState>& out) {
     for (std::size_t q = lo; q < hi; ++q) {
       const std::uint8_t f = pl.flags[q];
       if (!(f & kCarried)) continue;
@@ -184,9 +200,13 @@ std::vector<OldState> remember_history(const Particles& p, const PairList& pl, i
 }
 
 // 1b. their own losses (PairList::own_losses), alike
-std::vector<OldOwn> remember_own(const Particles& p, const PairList& pl, int threads) {
-  if (!pl.own_losses) return {};
-  return gather<OldOwn>(pl.size(), threads, [&](std::size_t lo, std::size_t hi, std::vector<OldOwn>& out) {
+void remember_own(const Particles& p, const PairList& pl, int threads, std::vector<OldOwn>& carried,
+                  std::vector<std::vector<OldOwn>>& parts) {
+  if (!pl.own_losses) {
+    carried.clear();
+    return;
+  }
+  gather(pl.size(), threads, carried, parts, [&](std::size_t lo, std::size_t hi, std::vector<OldOwn>& out) {
     for (std::size_t q = lo; q < hi; ++q)
       if (pl.flags[q] & kCarried)
         out.push_back({p.id[pl.i[q]], p.id[pl.j[q]], {pl.own_damp_n[q], pl.own_damp_t[q], pl.own_slip[q]}});
@@ -288,16 +308,16 @@ struct Cells {
   std::vector<std::int32_t> start, items;
 };
 
-Cells sort_into_cells(std::size_t ncell, const std::vector<std::int64_t>& cell_id, std::size_t n) {
-  Cells c;
+/// `fill`: scratch of ncell items.
+void sort_into_cells(std::size_t ncell, const std::vector<std::int64_t>& cell_id, std::size_t n, Cells& c,
+                     std::vector<std::int32_t>& fill) {
   c.start.assign(ncell + 1, 0);
   c.items.resize(n);
   for (std::size_t k = 0; k < n; ++k) ++c.start[static_cast<std::size_t>(cell_id[k]) + 1];
   for (std::size_t k = 0; k < ncell; ++k) c.start[k + 1] += c.start[k];
-  std::vector<std::int32_t> fill(c.start.begin(), c.start.end() - 1);
+  fill.assign(c.start.begin(), c.start.end() - 1);
   for (std::size_t k = 0; k < n; ++k)
     c.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_id[k])]++)] = static_cast<std::int32_t>(k);
-  return c;
 }
 
 // 6. the rows: for each system particle i, the j > i within (di+dj)/2 + reach + skin,
@@ -305,70 +325,155 @@ Cells sort_into_cells(std::size_t ncell, const std::vector<std::int64_t>& cell_i
 //    range of them into lists of its own, joined in row order afterwards (the same list as
 //    one thread's).
 
+/// A cell of a row's stencil; `image`: a pair through it needs the minimum image.
+struct StencilCell {
+  std::size_t cell;
+  bool image;
+};
+
+/// The cells whose particles can be within a cut of a particle in cell c (the 3×3 block; the
+/// whole row of cells across a Lees–Edwards boundary, whose images are shifted), each once,
+/// in increasing index. A cell reached without crossing a periodic boundary needs no minimum
+/// image when the direction has 3 cells or more: a cell is at least a cut wide, so a pair
+/// within the cut is less than L/3 apart, where the nearest image is the separation itself
+/// (min_image returns it unchanged), and a pair farther apart is farther than a cut in every
+/// image.
+void stencil_of(const Domain& dom, const CellGrid& g, std::int64_t c, std::vector<StencilCell>& out) {
+  out.clear();
+  const std::int64_t cx = c % g.ncx, cy = c / g.ncx;
+  const bool small = (dom.periodic_x && g.ncx < 3) || (dom.periodic_y && g.ncy < 3);
+  for (std::int64_t oy = -1; oy <= 1; ++oy) {
+    std::int64_t yy = cy + oy;
+    bool across = false;
+    if (yy < 0 || yy >= g.ncy) {
+      if (!dom.periodic_y) continue;
+      yy = (yy + g.ncy) % g.ncy;
+      across = true;
+    }
+    const bool whole_row = across && dom.lees_edwards && g.ncx > 3;
+    for (std::int64_t ox = whole_row ? -cx : -1; ox <= (whole_row ? g.ncx - 1 - cx : 1); ++ox) {
+      std::int64_t xx = cx + ox;
+      bool wrapped = across;
+      if (xx < 0 || xx >= g.ncx) {
+        if (!dom.periodic_x) continue;
+        xx = (xx + g.ncx) % g.ncx;
+        wrapped = true;
+      }
+      out.push_back({static_cast<std::size_t>(yy * g.ncx + xx), small || wrapped});
+    }
+  }
+  // nearly in order already: an insertion sort, then one entry per cell (a small periodic
+  // direction reaches a cell twice)
+  for (std::size_t a = 1; a < out.size(); ++a)
+    for (std::size_t b = a; b > 0 && out[b - 1].cell > out[b].cell; --b) std::swap(out[b - 1], out[b]);
+  std::size_t n = 0;
+  for (const StencilCell& s : out) {
+    if (n > 0 && out[n - 1].cell == s.cell)
+      out[n - 1].image = out[n - 1].image || s.image;
+    else
+      out[n++] = s;
+  }
+  out.resize(n);
+}
+
+/// The j of [first, end) within the cut of i, written from row[n] on (branch-free: every
+/// candidate is written, the count advances for those within); returns the new count.
+template <bool Image>
+std::size_t within_cut(const Particles& p, const Domain& dom, std::size_t ii, double extra, const std::int32_t* first,
+                       const std::int32_t* end, std::int32_t* row, std::size_t n) {
+  const double xi = p.x[ii], yi = p.y[ii], di = p.d[ii];
+  for (const std::int32_t* q = first; q < end; ++q) {
+    const auto jj = static_cast<std::size_t>(*q);
+    double dx = xi - p.x[jj], dy = yi - p.y[jj];
+    if constexpr (Image) dom.min_image(dx, dy);
+    const double cut = 0.5 * (di + p.d[jj]) + extra;
+    row[n] = *q;
+    n += dx * dx + dy * dy < cut * cut ? 1 : 0;
+  }
+  return n;
+}
+
 /// The rows of system particles [lo, hi), appended to (li, lj); row_n[i]: row i's length.
+/// A cell's particles are in index order, so its j > i are a suffix of them; the stencil's
+/// cells are in index order, so with the particles sorted by cell a row comes out sorted but
+/// for the non-system particles (indices after every system particle's) it meets.
 void list_row_range(const Particles& p, const Domain& dom, const CellGrid& g, const Cells& cells,
                     const std::vector<std::int64_t>& cell_id, double extra, std::size_t lo, std::size_t hi,
                     std::vector<std::int32_t>& li, std::vector<std::int32_t>& lj, std::vector<std::int32_t>& row_n) {
+  std::vector<StencilCell> stencil;
+  std::int64_t stencil_cell = -1;
   std::vector<std::int32_t> row;
   for (std::size_t ii = lo; ii < hi; ++ii) {
     const std::int32_t i = static_cast<std::int32_t>(ii);
-    row.clear();
-    const std::int64_t c = cell_id[ii];
-    const std::int64_t cx = c % g.ncx, cy = c / g.ncx;
-    for (std::int64_t oy = -1; oy <= 1; ++oy) {
-      std::int64_t yy = cy + oy;
-      bool across = false;
-      if (yy < 0 || yy >= g.ncy) {
-        if (!dom.periodic_y) continue;
-        yy = (yy + g.ncy) % g.ncy;
-        across = true;
-      }
-      // across a Lees–Edwards boundary the images are shifted: the whole row of cells
-      const bool whole_row = across && dom.lees_edwards && g.ncx > 3;
-      for (std::int64_t ox = whole_row ? -cx : -1; ox <= (whole_row ? g.ncx - 1 - cx : 1); ++ox) {
-        std::int64_t xx = cx + ox;
-        if (xx < 0 || xx >= g.ncx) {
-          if (!dom.periodic_x) continue;
-          xx = (xx + g.ncx) % g.ncx;
-        }
-        const std::size_t cc = static_cast<std::size_t>(yy * g.ncx + xx);
-        for (std::int32_t q = cells.start[cc]; q < cells.start[cc + 1]; ++q) {
-          const std::int32_t jj = cells.items[static_cast<std::size_t>(q)];
-          if (jj <= i) continue;
-          double dx = p.x[ii] - p.x[jj], dy = p.y[ii] - p.y[jj];
-          dom.min_image(dx, dy);
-          const double cut = 0.5 * (p.d[ii] + p.d[jj]) + extra;
-          if (dx * dx + dy * dy < cut * cut) row.push_back(jj);
-        }
-      }
+    if (cell_id[ii] != stencil_cell) {
+      stencil_cell = cell_id[ii];
+      stencil_of(dom, g, stencil_cell, stencil);
+      std::size_t most = 0;
+      for (const StencilCell& s : stencil)
+        most += static_cast<std::size_t>(cells.start[s.cell + 1] - cells.start[s.cell]);
+      if (row.size() < most) row.resize(most);
     }
-    std::sort(row.begin(), row.end());
-    row.erase(std::unique(row.begin(), row.end()), row.end());
-    for (std::int32_t jj : row) {
+    std::size_t n = 0;
+    for (const StencilCell& s : stencil) {
+      const std::int32_t* first = cells.items.data() + cells.start[s.cell];
+      const std::int32_t* end = cells.items.data() + cells.start[s.cell + 1];
+      if (first == end || end[-1] <= i) continue;
+      if (*first <= i) first = std::upper_bound(first, end, i);
+      n = s.image ? within_cut<true>(p, dom, ii, extra, first, end, row.data(), n)
+                  : within_cut<false>(p, dom, ii, extra, first, end, row.data(), n);
+    }
+    const auto row_end = row.begin() + static_cast<std::ptrdiff_t>(n);
+    if (!std::is_sorted(row.begin(), row_end)) std::sort(row.begin(), row_end);
+    for (auto it = row.begin(); it != row_end; ++it) {
       li.push_back(i);
-      lj.push_back(jj);
+      lj.push_back(*it);
     }
-    row_n[ii] = static_cast<std::int32_t>(row.size());
+    row_n[ii] = static_cast<std::int32_t>(n);
   }
 }
 
-/// The list's rows into nl.i, nl.j; returns where each row begins (size n_system + 1).
-std::vector<std::int32_t> list_rows(const Particles& p, const Domain& dom, const CellGrid& g,
-                                    const std::vector<std::int64_t>& cell_id, double extra, int threads, PairList& nl) {
+/// Buffers a build leaves to the next (none of their contents outlives a build): fresh
+/// arrays of a large pack would page-fault in again at every rebuild.
+struct BuildScratch {
+  std::vector<OldState> carried;
+  std::vector<std::vector<OldState>> carried_parts;
+  std::vector<OldOwn> carried_own;
+  std::vector<std::vector<OldOwn>> own_parts;
+  std::vector<std::int64_t> cell_id, cell_id_sorted;
+  Cells cells;
+  std::vector<std::int32_t> fill, row_begin, index_of_id;
+  std::vector<std::vector<std::int32_t>> li, lj;  ///< each thread's rows
+};
+
+/// The list's rows into nl.i, nl.j (the old list's arrays), and where each row begins into
+/// sc.row_begin (size n_system + 1).
+void list_rows(const Particles& p, const Domain& dom, const CellGrid& g, const std::vector<std::int64_t>& cell_id,
+               double extra, int threads, PairList& nl, BuildScratch& sc) {
   const std::size_t ns = p.n_system;
-  const Cells cells = sort_into_cells(g.cells(), cell_id, p.size());
-  std::vector<std::int32_t> row_begin(ns + 1, 0);
+  sort_into_cells(g.cells(), cell_id, p.size(), sc.cells, sc.fill);
+  const Cells& cells = sc.cells;
+  std::vector<std::int32_t>& row_begin = sc.row_begin;
+  row_begin.assign(ns + 1, 0);
   const int nt = par::range_count(ns, threads);
   if (nt == 1) {
+    nl.i.clear();
+    nl.j.clear();
     nl.i.reserve(ns * 4);
     nl.j.reserve(ns * 4);
     list_row_range(p, dom, g, cells, cell_id, extra, 0, ns, nl.i, nl.j, row_begin);
   } else {
     const auto unt = static_cast<std::size_t>(nt);
-    std::vector<std::vector<std::int32_t>> li(unt), lj(unt);
+    auto& li = sc.li;
+    auto& lj = sc.lj;
+    if (li.size() < unt) {
+      li.resize(unt);
+      lj.resize(unt);
+    }
     par::for_ranges(ns, threads, [&](std::size_t lo, std::size_t hi, int t) {
       auto& ti = li[static_cast<std::size_t>(t)];
       auto& tj = lj[static_cast<std::size_t>(t)];
+      ti.clear();
+      tj.clear();
       ti.reserve((hi - lo) * 4);
       tj.reserve((hi - lo) * 4);
       list_row_range(p, dom, g, cells, cell_id, extra, lo, hi, ti, tj, row_begin);
@@ -376,8 +481,8 @@ std::vector<std::int32_t> list_rows(const Particles& p, const Domain& dom, const
     // joined in row order, each range copied by its thread
     std::vector<std::size_t> at(unt + 1, 0);
     for (std::size_t t = 0; t < unt; ++t) at[t + 1] = at[t] + li[t].size();
-    nl.i.resize(at[unt]);
-    nl.j.resize(at[unt]);
+    resize_for_overwrite(nl.i, at[unt]);
+    resize_for_overwrite(nl.j, at[unt]);
     par::for_ranges(ns, threads, [&](std::size_t, std::size_t, int t) {
       const auto ut = static_cast<std::size_t>(t);
       std::copy(li[ut].begin(), li[ut].end(), nl.i.begin() + static_cast<std::ptrdiff_t>(at[ut]));
@@ -392,21 +497,28 @@ std::vector<std::int32_t> list_rows(const Particles& p, const Domain& dom, const
     sum += len;
   }
   row_begin[ns] = sum;
-  return row_begin;
 }
 
 // 7. per-pair constants of geometry and inertia, zero history (the capillary constants
-//    are the contact layer's: contact::setup_bridges)
+//    are the contact layer's: contact::setup_bridges). The arrays are the old list's, of
+//    any length: each is resized (resize_for_overwrite) and every element written here, on
+//    the threads.
 void set_pair_constants(const Particles& p, PairList& nl, int threads) {
   const std::size_t np = nl.i.size();
-  nl.dsum_half.resize(np);
-  nl.m_red.resize(np);
-  for (auto* v : {&nl.cap_d, &nl.cap_f0, &nl.cap_k, &nl.s_max, &nl.ec_smax, &nl.xi, &nl.fdn, &nl.fdt})
-    v->assign(np, 0.0);
-  nl.flags.resize(np);
-  if (nl.own_losses)
-    for (auto* v : own_loss_arrays(nl)) v->assign(np, 0.0);
+  resize_for_overwrite(nl.dsum_half, np);
+  resize_for_overwrite(nl.m_red, np);
+  resize_for_overwrite(nl.flags, np);
+  std::vector<std::vector<double>*> zeroed{&nl.cap_d,   &nl.cap_f0, &nl.cap_k, &nl.s_max,
+                                           &nl.ec_smax, &nl.xi,     &nl.fdn,   &nl.fdt};
+  for (auto* v : own_loss_arrays(nl))
+    if (nl.own_losses)
+      zeroed.push_back(v);
+    else
+      v->clear();
+  for (auto* v : zeroed) resize_for_overwrite(*v, np);
   par::for_ranges(np, threads, [&](std::size_t lo, std::size_t hi, int) {
+    const auto first = static_cast<std::ptrdiff_t>(lo), last = static_cast<std::ptrdiff_t>(hi);
+    for (auto* v : zeroed) std::fill(v->begin() + first, v->begin() + last, 0.0);
     for (std::size_t q = lo; q < hi; ++q) {
       const std::int32_t a = nl.i[q], b = nl.j[q];
       nl.dsum_half[q] = 0.5 * (p.d[a] + p.d[b]);
@@ -417,13 +529,12 @@ void set_pair_constants(const Particles& p, PairList& nl, int threads) {
 }
 
 /// The new index of each particle id.
-std::vector<std::int32_t> index_of_ids(const Particles& p) {
+void index_of_ids(const Particles& p, std::vector<std::int32_t>& index_of_id) {
   const std::size_t n = p.size();
   std::int32_t maxid = 0;
   for (std::size_t k = 0; k < n; ++k) maxid = std::max(maxid, p.id[k]);
-  std::vector<std::int32_t> index_of_id(static_cast<std::size_t>(maxid) + 1, -1);
+  index_of_id.assign(static_cast<std::size_t>(maxid) + 1, -1);
   for (std::size_t k = 0; k < n; ++k) index_of_id[static_cast<std::size_t>(p.id[k])] = static_cast<std::int32_t>(k);
-  return index_of_id;
 }
 
 /// The new list's pair of the particles with ids (id_a, id_b), or -1 if it is not listed:
@@ -489,14 +600,29 @@ void carry_own(const std::vector<OldOwn>& carried, const std::vector<std::int32_
 
 }  // namespace
 
+struct NeighborBuilder::Scratch : BuildScratch {};
+NeighborBuilder::ScratchHolder::ScratchHolder() = default;
+NeighborBuilder::ScratchHolder::ScratchHolder(const ScratchHolder&) {}
+NeighborBuilder::ScratchHolder& NeighborBuilder::ScratchHolder::operator=(const ScratchHolder&) {
+  return *this;
+}
+NeighborBuilder::ScratchHolder::ScratchHolder(ScratchHolder&&) noexcept = default;
+NeighborBuilder::ScratchHolder& NeighborBuilder::ScratchHolder::operator=(ScratchHolder&&) noexcept = default;
+NeighborBuilder::ScratchHolder::~ScratchHolder() = default;
+NeighborBuilder::Scratch& NeighborBuilder::ScratchHolder::get() {
+  if (!s) s = std::make_unique<Scratch>();
+  return *s;
+}
+
 // 4. spatial sort of system particles by cell (a counting sort, stable): neighbours in
 //    memory are neighbours in space, and blocks of rows are compact bands of the domain.
 void NeighborBuilder::sort_by_cell(Particles& p, std::size_t ncell, std::vector<std::int64_t>& cell_id,
                                    std::vector<std::int32_t>& perm, int threads) {
   const std::size_t n = p.size(), ns = p.n_system;
   if (!sort_ || ns <= 1) return;
-  const Cells by_cell = sort_into_cells(ncell, cell_id, ns);
-  const std::vector<std::int32_t>& order = by_cell.items;
+  BuildScratch& sc = scratch_.get();
+  sort_into_cells(ncell, cell_id, ns, sc.cells, sc.fill);
+  const std::vector<std::int32_t>& order = sc.cells.items;
   bool identity = true;
   for (std::size_t k = 0; k < ns && identity; ++k) identity = order[k] == static_cast<std::int32_t>(k);
   if (identity) return;
@@ -504,11 +630,12 @@ void NeighborBuilder::sort_by_cell(Particles& p, std::size_t ncell, std::vector<
   std::copy(order.begin(), order.end(), perm.begin());
   for (std::size_t k = ns; k < n; ++k) perm[k] = static_cast<std::int32_t>(k);
   p.permute(perm, threads);
-  std::vector<std::int64_t> c2(n);
+  std::vector<std::int64_t>& sorted = sc.cell_id_sorted;
+  sorted.resize(n);
   par::for_ranges(n, threads, [&](std::size_t lo, std::size_t hi, int) {
-    for (std::size_t k = lo; k < hi; ++k) c2[k] = cell_id[static_cast<std::size_t>(perm[k])];
+    for (std::size_t k = lo; k < hi; ++k) sorted[k] = cell_id[static_cast<std::size_t>(perm[k])];
   });
-  cell_id.swap(c2);
+  cell_id.swap(sorted);
   ++stats_.sorts;
 }
 
@@ -516,8 +643,11 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, double reach, PairL
                             std::vector<std::int32_t>& perm, int threads) {
   const std::size_t n = p.size();
   perm.clear();
-  const std::vector<OldState> carried = remember_history(p, pl, threads);
-  const std::vector<OldOwn> carried_own = remember_own(p, pl, threads);
+  BuildScratch& sc = scratch_.get();
+  remember_history(p, pl, threads, sc.carried, sc.carried_parts);
+  remember_own(p, pl, threads, sc.carried_own, sc.own_parts);
+  const std::vector<OldState>& carried = sc.carried;
+  const std::vector<OldOwn>& carried_own = sc.carried_own;
   // 2. wrap periodic coordinates
   if (dom.periodic())
     par::for_ranges(n, threads, [&](std::size_t lo, std::size_t hi, int) {
@@ -533,19 +663,23 @@ void NeighborBuilder::build(Particles& p, const Domain& dom, double reach, PairL
   }
   const double extra = reach + skin_;
   const CellGrid grid = make_grid(extent_of(p, threads), n, dom, extra);
-  std::vector<std::int64_t> cell_id(n);
+  std::vector<std::int64_t>& cell_id = sc.cell_id;
+  cell_id.resize(n);
   par::for_ranges(n, threads, [&](std::size_t lo, std::size_t hi, int) {
     for (std::size_t k = lo; k < hi; ++k) cell_id[k] = grid.cell_of(p.x[k], p.y[k]);
   });
   sort_by_cell(p, grid.cells(), cell_id, perm, threads);
   // the new list reuses the old one's arrays (its history is in `carried`): fresh arrays of
-  // a 10^6-particle list would cost hundreds of MB of page faults every rebuild
+  // a 10^6-particle list would cost hundreds of MB of page faults every rebuild. Its arrays
+  // keep their stale contents: list_rows, set_pair_constants and build_blocks rewrite each
+  // whole.
   PairList nl = std::move(pl);
-  nl.clear();
-  const std::vector<std::int32_t> row_begin = list_rows(p, dom, grid, cell_id, extra, threads, nl);
+  list_rows(p, dom, grid, cell_id, extra, threads, nl, sc);
+  const std::vector<std::int32_t>& row_begin = sc.row_begin;
   set_pair_constants(p, nl, threads);
   if (!carried.empty() || !carried_own.empty()) {
-    const std::vector<std::int32_t> index_of_id = index_of_ids(p);
+    std::vector<std::int32_t>& index_of_id = sc.index_of_id;
+    index_of_ids(p, index_of_id);
     carry_history(carried, row_begin, index_of_id, threads, nl);
     carry_own(carried_own, row_begin, index_of_id, threads, nl);
   }

@@ -22,6 +22,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/parallel.hpp"
@@ -139,6 +140,21 @@ class NeighborBuilder {
   std::vector<double> ref_x_, ref_y_;
   double travel_ = 0;  ///< Domain::le_travel at the last build
   Stats stats_;
+  /// The buffers of a build (pair_list.cpp), kept for the next: fresh arrays of a large
+  /// pack would page-fault in again at every rebuild. None of their contents outlives a
+  /// build; a copy of the builder starts without them.
+  struct Scratch;
+  struct ScratchHolder {
+    ScratchHolder();
+    ScratchHolder(const ScratchHolder&);
+    ScratchHolder& operator=(const ScratchHolder&);
+    ScratchHolder(ScratchHolder&&) noexcept;
+    ScratchHolder& operator=(ScratchHolder&&) noexcept;
+    ~ScratchHolder();
+    Scratch& get();
+    std::unique_ptr<Scratch> s;
+  };
+  ScratchHolder scratch_;
 };
 
 /// Build the spill structure (block scatter) for the current list; exposed for tests.

@@ -2,6 +2,8 @@
 // and the block/spill structure that makes the threaded force pass deterministic.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -84,6 +86,40 @@ INSTANTIATE_TEST_SUITE_P(Configurations, VerletVsBruteForce,
                          ::testing::Values(std::make_tuple(false, 0.0, true), std::make_tuple(false, 0.25, true),
                                            std::make_tuple(true, 0.0, true), std::make_tuple(true, 0.25, false),
                                            std::make_tuple(false, 0.0, false)));
+
+TEST(Verlet, SmallAndMixedPeriodicBoxesListWhatBruteForceFinds) {
+  // cells of dmax + reach + skin = 2.05: boxes of 1 to 5 cells across (a cell reached twice,
+  // or both through the boundary and not), periodic in x only with walls, in both, and
+  // Lees–Edwards at several shifts (whole rows of cells across y from 4 cells on); the
+  // particles sorted by cell or not
+  const std::vector<double> sides{2.1, 4.5, 6.3, 8.5, 10.5};
+  int boxes = 0;
+  for (const int kind : {0, 1, 2})
+    for (const double lx : sides)
+      for (const double ly : sides)
+        for (const bool sort : {true, false}) {
+          Domain dom;
+          dom.periodic_x = true;
+          dom.periodic_y = kind != 0;
+          dom.lees_edwards = kind == 2;
+          dom.xhi = lx;
+          dom.yhi = ly;
+          dom.le_shift = kind == 2 ? std::fmod(0.37 * lx * (1 + boxes % 3), lx) : 0.0;
+          const auto n = static_cast<std::size_t>(1.2 * lx * ly);
+          Particles p =
+              random_particles(100 + static_cast<std::uint64_t>(boxes), n, lx, ly, 0.5, 1.5, kind == 0 ? n / 4 : 0);
+          NeighborBuilder nb(0.3, sort);
+          PairList pl;
+          std::vector<std::int32_t> perm;
+          nb.build(p, dom, 0.25, pl, perm);
+          SCOPED_TRACE(fmt::format("kind {} box {} x {} sort {}", kind, lx, ly, sort));
+          EXPECT_EQ(listed(p, pl), brute_force(p, dom, 0.25 + 0.3));
+          for (std::size_t q = 1; q < pl.size(); ++q)
+            EXPECT_TRUE(pl.i[q - 1] < pl.i[q] || (pl.i[q - 1] == pl.i[q] && pl.j[q - 1] < pl.j[q]));
+          ++boxes;
+        }
+  EXPECT_EQ(boxes, 150);
+}
 
 TEST(Verlet, TwoThreadsListTheSamePairsInTheSameOrder) {
   // enough system particles that the rows are listed on both threads (pair_list.cpp,
@@ -187,6 +223,102 @@ TEST(Verlet, TwoThreadsRebuildTheSameListHistoryAndBlocks) {
   ASSERT_LT(q, l2.size());
   p2.x[static_cast<std::size_t>(l2.i[q])] += 5.0;
   EXPECT_THROW(nb2.build(p2, dom, 0.2, l2, perm2, 2), RuntimeError);
+}
+
+TEST(Verlet, ABuilderReusingItsBuffersBuildsWhatAFreshOneBuilds) {
+  // a builder keeps its buffers, and the new list the old one's arrays, from build to build:
+  // through lists that grow and shrink (reach 0.4, 0, 0.4, 0.1), on 1 and 2 threads, each
+  // build equals that of a fresh builder from a list holding only the history (what the
+  // build reads), so nothing of an earlier build leaks into a later one
+  Domain dom;
+  dom.xhi = 110;
+  dom.yhi = 90;
+  Particles p = random_particles(17, 9000, 110.0, 90.0, 0.5, 1.5, 300);
+  NeighborBuilder nb(0.3, true);
+  PairList pl;
+  pl.own_losses = true;
+  std::vector<std::int32_t> perm;
+  nb.build(p, dom, 0.4, pl, perm, 2);
+  Rng rng(9);
+  int step = 0;
+  for (const double reach : {0.0, 0.4, 0.1, 0.4}) {
+    const int threads = 1 + step % 2;
+    SCOPED_TRACE(fmt::format("reach {} threads {}", reach, threads));
+    // history on the touching pairs only: they stay listed at any reach
+    std::size_t marked = 0;
+    // (the others get values no build may keep: the old list's and the seed's differ)
+    const auto no_history = [](PairList& l, std::size_t q, double v) {
+      for (auto* a : {&l.xi, &l.fdn, &l.fdt, &l.own_damp_n, &l.own_damp_t, &l.own_slip}) (*a)[q] = v;
+    };
+    for (std::size_t q = 0; q < pl.size(); ++q) {
+      pl.flags[q] &= static_cast<std::uint8_t>(~(pairflag::contact | pairflag::bridge));
+      const double dx = p.x[pl.i[q]] - p.x[pl.j[q]], dy = p.y[pl.i[q]] - p.y[pl.j[q]];
+      if (std::hypot(dx, dy) >= pl.dsum_half[q]) {
+        no_history(pl, q, -999.0);
+        continue;
+      }
+      pl.flags[q] |= (q % 2) ? pairflag::contact : (pairflag::contact | pairflag::bridge);
+      pl.xi[q] = 1e-3 * static_cast<double>(q + static_cast<std::size_t>(step));
+      pl.fdn[q] = -0.5 * static_cast<double>(q);
+      pl.fdt[q] = 0.25 * static_cast<double>(q);
+      pl.own_damp_n[q] = 2.0 * static_cast<double>(q);
+      pl.own_damp_t[q] = 1.5 * static_cast<double>(q);
+      pl.own_slip[q] = 3.0 * static_cast<double>(q);
+      ++marked;
+    }
+    ASSERT_GT(marked, 1000u);
+    for (std::size_t k = 0; k < p.n_system; ++k) {
+      p.x[k] += rng.uniform(-0.035, 0.035);
+      p.y[k] += rng.uniform(-0.035, 0.035);
+    }
+    PairList seed;  // what the build reads of the old list, in fresh arrays
+    seed.own_losses = true;
+    seed.i = pl.i;
+    seed.j = pl.j;
+    seed.flags = pl.flags;
+    seed.xi = pl.xi;
+    seed.fdn = pl.fdn;
+    seed.fdt = pl.fdt;
+    seed.own_damp_n = pl.own_damp_n;
+    seed.own_damp_t = pl.own_damp_t;
+    seed.own_slip = pl.own_slip;
+    for (std::size_t q = 0; q < seed.size(); ++q)
+      if (!(seed.flags[q] & (pairflag::contact | pairflag::bridge))) no_history(seed, q, 12345.0);
+    Particles pf = p;
+    NeighborBuilder fresh(0.3, true);
+    std::vector<std::int32_t> perm_f;
+    nb.build(p, dom, reach, pl, perm, threads);
+    fresh.build(pf, dom, reach, seed, perm_f, threads);
+    ASSERT_GT(pl.n_spill, 0);
+    EXPECT_EQ(perm, perm_f);
+    EXPECT_EQ(p.id, pf.id);
+    EXPECT_EQ(pl.i, seed.i);
+    EXPECT_EQ(pl.j, seed.j);
+    for (auto [a, b] : {std::pair{&pl.dsum_half, &seed.dsum_half},
+                        {&pl.m_red, &seed.m_red},
+                        {&pl.cap_d, &seed.cap_d},
+                        {&pl.cap_f0, &seed.cap_f0},
+                        {&pl.cap_k, &seed.cap_k},
+                        {&pl.s_max, &seed.s_max},
+                        {&pl.ec_smax, &seed.ec_smax},
+                        {&pl.xi, &seed.xi},
+                        {&pl.fdn, &seed.fdn},
+                        {&pl.fdt, &seed.fdt},
+                        {&pl.own_damp_n, &seed.own_damp_n},
+                        {&pl.own_damp_t, &seed.own_damp_t},
+                        {&pl.own_slip, &seed.own_slip}})
+      EXPECT_EQ(*a, *b);
+    EXPECT_EQ(pl.flags, seed.flags);
+    EXPECT_EQ(pl.block_pair_begin, seed.block_pair_begin);
+    EXPECT_EQ(pl.spill_slot, seed.spill_slot);
+    EXPECT_EQ(pl.spill_order, seed.spill_order);
+    EXPECT_EQ(pl.spill_target, seed.spill_target);
+    EXPECT_EQ(pl.spill_pair, seed.spill_pair);
+    EXPECT_EQ(pl.spill_block_begin, seed.spill_block_begin);
+    EXPECT_EQ(pl.n_spill, seed.n_spill);
+    EXPECT_EQ(listed(p, pl), brute_force(p, dom, reach + 0.3));
+    ++step;
+  }
 }
 
 TEST(Verlet, RebuildTriggerIsHalfTheSkin) {
