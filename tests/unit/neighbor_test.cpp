@@ -56,6 +56,34 @@ Particles random_particles(std::uint64_t seed, std::size_t n, double lx, double 
   return make_particles(specs, MassScaling::d2);
 }
 
+/// Every array of two lists equal: rows, constants, history, own losses and blocks.
+void expect_same_list(const PairList& a, const PairList& b) {
+  EXPECT_EQ(a.i, b.i);
+  EXPECT_EQ(a.j, b.j);
+  for (auto [x, y] : {std::pair{&a.dsum_half, &b.dsum_half},
+                      {&a.m_red, &b.m_red},
+                      {&a.cap_d, &b.cap_d},
+                      {&a.cap_f0, &b.cap_f0},
+                      {&a.cap_k, &b.cap_k},
+                      {&a.s_max, &b.s_max},
+                      {&a.ec_smax, &b.ec_smax},
+                      {&a.xi, &b.xi},
+                      {&a.fdn, &b.fdn},
+                      {&a.fdt, &b.fdt},
+                      {&a.own_damp_n, &b.own_damp_n},
+                      {&a.own_damp_t, &b.own_damp_t},
+                      {&a.own_slip, &b.own_slip}})
+    EXPECT_EQ(*x, *y);
+  EXPECT_EQ(a.flags, b.flags);
+  EXPECT_EQ(a.block_pair_begin, b.block_pair_begin);
+  EXPECT_EQ(a.spill_slot, b.spill_slot);
+  EXPECT_EQ(a.spill_order, b.spill_order);
+  EXPECT_EQ(a.spill_target, b.spill_target);
+  EXPECT_EQ(a.spill_pair, b.spill_pair);
+  EXPECT_EQ(a.spill_block_begin, b.spill_block_begin);
+  EXPECT_EQ(a.n_spill, b.n_spill);
+}
+
 }  // namespace
 
 class VerletVsBruteForce : public ::testing::TestWithParam<std::tuple<bool, double, bool>> {};
@@ -188,24 +216,7 @@ TEST(Verlet, TwoThreadsRebuildTheSameListHistoryAndBlocks) {
   EXPECT_EQ(p1.id, p2.id);
   EXPECT_EQ(p1.x, p2.x);
   EXPECT_EQ(p1.vx, p2.vx);
-  EXPECT_EQ(l1.i, l2.i);
-  EXPECT_EQ(l1.j, l2.j);
-  for (auto [a, b] : {std::pair{&l1.dsum_half, &l2.dsum_half},
-                      {&l1.m_red, &l2.m_red},
-                      {&l1.xi, &l2.xi},
-                      {&l1.fdn, &l2.fdn},
-                      {&l1.fdt, &l2.fdt},
-                      {&l1.own_damp_n, &l2.own_damp_n},
-                      {&l1.own_damp_t, &l2.own_damp_t},
-                      {&l1.own_slip, &l2.own_slip}})
-    EXPECT_EQ(*a, *b);
-  EXPECT_EQ(l1.flags, l2.flags);
-  EXPECT_EQ(l1.block_pair_begin, l2.block_pair_begin);
-  EXPECT_EQ(l1.spill_slot, l2.spill_slot);
-  EXPECT_EQ(l1.spill_order, l2.spill_order);
-  EXPECT_EQ(l1.spill_target, l2.spill_target);
-  EXPECT_EQ(l1.spill_pair, l2.spill_pair);
-  EXPECT_EQ(l1.spill_block_begin, l2.spill_block_begin);
+  expect_same_list(l1, l2);
   // the history arrived: as many carried pairs, with their sums
   const auto carried = [](const PairList& l) {
     return std::count_if(l.flags.begin(), l.flags.end(),
@@ -292,30 +303,7 @@ TEST(Verlet, ABuilderReusingItsBuffersBuildsWhatAFreshOneBuilds) {
     ASSERT_GT(pl.n_spill, 0);
     EXPECT_EQ(perm, perm_f);
     EXPECT_EQ(p.id, pf.id);
-    EXPECT_EQ(pl.i, seed.i);
-    EXPECT_EQ(pl.j, seed.j);
-    for (auto [a, b] : {std::pair{&pl.dsum_half, &seed.dsum_half},
-                        {&pl.m_red, &seed.m_red},
-                        {&pl.cap_d, &seed.cap_d},
-                        {&pl.cap_f0, &seed.cap_f0},
-                        {&pl.cap_k, &seed.cap_k},
-                        {&pl.s_max, &seed.s_max},
-                        {&pl.ec_smax, &seed.ec_smax},
-                        {&pl.xi, &seed.xi},
-                        {&pl.fdn, &seed.fdn},
-                        {&pl.fdt, &seed.fdt},
-                        {&pl.own_damp_n, &seed.own_damp_n},
-                        {&pl.own_damp_t, &seed.own_damp_t},
-                        {&pl.own_slip, &seed.own_slip}})
-      EXPECT_EQ(*a, *b);
-    EXPECT_EQ(pl.flags, seed.flags);
-    EXPECT_EQ(pl.block_pair_begin, seed.block_pair_begin);
-    EXPECT_EQ(pl.spill_slot, seed.spill_slot);
-    EXPECT_EQ(pl.spill_order, seed.spill_order);
-    EXPECT_EQ(pl.spill_target, seed.spill_target);
-    EXPECT_EQ(pl.spill_pair, seed.spill_pair);
-    EXPECT_EQ(pl.spill_block_begin, seed.spill_block_begin);
-    EXPECT_EQ(pl.n_spill, seed.n_spill);
+    expect_same_list(pl, seed);
     EXPECT_EQ(listed(p, pl), brute_force(p, dom, reach + 0.3));
     ++step;
   }
