@@ -238,7 +238,7 @@ TEST(Verlet, TwoThreadsRebuildTheSameListHistoryAndBlocks) {
 
 TEST(Verlet, ABuilderReusingItsBuffersBuildsWhatAFreshOneBuilds) {
   // a builder keeps its buffers, and the new list the old one's arrays, from build to build:
-  // through lists that grow and shrink (reach 0.4, 0, 0.4, 0.1), on 1 and 2 threads, each
+  // through lists that grow and shrink (reach 0.4, then 0, 0.4, 0.1, 0.4), on 1 and 2 threads, each
   // build equals that of a fresh builder from a list holding only the history (what the
   // build reads), so nothing of an earlier build leaks into a later one
   Domain dom;
