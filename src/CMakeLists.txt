@@ -6,7 +6,7 @@
 include(${PROJECT_SOURCE_DIR}/cmake/WetdemLayers.cmake)
 wetdem_check_layers(${CMAKE_CURRENT_SOURCE_DIR})
 
-# core: header-only vocabulary (units, errors, RNG, hashes, timers, threads, SIMD)
+# core: header-only vocabulary (units, errors, RNG, hashes, timers, threads, buffers, SIMD)
 add_library(wd_core INTERFACE)
 target_include_directories(wd_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(wd_core INTERFACE WETDEM_VERSION="${PROJECT_VERSION}")

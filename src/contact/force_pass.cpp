@@ -8,6 +8,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/buffers.hpp"
 #include "core/error.hpp"
 
 #ifdef _OPENMP
@@ -18,16 +19,17 @@ namespace wetdem {
 
 void ForceScratch::resize(const PairList& pl) {
   const auto ns = static_cast<std::size_t>(pl.n_spill);
-  spill_fx.assign(ns, 0.0);
-  spill_fy.assign(ns, 0.0);
-  spill_tq.assign(ns, 0.0);
+  // after every rebuild: in the memory of the last list's slots when it is enough
+  buf::assign_with_room(spill_fx, ns, 0.0);
+  buf::assign_with_room(spill_fy, ns, 0.0);
+  buf::assign_with_room(spill_tq, ns, 0.0);
   block_totals.assign(pl.n_blocks(), StepTotals{});
 }
 
 void PairRecord::resize(std::size_t n_pairs, bool with_e_bf) {
   // zeros: a dry pass writes no event or e_bf
-  event.assign(n_pairs, 0.0);
-  e_bf.assign(with_e_bf ? n_pairs : 0, 0.0);
+  buf::assign_with_room(event, n_pairs, 0.0);
+  buf::assign_with_room(e_bf, with_e_bf ? n_pairs : 0, 0.0);
 }
 
 namespace contact {

@@ -1,5 +1,6 @@
 #include "neighbor/pair_list.hpp"
 
+#include "core/buffers.hpp"
 #include "core/parallel.hpp"
 
 #include <algorithm>
@@ -39,17 +40,7 @@ void PairList::clear() {
 
 namespace {
 
-/// v resized to n for a pass that writes every element: when n is past its capacity the old
-/// contents are dropped first (not copied) and room is left for an eighth more, so the
-/// arrays a build leaves are reused by the next, whose list is a little longer or shorter.
-template <class V>
-void resize_for_overwrite(V& v, std::size_t n) {
-  if (v.capacity() < n) {
-    v.clear();
-    v.reserve(n + n / 8);
-  }
-  v.resize(n);
-}
+using buf::resize_for_overwrite;  // the arrays a build leaves are reused by the next
 
 // branch-free and restrict-qualified so the loop vectorises
 std::size_t count_far_rows(const double* __restrict x, const double* __restrict y, const double* __restrict rx,
@@ -90,11 +81,15 @@ bool NeighborBuilder::needs_rebuild(const Particles& p, const Domain* dom) const
 
 namespace {
 
+/// Each range's own vector, on cache lines of its own (par::Padded).
+template <class T>
+using Parts = std::vector<par::Padded<std::vector<T>>>;
+
 /// Into `out`, the items f(lo, hi, part) appends for the ranges [lo, hi) of [0, n), joined
 /// in range order: the same vector whatever the number of threads. `parts`: the ranges' own
 /// vectors, kept with their capacity for the next call, as `out` is.
 template <class T, class F>
-void gather(std::size_t n, int threads, std::vector<T>& out, std::vector<std::vector<T>>& parts, F&& f) {
+void gather(std::size_t n, int threads, std::vector<T>& out, Parts<T>& parts, F&& f) {
   out.clear();
   const int nt = par::range_count(n, threads);
   if (nt == 1) {
@@ -103,13 +98,13 @@ void gather(std::size_t n, int threads, std::vector<T>& out, std::vector<std::ve
   }
   const auto unt = static_cast<std::size_t>(nt);
   if (parts.size() < unt) parts.resize(unt);
-  for (std::size_t t = 0; t < unt; ++t) parts[t].clear();
+  for (std::size_t t = 0; t < unt; ++t) parts[t].value.clear();
   par::for_ranges(n, threads,
-                  [&](std::size_t lo, std::size_t hi, int t) { f(lo, hi, parts[static_cast<std::size_t>(t)]); });
+                  [&](std::size_t lo, std::size_t hi, int t) { f(lo, hi, parts[static_cast<std::size_t>(t)].value); });
   std::size_t total = 0;
-  for (std::size_t t = 0; t < unt; ++t) total += parts[t].size();
-  if (out.capacity() < total) out.reserve(total + total / 8);
-  for (std::size_t t = 0; t < unt; ++t) out.insert(out.end(), parts[t].begin(), parts[t].end());
+  for (std::size_t t = 0; t < unt; ++t) total += parts[t].value.size();
+  buf::reserve_with_room(out, total);
+  for (std::size_t t = 0; t < unt; ++t) out.insert(out.end(), parts[t].value.begin(), parts[t].value.end());
 }
 
 }  // namespace
@@ -188,7 +183,7 @@ constexpr std::uint8_t kCarried = pairflag::contact | pairflag::bridge;
 
 // 1. the history of touching / bridged pairs, by the particles' stable ids
 void remember_history(const Particles& p, const PairList& pl, int threads, std::vector<OldState>& carried,
-                      std::vector<std::vector<OldState>>& parts) {
+                      Parts<OldState>& parts) {
   gather(pl.size(), threads, carried, parts, [&](std::size_t lo, std::size_t hi, std::vector<OldState>& out) {
     for (std::size_t q = lo; q < hi; ++q) {
       const std::uint8_t f = pl.flags[q];
@@ -201,7 +196,7 @@ void remember_history(const Particles& p, const PairList& pl, int threads, std::
 
 // 1b. their own losses (PairList::own_losses), alike
 void remember_own(const Particles& p, const PairList& pl, int threads, std::vector<OldOwn>& carried,
-                  std::vector<std::vector<OldOwn>>& parts) {
+                  Parts<OldOwn>& parts) {
   if (!pl.own_losses) {
     carried.clear();
     return;
@@ -424,10 +419,8 @@ void list_row_range(const Particles& p, const Domain& dom, const CellGrid& g, co
     }
     const auto row_end = row.begin() + static_cast<std::ptrdiff_t>(n);
     if (!std::is_sorted(row.begin(), row_end)) std::sort(row.begin(), row_end);
-    for (auto it = row.begin(); it != row_end; ++it) {
-      li.push_back(i);
-      lj.push_back(*it);
-    }
+    li.insert(li.end(), n, i);  // whole rows: the vectors' ends are updated once a row
+    lj.insert(lj.end(), row.begin(), row_end);
     row_n[ii] = static_cast<std::int32_t>(n);
   }
 }
@@ -436,13 +429,13 @@ void list_row_range(const Particles& p, const Domain& dom, const CellGrid& g, co
 /// arrays of a large pack would page-fault in again at every rebuild.
 struct BuildScratch {
   std::vector<OldState> carried;
-  std::vector<std::vector<OldState>> carried_parts;
+  Parts<OldState> carried_parts;
   std::vector<OldOwn> carried_own;
-  std::vector<std::vector<OldOwn>> own_parts;
+  Parts<OldOwn> own_parts;
   std::vector<std::int64_t> cell_id, cell_id_sorted;
   Cells cells;
   std::vector<std::int32_t> fill, row_begin, index_of_id;
-  std::vector<std::vector<std::int32_t>> li, lj;  ///< each thread's rows
+  Parts<std::int32_t> li, lj;  ///< each thread's rows
 };
 
 /// The list's rows into nl.i, nl.j (the old list's arrays), and where each row begins into
@@ -470,8 +463,8 @@ void list_rows(const Particles& p, const Domain& dom, const CellGrid& g, const s
       lj.resize(unt);
     }
     par::for_ranges(ns, threads, [&](std::size_t lo, std::size_t hi, int t) {
-      auto& ti = li[static_cast<std::size_t>(t)];
-      auto& tj = lj[static_cast<std::size_t>(t)];
+      auto& ti = li[static_cast<std::size_t>(t)].value;
+      auto& tj = lj[static_cast<std::size_t>(t)].value;
       ti.clear();
       tj.clear();
       ti.reserve((hi - lo) * 4);
@@ -480,13 +473,13 @@ void list_rows(const Particles& p, const Domain& dom, const CellGrid& g, const s
     });
     // joined in row order, each range copied by its thread
     std::vector<std::size_t> at(unt + 1, 0);
-    for (std::size_t t = 0; t < unt; ++t) at[t + 1] = at[t] + li[t].size();
+    for (std::size_t t = 0; t < unt; ++t) at[t + 1] = at[t] + li[t].value.size();
     resize_for_overwrite(nl.i, at[unt]);
     resize_for_overwrite(nl.j, at[unt]);
     par::for_ranges(ns, threads, [&](std::size_t, std::size_t, int t) {
       const auto ut = static_cast<std::size_t>(t);
-      std::copy(li[ut].begin(), li[ut].end(), nl.i.begin() + static_cast<std::ptrdiff_t>(at[ut]));
-      std::copy(lj[ut].begin(), lj[ut].end(), nl.j.begin() + static_cast<std::ptrdiff_t>(at[ut]));
+      std::copy(li[ut].value.begin(), li[ut].value.end(), nl.i.begin() + static_cast<std::ptrdiff_t>(at[ut]));
+      std::copy(lj[ut].value.begin(), lj[ut].value.end(), nl.j.begin() + static_cast<std::ptrdiff_t>(at[ut]));
     });
   }
   // the row lengths to where each row begins
