@@ -54,9 +54,8 @@ void for_blocks(std::size_t n_total, std::size_t n_work, int threads, F&& f) {
 
 /// One thread's object on cache lines of its own. Per-thread vectors kept side by side in a
 /// std::vector share the lines of their headers: every push_back of one thread then takes
-/// the line from the other thread's core (false sharing), which made the rows of a 10^6-disk
-/// rebuild several times slower on two threads than on one. 128 bytes: the pair of lines
-/// that the adjacent-line prefetchers of x86 cores fetch together.
+/// the line from the other thread's core (false sharing; docs/performance.md). 128 bytes:
+/// the pair of lines that the adjacent-line prefetchers of x86 cores fetch together.
 template <class T>
 struct alignas(128) Padded {
   T value;
