@@ -14,34 +14,63 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/hash.hpp"
+#include "io/files.hpp"
 
 namespace wetdem::io {
 
 class BinWriter {
  public:
+  /// A writer that keeps the bytes (data()).
+  BinWriter() = default;
+  /// A writer that passes the bytes on to `out` (an io::AtomicFile's sink) and into `hash`
+  /// as they come, keeping none.
+  BinWriter(Sink& out, Fnv1a& hash) : out_(&out), hash_(&hash) {}
+  /// A writer that only counts the bytes (size()): the length of a payload to be written
+  /// after a header that announces it.
+  static BinWriter counter() {
+    BinWriter w;
+    w.keep_ = false;
+    return w;
+  }
   template <class T>
   void pod(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    const auto* p = reinterpret_cast<const char*>(&v);
-    buf_.append(p, sizeof(T));
+    bytes(&v, sizeof(T));
   }
   template <class T>
   void vec(const std::vector<T>& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     pod(static_cast<std::uint64_t>(v.size()));
-    if (!v.empty()) buf_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) bytes(v.data(), v.size() * sizeof(T));
   }
   void str(const std::string& s) {
     pod(static_cast<std::uint64_t>(s.size()));
-    buf_.append(s);
+    bytes(s.data(), s.size());
+  }
+  void bytes(const void* p, std::size_t n) {
+    size_ += n;
+    if (out_) {
+      hash_->add(p, n);
+      out_->bytes(p, n);
+    } else if (keep_) {
+      buf_.append(static_cast<const char*>(p), n);
+    }
   }
   const std::string& data() const { return buf_; }
+  /// The bytes written so far (in every mode).
+  std::uint64_t size() const { return size_; }
 
  private:
   std::string buf_;
+  Sink* out_ = nullptr;
+  Fnv1a* hash_ = nullptr;
+  bool keep_ = true;
+  std::uint64_t size_ = 0;
 };
 
 class BinReader {
@@ -132,6 +161,9 @@ inline constexpr char kVectorTag = 'v', kStringTag = 's', kSectionTag = 'S';
 
 class FieldWriter {
  public:
+  FieldWriter() = default;
+  /// Fields written through `w` (a counting or passing-on BinWriter).
+  explicit FieldWriter(BinWriter w) : w_(std::move(w)) {}
   /// A named group of the fields that follow (read back with FieldReader::section).
   void section(std::string_view name) { head(kSectionTag, name); }
   template <class T>

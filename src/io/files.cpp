@@ -32,42 +32,92 @@ void sync_parent_dir(const std::string& path) {
 
 }  // namespace
 
-void write_atomic(const std::string& path, const std::string& content, bool sync_dir) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0)
-    throw RuntimeError(fmt::format("cannot write '{}': cannot create '{}': {}", path, tmp, std::strerror(errno)));
-  const char* p = content.data();
-  std::size_t left = content.size();
+void Sink::put(std::string_view s) {
+  if (to_ && s.size() >= kDrain) {
+    drain();
+    to_(s);
+    return;
+  }
+  buf_.append(s.data(), s.data() + s.size());
+  room();
+}
+
+void Sink::num(double v) {
+  if (std::isnan(v))
+    put(std::string_view("nan"));
+  else if (std::isinf(v))
+    put(std::string_view(v > 0 ? "inf" : "-inf"));
+  else
+    print("{}", v);
+}
+
+void Sink::drain() {
+  if (!to_ || buf_.size() == 0) return;
+  to_(std::string_view(buf_.data(), buf_.size()));
+  buf_.clear();
+}
+
+AtomicFile::AtomicFile(std::string path, bool sync_dir)
+    : path_(std::move(path)),
+      tmp_(path_ + ".tmp." + std::to_string(::getpid())),
+      sync_dir_(sync_dir),
+      sink_([this](std::string_view s) { write_all(s); }) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd_ < 0)
+    throw RuntimeError(fmt::format("cannot write '{}': cannot create '{}': {}", path_, tmp_, std::strerror(errno)));
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void AtomicFile::fail(const char* what, int err) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(tmp_.c_str());
+  throw RuntimeError(fmt::format("cannot write '{}'{}: {}", path_, what, std::strerror(err)));
+}
+
+void AtomicFile::write_all(std::string_view s) {
+  if (fd_ < 0) throw RuntimeError(fmt::format("internal: '{}' written after it was committed", path_));
+  const char* p = s.data();
+  std::size_t left = s.size();
   while (left > 0) {
-    const ssize_t w = ::write(fd, p, left);
+    const ssize_t w = ::write(fd_, p, left);
     if (w < 0) {
       if (errno == EINTR) continue;
-      const int e = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw RuntimeError(fmt::format("cannot write '{}': {}", path, std::strerror(e)));
+      fail("", errno);
     }
     p += w;
     left -= static_cast<std::size_t>(w);
   }
-  if (::fsync(fd) != 0 && errno != EINVAL) {
-    const int e = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw RuntimeError(fmt::format("cannot write '{}' (fsync): {}", path, std::strerror(e)));
-  }
+}
+
+void AtomicFile::commit() {
+  sink_.drain();
+  if (::fsync(fd_) != 0 && errno != EINVAL) fail(" (fsync)", errno);
+  const int fd = fd_;
+  fd_ = -1;
   if (::close(fd) != 0) {
     const int e = errno;
-    ::unlink(tmp.c_str());
-    throw RuntimeError(fmt::format("cannot write '{}' (close): {}", path, std::strerror(e)));
+    ::unlink(tmp_.c_str());
+    throw RuntimeError(fmt::format("cannot write '{}' (close): {}", path_, std::strerror(e)));
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const int e = errno;
-    ::unlink(tmp.c_str());
-    throw RuntimeError(fmt::format("cannot write '{}': cannot rename '{}' to it: {}", path, tmp, std::strerror(e)));
+    ::unlink(tmp_.c_str());
+    throw RuntimeError(fmt::format("cannot write '{}': cannot rename '{}' to it: {}", path_, tmp_, std::strerror(e)));
   }
-  if (sync_dir) sync_parent_dir(path);
+  if (sync_dir_) sync_parent_dir(path_);
+}
+
+void write_atomic(const std::string& path, const std::string& content, bool sync_dir) {
+  AtomicFile f(path, sync_dir);
+  f.out().put(content);
+  f.commit();
 }
 
 void remove_stale_temporaries(const std::string& dir, bool (*ours)(const std::string& name)) {
@@ -147,9 +197,23 @@ void check_input_file(const std::string& path, const std::string& what, const ch
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("cannot read '{}'", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // a regular file is read into a string of its size at once (a large pack's file through
+  // a growing stream buffer was copied twice); a file that changes meanwhile, or one that
+  // has no size (a pipe), is read to its end as it is
+  std::string s;
+  std::error_code ec;
+  const auto size = fs::is_regular_file(path, ec) ? fs::file_size(path, ec) : 0;
+  if (!ec && size > 0) {
+    s.resize(static_cast<std::size_t>(size));
+    in.read(s.data(), static_cast<std::streamsize>(s.size()));
+    s.resize(static_cast<std::size_t>(in.gcount()));
+    if (in.gcount() < static_cast<std::streamsize>(size)) return s;
+  }
+  in.clear();
+  std::stringstream rest;
+  rest << in.rdbuf();
+  s += rest.str();  // empty when the file was read whole
+  return s;
 }
 
 StreamFile::~StreamFile() {
@@ -180,7 +244,7 @@ void StreamFile::open(const std::string& path, std::uint64_t offset) {
   offset_ = offset;
 }
 
-void StreamFile::write(const std::string& s) {
+void StreamFile::write(std::string_view s) {
   if (!f_) throw RuntimeError(fmt::format("internal: '{}.partial' written before it was opened", path_));
   if (std::fwrite(s.data(), 1, s.size(), f_) != s.size())
     throw RuntimeError(fmt::format("cannot write '{}.partial': {}", path_, std::strerror(errno)));

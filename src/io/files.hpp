@@ -1,22 +1,99 @@
 #pragma once
 // Output files that survive a kill at any moment:
-//  - write_atomic(): whole files (config.toml, final_state.csv, summary.json) are
-//    written to a temporary file in the same directory, fsync'ed, then renamed over the
-//    target, so a reader sees the old file or the new one, never a half one;
+//  - AtomicFile and write_atomic(): whole files (config.toml, final_state.csv, snapshots,
+//    checkpoints) are written to a temporary file in the same directory, fsync'ed, then
+//    renamed over the target, so a reader sees the old file or the new one, never a half
+//    one. An AtomicFile takes its text in pieces through a Sink, so a file of any size is
+//    written with about a megabyte of memory (a large pack's snapshot held whole, in a
+//    string that grows, costs more in copies and page faults than its formatting);
 //  - StreamFile: row-by-row files (timeseries.csv, cycles.csv, ...) are written as
 //    NAME.partial while the run goes on and renamed to NAME when it ends. A killed run
 //    leaves only .partial files; `wetdem run --resume` truncates them to the length
 //    recorded in the last checkpoint and continues them.
+#include <fmt/format.h>
+
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace wetdem::io {
 
-/// Write `content` to `path` atomically. Throws RuntimeError on failure (disk full, ...).
-/// `sync_dir`: also fsync the directory, so that the rename itself survives a crash of
-/// the machine (checkpoints; a killed process never needs it).
+/// Text or bytes appended in pieces. A sink of its own keeps them all (str()); the sink of
+/// an AtomicFile passes them on to its file whenever kDrain bytes are held.
+class Sink {
+ public:
+  static constexpr std::size_t kDrain = std::size_t{1} << 20;
+  Sink() = default;
+  explicit Sink(std::function<void(std::string_view)> to) : to_(std::move(to)) {}
+  Sink(const Sink&) = delete;
+  Sink& operator=(const Sink&) = delete;
+
+  template <class... A>
+  void print(fmt::format_string<A...> f, A&&... a) {
+    fmt::format_to(fmt::appender(buf_), f, std::forward<A>(a)...);
+    room();
+  }
+  /// A piece of kDrain bytes or more goes to the file directly, without a copy.
+  void put(std::string_view s);
+  void put(char c) {
+    buf_.push_back(c);
+    room();
+  }
+  void bytes(const void* p, std::size_t n) { put(std::string_view(static_cast<const char*>(p), n)); }
+  Sink& operator+=(std::string_view s) {
+    put(s);
+    return *this;
+  }
+  Sink& operator+=(char c) {
+    put(c);
+    return *this;
+  }
+  /// A double as num() writes it ("nan", "inf", "-inf", else the shortest round-trip text).
+  void num(double v);
+  /// What a sink of its own holds.
+  std::string str() const { return fmt::to_string(buf_); }
+  /// Pass on what is held (a sink of its own keeps it).
+  void drain();
+
+ private:
+  void room() {
+    if (to_ && buf_.size() >= kDrain) drain();
+  }
+  fmt::memory_buffer buf_;
+  std::function<void(std::string_view)> to_;
+};
+
+/// A file written atomically, in pieces: what out() is given goes to PATH.tmp.PID, which
+/// commit() fsyncs and renames over PATH. Destroyed without commit() (an exception while
+/// writing), the temporary file is removed and PATH is left as it was. Throws RuntimeError
+/// on failure (disk full, ...).
+class AtomicFile {
+ public:
+  /// `sync_dir`: also fsync the directory at commit(), so that the rename itself survives
+  /// a crash of the machine (checkpoints; a killed process never needs it).
+  explicit AtomicFile(std::string path, bool sync_dir = false);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  Sink& out() { return sink_; }
+  void commit();
+
+ private:
+  void write_all(std::string_view s);
+  [[noreturn]] void fail(const char* what, int err);
+  std::string path_, tmp_;
+  bool sync_dir_ = false;
+  int fd_ = -1;
+  Sink sink_;
+};
+
+/// Write `content` to `path` atomically (an AtomicFile given it whole). Throws RuntimeError on failure (disk full,
+/// ...). `sync_dir`: also fsync the directory, so that the rename itself survives a crash of the machine (checkpoints;
+/// a killed process never needs it).
 void write_atomic(const std::string& path, const std::string& content, bool sync_dir = false);
 
 /// Remove the NAME.tmp.PID files that write_atomic() leaves when its process is killed,
@@ -47,7 +124,7 @@ class StreamFile {
   /// Open NAME.partial, truncated to `offset` bytes (0: new file). With offset > 0 the
   /// file must exist and be at least that long.
   void open(const std::string& path, std::uint64_t offset = 0);
-  void write(const std::string& s);
+  void write(std::string_view s);
   void flush();  ///< fflush + fsync
   std::uint64_t offset() const { return offset_; }
   /// Flush, close and rename NAME.partial to NAME.

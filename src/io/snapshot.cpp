@@ -48,50 +48,103 @@ SnapshotData snapshot_data(const Particles& p, std::vector<SnapshotData::Edge> e
 
 namespace {
 
+const char* const kBase64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+/// Base64 (RFC 4648, with padding) of the bytes given to add() in pieces, as if they were
+/// one string, into a sink.
+class Base64Out {
+ public:
+  explicit Base64Out(io::Sink& s) : s_(s) {}
+  void add(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (; n > 0 && held_ > 0; --n) {
+      pend_[held_++] = *p++;
+      if (held_ == 3) {
+        group(pend_);
+        held_ = 0;
+      }
+    }
+    for (; n >= 3; n -= 3, p += 3) group(p);
+    for (; n > 0; --n) pend_[held_++] = *p++;
+  }
+  void finish() {
+    if (held_ > 0) {
+      std::uint32_t b = std::uint32_t(pend_[0]) << 16;
+      if (held_ > 1) b |= std::uint32_t(pend_[1]) << 8;
+      out(kBase64[(b >> 18) & 63]);
+      out(kBase64[(b >> 12) & 63]);
+      out(held_ > 1 ? kBase64[(b >> 6) & 63] : '=');
+      out('=');
+      held_ = 0;
+    }
+    s_.put(std::string_view(line_, used_));
+    used_ = 0;
+  }
+
+ private:
+  void group(const unsigned char* p) {
+    const std::uint32_t b = (std::uint32_t(p[0]) << 16) | (std::uint32_t(p[1]) << 8) | std::uint32_t(p[2]);
+    out(kBase64[(b >> 18) & 63]);
+    out(kBase64[(b >> 12) & 63]);
+    out(kBase64[(b >> 6) & 63]);
+    out(kBase64[b & 63]);
+  }
+  void out(char c) {
+    line_[used_++] = c;
+    if (used_ == sizeof line_) {
+      s_.put(std::string_view(line_, used_));
+      used_ = 0;
+    }
+  }
+  io::Sink& s_;
+  unsigned char pend_[3] = {};
+  int held_ = 0;
+  char line_[4096];
+  std::size_t used_ = 0;
+};
+
 // One DataArray from a flat vector of ncomp-tuples. ASCII: the values as fmt's shortest
 // text, tuples joined by spaces, 8 tuples a line (the text wetdem has always written).
 // base64: VTK's inline binary, the little-endian values preceded by their byte count as
 // UInt32 (header_type of the VTKFile element), all encoded as one base64 stream.
 template <class T>
-void data_array(std::string& s, const char* type, const char* name, int ncomp, const std::vector<T>& v, bool b64,
+void data_array(io::Sink& s, const char* type, const char* name, int ncomp, const std::vector<T>& v, bool b64,
                 int group = 0) {
   // `group`: values per text item (default: one tuple); the lines' connectivity writes a
   // pair "i j" per item in a one-component array
   if (group == 0) group = ncomp;
   const std::size_t n = v.size() / static_cast<std::size_t>(group);
   if (b64) {
-    std::string bytes;
+    s.print("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"binary\">\n          ", type,
+            name, ncomp);
     const auto nbytes = static_cast<std::uint32_t>(v.size() * sizeof(T));
-    bytes.append(reinterpret_cast<const char*>(&nbytes), sizeof nbytes);
-    bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-    s += fmt::format(
-        "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"binary\">\n          {}\n"
-        "        </DataArray>\n",
-        type, name, ncomp, base64(bytes));
+    Base64Out enc(s);
+    enc.add(&nbytes, sizeof nbytes);
+    enc.add(v.data(), v.size() * sizeof(T));
+    enc.finish();
+    s += "\n        </DataArray>\n";
     return;
   }
-  s += fmt::format("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n          ",
-                   type, name, ncomp);
+  s.print("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n          ", type,
+          name, ncomp);
   for (std::size_t k = 0; k < n; ++k) {
     for (int c = 0; c < group; ++c) {
       if (c) s += ' ';
-      s += fmt::format("{}", v[k * static_cast<std::size_t>(group) + static_cast<std::size_t>(c)]);
+      s.print("{}", v[k * static_cast<std::size_t>(group) + static_cast<std::size_t>(c)]);
     }
     s += (k + 1) % 8 == 0 ? "\n          " : " ";
   }
   s += "\n        </DataArray>\n";
 }
 
+/// The tuples get(k, v) appends for k in [0, n), in `v` (a buffer kept from one array of a
+/// file to the next).
 template <class T, class F>
-std::vector<T> per(std::size_t n, int ncomp, F&& get) {
-  std::vector<T> v;
+const std::vector<T>& per(std::vector<T>& v, std::size_t n, int ncomp, F&& get) {
+  v.clear();
   v.reserve(n * static_cast<std::size_t>(ncomp));
   for (std::size_t k = 0; k < n; ++k) get(k, v);
   return v;
-}
-
-std::string num(double v) {
-  return std::isfinite(v) ? fmt::format("{}", v) : (std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf"));
 }
 
 std::string vtk_open(bool b64) {
@@ -107,37 +160,24 @@ bool is_b64(const std::string& encoding) {
 }  // namespace
 
 std::string base64(const std::string& in) {
-  static const char* tbl = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((in.size() + 2) / 3 * 4);
-  std::size_t k = 0;
-  for (; k + 2 < in.size(); k += 3) {
-    const std::uint32_t b = (std::uint32_t(std::uint8_t(in[k])) << 16) | (std::uint32_t(std::uint8_t(in[k + 1])) << 8) |
-                            std::uint32_t(std::uint8_t(in[k + 2]));
-    out += tbl[(b >> 18) & 63];
-    out += tbl[(b >> 12) & 63];
-    out += tbl[(b >> 6) & 63];
-    out += tbl[b & 63];
-  }
-  if (k < in.size()) {
-    std::uint32_t b = std::uint32_t(std::uint8_t(in[k])) << 16;
-    if (k + 1 < in.size()) b |= std::uint32_t(std::uint8_t(in[k + 1])) << 8;
-    out += tbl[(b >> 18) & 63];
-    out += tbl[(b >> 12) & 63];
-    out += k + 1 < in.size() ? tbl[(b >> 6) & 63] : '=';
-    out += '=';
-  }
-  return out;
+  io::Sink s;
+  Base64Out enc(s);
+  enc.add(in.data(), in.size());
+  enc.finish();
+  return s.str();
 }
 
-std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding) {
+void particles_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding) {
   const Particles& p = f.p;
   const SnapshotData& d = f.data;
   const std::size_t n = p.size();
   const bool b = is_b64(encoding);
   using I32 = std::int32_t;
   using I64 = std::int64_t;
-  std::string s = vtk_open(b);
+  std::vector<double> fd;  // the arrays' values, one array at a time
+  std::vector<I32> fi;
+  std::vector<I64> fl;
+  s += vtk_open(b);
   s += fmt::format(
       "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
       "format=\"ascii\">{}</DataArray>\n"
@@ -152,26 +192,25 @@ std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding) {
       n, n);
   s += "      <Points>\n";
   data_array(s, "Float64", "Points", 3,
-             per<double>(n, 3,
-                         [&](std::size_t k, auto& v) {
-                           v.insert(v.end(), {p.x[k], p.y[k], 0.0});
-                         }),
+             per(fd, n, 3,
+                 [&](std::size_t k, auto& v) {
+                   v.insert(v.end(), {p.x[k], p.y[k], 0.0});
+                 }),
              b);
   s += "      </Points>\n      <PointData Scalars=\"fn_norm\" Vectors=\"velocity\">\n";
-  const auto scalar = [&](const std::vector<double>& a) {
-    return per<double>(n, 1, [&](std::size_t k, auto& v) { v.push_back(a[k]); });
+  const auto scalar = [&](const std::vector<double>& a) -> const std::vector<double>& {
+    return per(fd, n, 1, [&](std::size_t k, auto& v) { v.push_back(a[k]); });
   };
-  const auto iscalar = [&](auto&& get) {
-    return per<I32>(n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I32>(get(k))); });
+  const auto iscalar = [&](auto&& get) -> const std::vector<I32>& {
+    return per(fi, n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I32>(get(k))); });
   };
   data_array(s, "Int32", "id", 1, iscalar([&](std::size_t k) { return p.id[k]; }), b);
-  data_array(s, "Float64", "radius", 1, per<double>(n, 1, [&](std::size_t k, auto& v) { v.push_back(0.5 * p.d[k]); }),
-             b);
+  data_array(s, "Float64", "radius", 1, per(fd, n, 1, [&](std::size_t k, auto& v) { v.push_back(0.5 * p.d[k]); }), b);
   data_array(s, "Float64", "velocity", 3,
-             per<double>(n, 3,
-                         [&](std::size_t k, auto& v) {
-                           v.insert(v.end(), {p.vx[k], p.vy[k], 0.0});
-                         }),
+             per(fd, n, 3,
+                 [&](std::size_t k, auto& v) {
+                   v.insert(v.end(), {p.vx[k], p.vy[k], 0.0});
+                 }),
              b);
   data_array(s, "Float64", "omega", 1, scalar(p.omega), b);
   data_array(s, "Int32", "group", 1, iscalar([&](std::size_t k) { return static_cast<int>(p.group[k]); }), b);
@@ -183,10 +222,10 @@ std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding) {
   data_array(s, "Float64", "d2min", 1, scalar(d.d2min), b);
   // the force and torque of the last force pass (walls: the force of the system on them)
   data_array(s, "Float64", "force", 3,
-             per<double>(n, 3,
-                         [&](std::size_t k, auto& v) {
-                           v.insert(v.end(), {p.fx[k], p.fy[k], 0.0});
-                         }),
+             per(fd, n, 3,
+                 [&](std::size_t k, auto& v) {
+                   v.insert(v.end(), {p.fx[k], p.fy[k], 0.0});
+                 }),
              b);
   data_array(s, "Float64", "torque", 1, scalar(p.tq), b);
   if (d.losses)
@@ -194,14 +233,19 @@ std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding) {
       data_array(s, "Float64", kLossColumns[c], 1, scalar(d.loss[c]), b);
   s += "      </PointData>\n      <Verts>\n";
   data_array(s, "Int64", "connectivity", 1,
-             per<I64>(n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(k)); }), b);
+             per(fl, n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(k)); }), b);
   data_array(s, "Int64", "offsets", 1,
-             per<I64>(n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(k + 1)); }), b);
+             per(fl, n, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(k + 1)); }), b);
   s += "      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
-  return s;
 }
 
-std::string contacts_vtp(const SnapshotFrame& f, const std::string& encoding) {
+std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding) {
+  io::Sink s;
+  particles_vtp(s, f, encoding);
+  return s.str();
+}
+
+void contacts_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding) {
   const Particles& p = f.p;
   const SnapshotData& d = f.data;
   const std::size_t n = p.size();
@@ -222,7 +266,10 @@ std::string contacts_vtp(const SnapshotFrame& f, const std::string& encoding) {
     e.push_back(&x);
   }
   const std::size_t m = e.size();
-  std::string s = vtk_open(b);
+  std::vector<double> fd;  // the arrays' values, one array at a time
+  std::vector<I32> fi;
+  std::vector<I64> fl;
+  s += vtk_open(b);
   s += fmt::format(
       "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
       "format=\"ascii\">{}</DataArray>\n    </FieldData>\n",
@@ -233,17 +280,17 @@ std::string contacts_vtp(const SnapshotFrame& f, const std::string& encoding) {
       n, m);
   s += "      <Points>\n";
   data_array(s, "Float64", "Points", 3,
-             per<double>(n, 3,
-                         [&](std::size_t k, auto& v) {
-                           v.insert(v.end(), {p.x[k], p.y[k], 0.0});
-                         }),
+             per(fd, n, 3,
+                 [&](std::size_t k, auto& v) {
+                   v.insert(v.end(), {p.x[k], p.y[k], 0.0});
+                 }),
              b);
   s += "      </Points>\n      <CellData Scalars=\"fn\">\n";
-  const auto edge = [&](auto&& get) {
-    return per<double>(m, 1, [&](std::size_t k, auto& v) { v.push_back(get(*e[k])); });
+  const auto edge = [&](auto&& get) -> const std::vector<double>& {
+    return per(fd, m, 1, [&](std::size_t k, auto& v) { v.push_back(get(*e[k])); });
   };
-  const auto iedge = [&](auto&& get) {
-    return per<I32>(m, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I32>(get(*e[k]))); });
+  const auto iedge = [&](auto&& get) -> const std::vector<I32>& {
+    return per(fi, m, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I32>(get(*e[k]))); });
   };
   data_array(s, "Float64", "fn", 1, edge([](const auto& x) { return x.fn; }), b);
   data_array(s, "Float64", "ft", 1, edge([](const auto& x) { return x.ft; }), b);
@@ -257,15 +304,20 @@ std::string contacts_vtp(const SnapshotFrame& f, const std::string& encoding) {
       data_array(s, "Float64", kLossColumns[c], 1, edge([c](const auto& x) { return x.loss[c]; }), b);
   s += "      </CellData>\n      <Lines>\n";
   data_array(s, "Int64", "connectivity", 1,
-             per<I64>(m, 2,
-                      [&](std::size_t k, auto& v) {
-                        v.insert(v.end(), {static_cast<I64>(e[k]->i), static_cast<I64>(e[k]->j)});
-                      }),
+             per(fl, m, 2,
+                 [&](std::size_t k, auto& v) {
+                   v.insert(v.end(), {static_cast<I64>(e[k]->i), static_cast<I64>(e[k]->j)});
+                 }),
              b, 2);
   data_array(s, "Int64", "offsets", 1,
-             per<I64>(m, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(2 * (k + 1))); }), b);
+             per(fl, m, 1, [&](std::size_t k, auto& v) { v.push_back(static_cast<I64>(2 * (k + 1))); }), b);
   s += "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
-  return s;
+}
+
+std::string contacts_vtp(const SnapshotFrame& f, const std::string& encoding) {
+  io::Sink s;
+  contacts_vtp(s, f, encoding);
+  return s.str();
 }
 
 namespace {
@@ -321,64 +373,82 @@ std::string loss_names(const SnapshotData& d, char sep) {
     for (std::size_t c = 0; c < 3; ++c) (s += sep) += kLossColumns[c];
   return s;
 }
-/// An edge's own losses, each preceded by `sep`; empty when off.
-std::string loss_values(const SnapshotData& d, const SnapshotData::Edge& e, char sep) {
-  std::string s;
+/// An edge's own losses, each preceded by `sep`; nothing when off.
+void loss_values(io::Sink& s, const SnapshotData& d, const SnapshotData::Edge& e, char sep) {
   if (d.losses)
-    for (double v : e.loss) (s += sep) += fmt::format("{}", v);
-  return s;
+    for (double v : e.loss) s.print("{}{}", sep, v);
 }
 }  // namespace
 
-std::string contacts_csv(const SnapshotFrame& f) {
-  std::string s = contacts_csv_header;
-  if (f.data.losses) s.insert(s.size() - 1, loss_names(f.data, ','));
+void contacts_csv(io::Sink& s, const SnapshotFrame& f) {
+  std::string head = contacts_csv_header;
+  if (f.data.losses) head.insert(head.size() - 1, loss_names(f.data, ','));
+  s += head;
   for (const auto& e : f.data.edges) {
     const ContactGeom g = contact_geom(f.p, e);
     // the total pair force on i: normal (repulsive) minus the bridge's attraction along n,
     // tangential along t
     const double fnet = e.fn - e.fcap;
     const double fx = fnet * g.nx - e.ft * g.ny, fy = fnet * g.ny + e.ft * g.nx;
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}{}\n", f.p.id[static_cast<std::size_t>(e.i)],
-                     f.p.id[static_cast<std::size_t>(e.j)], g.x, g.y, g.nx, g.ny, e.fn, e.ft, e.fcap, fx, fy, e.overlap,
-                     -e.overlap, e.contact ? 1 : 0, e.bridge ? 1 : 0, loss_values(f.data, e, ','));
+    s.print("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", f.p.id[static_cast<std::size_t>(e.i)],
+            f.p.id[static_cast<std::size_t>(e.j)], g.x, g.y, g.nx, g.ny, e.fn, e.ft, e.fcap, fx, fy, e.overlap,
+            -e.overlap, e.contact ? 1 : 0, e.bridge ? 1 : 0);
+    loss_values(s, f.data, e, ',');
+    s += '\n';
   }
-  return s;
 }
 
-std::string contacts_dump_local(const SnapshotFrame& f) {
-  std::string s = fmt::format("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF BONDS\n{}\n", f.step, f.data.edges.size());
+std::string contacts_csv(const SnapshotFrame& f) {
+  io::Sink s;
+  contacts_csv(s, f);
+  return s.str();
+}
+
+void contacts_dump_local(io::Sink& s, const SnapshotFrame& f) {
+  s.print("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF BONDS\n{}\n", f.step, f.data.edges.size());
   s += lammps_box(f.p, f.dom);
   // ids as in dump.lammpstrj (id + 1): map batom1/batom2 to Particle Identifiers.1/.2 in OVITO
   s += "ITEM: BONDS batom1 batom2 btype fn ft fcap overlap S contact bridge cx cy" + loss_names(f.data, ' ') + "\n";
   for (const auto& e : f.data.edges) {
     const ContactGeom g = contact_geom(f.p, e);
-    s += fmt::format("{} {} {} {} {} {} {} {} {} {} {} {}{}\n", f.p.id[static_cast<std::size_t>(e.i)] + 1,
-                     f.p.id[static_cast<std::size_t>(e.j)] + 1, e.contact ? 1 : 2, e.fn, e.ft, e.fcap, e.overlap,
-                     -e.overlap, e.contact ? 1 : 0, e.bridge ? 1 : 0, g.x, g.y, loss_values(f.data, e, ' '));
+    s.print("{} {} {} {} {} {} {} {} {} {} {} {}", f.p.id[static_cast<std::size_t>(e.i)] + 1,
+            f.p.id[static_cast<std::size_t>(e.j)] + 1, e.contact ? 1 : 2, e.fn, e.ft, e.fcap, e.overlap, -e.overlap,
+            e.contact ? 1 : 0, e.bridge ? 1 : 0, g.x, g.y);
+    loss_values(s, f.data, e, ' ');
+    s += '\n';
   }
-  return s;
 }
 
-std::string lammps_dump(const SnapshotFrame& f) {
+std::string contacts_dump_local(const SnapshotFrame& f) {
+  io::Sink s;
+  contacts_dump_local(s, f);
+  return s.str();
+}
+
+void lammps_dump(io::Sink& s, const SnapshotFrame& f) {
   const Particles& p = f.p;
   const SnapshotData& d = f.data;
-  std::string s =
-      fmt::format("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", f.step, p.size()) + lammps_box(p, f.dom);
+  s.print("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", f.step, p.size());
+  s += lammps_box(p, f.dom);
   s += "ITEM: ATOMS id type x y z vx vy vz radius omegaz fn_total fn_norm n_contacts n_bridges d2min fx fy fz tqz";
   if (d.losses)
     for (const char* n : kLossColumns) (s += ' ') += n;
   s += '\n';
   for (std::size_t k = 0; k < p.size(); ++k) {
-    s += fmt::format("{} {} {} {} 0 {} {} 0 {} {} {} {} {} {} {} {} {} 0 {}", p.id[k] + 1,
-                     static_cast<int>(p.group[k]) + 1, p.x[k], p.y[k], p.vx[k], p.vy[k], 0.5 * p.d[k], p.omega[k],
-                     d.fn_total[k], d.fn_norm[k], d.n_contacts[k], d.n_bridges[k], num(d.d2min[k]), p.fx[k], p.fy[k],
-                     p.tq[k]);
+    s.print("{} {} {} {} 0 {} {} 0 {} {} {} {} {} {} ", p.id[k] + 1, static_cast<int>(p.group[k]) + 1, p.x[k], p.y[k],
+            p.vx[k], p.vy[k], 0.5 * p.d[k], p.omega[k], d.fn_total[k], d.fn_norm[k], d.n_contacts[k], d.n_bridges[k]);
+    s.num(d.d2min[k]);
+    s.print(" {} {} 0 {}", p.fx[k], p.fy[k], p.tq[k]);
     if (d.losses)
-      for (const auto& v : d.loss) s += fmt::format(" {}", v[k]);
+      for (const auto& v : d.loss) s.print(" {}", v[k]);
     s += '\n';
   }
-  return s;
+}
+
+std::string lammps_dump(const SnapshotFrame& f) {
+  io::Sink s;
+  lammps_dump(s, f);
+  return s.str();
 }
 
 FrameBox frame_box(const Particles& p, const Domain& dom) {
@@ -423,16 +493,25 @@ void SnapshotWriter::write(const SnapshotFrame& f) {
   if (!open_) return;
   const std::string tag = fmt::format("{:06d}", count_);
   const std::string pf = "snapshots/particles_" + tag + ".vtp", cf = "snapshots/contacts_" + tag + ".vtp";
+  // each file written as it is formatted (io::AtomicFile): a large pack's snapshot is
+  // never held whole in memory
+  const auto whole = [](const std::string& path, auto&& write) {
+    io::AtomicFile file(path);
+    write(file.out());
+    file.commit();
+  };
   if (format_ == "vtp" || format_ == "both") {
-    io::write_atomic(out_ + "/" + pf, particles_vtp(f, encoding_));
-    io::write_atomic(out_ + "/" + cf, contacts_vtp(f, encoding_));
+    whole(out_ + "/" + pf, [&](io::Sink& s) { particles_vtp(s, f, encoding_); });
+    whole(out_ + "/" + cf, [&](io::Sink& s) { contacts_vtp(s, f, encoding_); });
   }
-  io::write_atomic(out_ + "/snapshots/contacts_" + tag + ".csv", contacts_csv(f));
+  whole(out_ + "/snapshots/contacts_" + tag + ".csv", [&](io::Sink& s) { contacts_csv(s, f); });
   if (h5_.is_open()) h5_.write(f);
   if (gsd_file_.is_open()) gsd_file_.write(f);
   if (dump_.is_open()) {
-    dump_.write(lammps_dump(f));
-    io::write_atomic(out_ + "/snapshots/contacts_" + tag + ".dump", contacts_dump_local(f));
+    io::Sink frame([this](std::string_view piece) { dump_.write(piece); });
+    lammps_dump(frame, f);
+    frame.drain();
+    whole(out_ + "/snapshots/contacts_" + tag + ".dump", [&](io::Sink& s) { contacts_dump_local(s, f); });
   }
   index_.write(fmt::format("{},{},{},{}\n", f.step, f.time, pf, cf));
   entries_.push_back({f.time, pf});

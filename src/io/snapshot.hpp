@@ -123,12 +123,19 @@ class SnapshotWriter {
 
 /// VTK XML PolyData text for the particles / the contact network (encoding "ascii" or
 /// "base64"), LAMMPS dump text.
+/// Each is written into a sink (an io::AtomicFile's, as SnapshotWriter does) or returned
+/// whole as a string (the same text).
+void particles_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding = "ascii");
+void contacts_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding = "ascii");
+void lammps_dump(io::Sink& s, const SnapshotFrame& f);
 std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding = "ascii");
 std::string contacts_vtp(const SnapshotFrame& f, const std::string& encoding = "ascii");
 std::string lammps_dump(const SnapshotFrame& f);
 /// The contact table of the frame as CSV (header: contacts_csv_header) and as a LAMMPS
 /// `dump local` frame; both in the order of the contact table (pair order).
 extern const char* const contacts_csv_header;
+void contacts_csv(io::Sink& s, const SnapshotFrame& f);
+void contacts_dump_local(io::Sink& s, const SnapshotFrame& f);
 std::string contacts_csv(const SnapshotFrame& f);
 std::string contacts_dump_local(const SnapshotFrame& f);
 /// Base64 (RFC 4648, with padding) of bytes.

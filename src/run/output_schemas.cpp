@@ -596,14 +596,19 @@ const Schema<ParticleRow>& final_state_schema() {
   return s;
 }
 
-std::string final_state_csv(const Particles& p, const std::vector<double>* shares) {
+void final_state_csv(io::Sink& out, const Particles& p, const std::vector<double>* shares) {
   std::vector<std::size_t> order(p.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
   const auto s = final_state_schema().subset(shares ? kDissipation : 0u);
-  std::string out = s.header();
+  out += s.header();
   for (std::size_t k : order) out += s.row(ParticleRow{&p, k, shares});
-  return out;
+}
+
+std::string final_state_csv(const Particles& p, const std::vector<double>* shares) {
+  io::Sink s;
+  final_state_csv(s, p, shares);
+  return s.str();
 }
 
 std::string outputs_markdown() {

@@ -11,6 +11,7 @@
 #include "diag/energy.hpp"
 #include "diag/phase.hpp"
 #include "diag/profiles.hpp"
+#include "io/files.hpp"
 #include "run/schema.hpp"
 #include "scenario/shear_protocol.hpp"
 #include "state/particles.hpp"
@@ -69,7 +70,8 @@ const Schema<ParticleRow>& final_state_schema();
 const Schema<BridgeEvent>& events_schema();
 
 /// final_state.csv: every particle, rows sorted by id; with the losses' shares when
-/// `shares` is given (output.dissipation).
+/// `shares` is given (output.dissipation). Into a sink (an io::AtomicFile's), or whole.
+void final_state_csv(io::Sink& out, const Particles& p, const std::vector<double>* shares = nullptr);
 std::string final_state_csv(const Particles& p, const std::vector<double>* shares = nullptr);
 
 /// The column tables of docs/outputs.md, each between its marker comments

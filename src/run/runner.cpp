@@ -106,10 +106,13 @@ void switch_point(int k) {
   if (at && std::atoi(at) == k) std::raise(SIGKILL);
 }
 
-/// final_state.csv of the run's state (with the losses' shares under output.dissipation).
-std::string final_state_of(const Simulation& sim) {
+/// OUT/final_state.csv of the run's state (with the losses' shares under
+/// output.dissipation), written atomically.
+void write_final_state(const std::string& out, const Simulation& sim) {
   const std::vector<double> shares = sim.loss_shares_now();
-  return run::final_state_csv(sim.particles(), sim.loss_shares().on ? &shares : nullptr);
+  io::AtomicFile file(out + "/final_state.csv");
+  run::final_state_csv(file.out(), sim.particles(), sim.loss_shares().on ? &shares : nullptr);
+  file.commit();
 }
 
 /// Step to the end and finish the outputs; on a failure keep what can be kept.
@@ -121,7 +124,7 @@ int execute(run::RunContext& run) {
     // keep what was done: checkpoint, streams, final state, summary
     try {
       run.checkpoint();
-      io::write_atomic(out + "/final_state.csv", final_state_of(run.sim));
+      write_final_state(out, run.sim);
       run.write_summary("failed", e.what(), "health");
     } catch (...) {
     }
@@ -149,7 +152,7 @@ int execute(run::RunContext& run) {
   }
   run.files.finish();
   switch_point(7);
-  io::write_atomic(out + "/final_state.csv", final_state_of(run.sim));
+  write_final_state(out, run.sim);
   switch_point(8);
   run.write_summary("complete", "", "");
   run.progress.finished(run.sim, run.last_summary, run.rs.wall_seconds + run.elapsed(), out);

@@ -722,22 +722,29 @@ std::string read_verified(const std::string& path) {
 }  // namespace
 
 void write_checkpoint(const std::string& path, const Simulation& sim, const RunnerState& rs) {
-  io::FieldWriter w;
+  // The header announces the payload's length: a first pass counts it without keeping any
+  // byte, the second passes the file to disk as it is made (a large pack's checkpoint is
+  // never held whole in memory), hashing header and payload on the way.
+  io::FieldWriter count(io::BinWriter::counter());
+  runner_fields(count, rs);
+  CheckpointIO::save(count, sim);
+  const std::uint64_t size = count.raw().size();
+  io::AtomicFile file(path, /*sync_dir=*/true);
+  Fnv1a h;
+  io::FieldWriter w(io::BinWriter(file.out(), h));
+  const std::uint32_t version = kCheckpointVersion, reserved = 0;
+  w.raw().bytes(kMagic, 8);
+  w.raw().pod(version);
+  w.raw().pod(reserved);
+  w.raw().pod(size);
   runner_fields(w, rs);
   CheckpointIO::save(w, sim);
-  const std::string& payload = w.data();
-  std::string out(kMagic, 8);
-  const std::uint32_t version = kCheckpointVersion, reserved = 0;
-  const std::uint64_t size = payload.size();
-  out.append(reinterpret_cast<const char*>(&version), 4);
-  out.append(reinterpret_cast<const char*>(&reserved), 4);
-  out.append(reinterpret_cast<const char*>(&size), 8);
-  out += payload;
-  Fnv1a h;
-  h.add(out.data(), out.size());
+  if (w.raw().size() != kHead + size)
+    throw RuntimeError(fmt::format("internal: checkpoint '{}': {} payload bytes counted, {} written", path, size,
+                                   w.raw().size() - kHead));
   const std::uint64_t sum = h.value();
-  out.append(reinterpret_cast<const char*>(&sum), 8);
-  io::write_atomic(path, out, /*sync_dir=*/true);
+  file.out().bytes(&sum, 8);
+  file.commit();
 }
 
 RunnerState read_checkpoint_header(const std::string& path) {
