@@ -62,20 +62,20 @@ void check_pack_crowding(const std::vector<ParticleSpec>& specs, double max_over
   for (const std::uint32_t a : sys) {
     const ParticleSpec& p = specs[a];
     const auto [cx, cy] = cell_of(p);
-    for (std::int64_t ix = cx - 1; ix <= cx + 1; ++ix)
-      for (std::int64_t iy = cy - 1; iy <= cy + 1; ++iy) {
-        auto it = std::lower_bound(grid.begin(), grid.end(), std::pair{std::pair{ix, iy}, std::uint32_t{0}});
-        for (; it != grid.end() && it->first == std::pair{ix, iy}; ++it) {
-          const std::uint32_t b = it->second;
-          if (b <= a) continue;
-          const ParticleSpec& q = specs[b];
-          const double dx = p.x - q.x, dy = p.y - q.y, dmin = std::min(p.d, q.d);
-          const double ov = 0.5 * (p.d + q.d) - std::sqrt(dx * dx + dy * dy);
-          if (!(ov > max_overlap * dmin)) continue;
-          if (count++ == 0) fa = a, fb = b, fov = ov / dmin;
-          if (count >= kOverlapCountCap) goto counted;
-        }
+    // the cells (ix, cy − 1 .. cy + 1) are one run of the sorted grid: one search per column
+    for (std::int64_t ix = cx - 1; ix <= cx + 1; ++ix) {
+      auto it = std::lower_bound(grid.begin(), grid.end(), std::pair{std::pair{ix, cy - 1}, std::uint32_t{0}});
+      for (; it != grid.end() && it->first.first == ix && it->first.second <= cy + 1; ++it) {
+        const std::uint32_t b = it->second;
+        if (b <= a) continue;
+        const ParticleSpec& q = specs[b];
+        const double dx = p.x - q.x, dy = p.y - q.y, dmin = std::min(p.d, q.d);
+        const double ov = 0.5 * (p.d + q.d) - std::sqrt(dx * dx + dy * dy);
+        if (!(ov > max_overlap * dmin)) continue;
+        if (count++ == 0) fa = a, fb = b, fov = ov / dmin;
+        if (count >= kOverlapCountCap) goto counted;
       }
+    }
   }
 counted:
   if (count == 0) return;
