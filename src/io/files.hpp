@@ -67,6 +67,14 @@ class Sink {
   std::function<void(std::string_view)> to_;
 };
 
+/// The text write(sink) gives, as one string (a writer's whole-string form).
+template <class Write>
+std::string text_of(Write&& write) {
+  Sink s;
+  write(s);
+  return s.str();
+}
+
 /// A file written atomically, in pieces: what out() is given goes to PATH.tmp.PID, which
 /// commit() fsyncs and renames over PATH. Destroyed without commit() (an exception while
 /// writing), the temporary file is removed and PATH is left as it was. Throws RuntimeError

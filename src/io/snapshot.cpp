@@ -160,11 +160,11 @@ bool is_b64(const std::string& encoding) {
 }  // namespace
 
 std::string base64(const std::string& in) {
-  io::Sink s;
-  Base64Out enc(s);
-  enc.add(in.data(), in.size());
-  enc.finish();
-  return s.str();
+  return io::text_of([&](io::Sink& s) {
+    Base64Out enc(s);
+    enc.add(in.data(), in.size());
+    enc.finish();
+  });
 }
 
 void particles_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding) {
@@ -240,9 +240,7 @@ void particles_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encod
 }
 
 std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding) {
-  io::Sink s;
-  particles_vtp(s, f, encoding);
-  return s.str();
+  return io::text_of([&](io::Sink& s) { particles_vtp(s, f, encoding); });
 }
 
 void contacts_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding) {
@@ -315,9 +313,7 @@ void contacts_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encodi
 }
 
 std::string contacts_vtp(const SnapshotFrame& f, const std::string& encoding) {
-  io::Sink s;
-  contacts_vtp(s, f, encoding);
-  return s.str();
+  return io::text_of([&](io::Sink& s) { contacts_vtp(s, f, encoding); });
 }
 
 namespace {
@@ -399,9 +395,7 @@ void contacts_csv(io::Sink& s, const SnapshotFrame& f) {
 }
 
 std::string contacts_csv(const SnapshotFrame& f) {
-  io::Sink s;
-  contacts_csv(s, f);
-  return s.str();
+  return io::text_of([&](io::Sink& s) { contacts_csv(s, f); });
 }
 
 void contacts_dump_local(io::Sink& s, const SnapshotFrame& f) {
@@ -420,9 +414,7 @@ void contacts_dump_local(io::Sink& s, const SnapshotFrame& f) {
 }
 
 std::string contacts_dump_local(const SnapshotFrame& f) {
-  io::Sink s;
-  contacts_dump_local(s, f);
-  return s.str();
+  return io::text_of([&](io::Sink& s) { contacts_dump_local(s, f); });
 }
 
 void lammps_dump(io::Sink& s, const SnapshotFrame& f) {
@@ -446,9 +438,7 @@ void lammps_dump(io::Sink& s, const SnapshotFrame& f) {
 }
 
 std::string lammps_dump(const SnapshotFrame& f) {
-  io::Sink s;
-  lammps_dump(s, f);
-  return s.str();
+  return io::text_of([&](io::Sink& s) { lammps_dump(s, f); });
 }
 
 FrameBox frame_box(const Particles& p, const Domain& dom) {

@@ -606,9 +606,7 @@ void final_state_csv(io::Sink& out, const Particles& p, const std::vector<double
 }
 
 std::string final_state_csv(const Particles& p, const std::vector<double>* shares) {
-  io::Sink s;
-  final_state_csv(s, p, shares);
-  return s.str();
+  return io::text_of([&](io::Sink& s) { final_state_csv(s, p, shares); });
 }
 
 std::string outputs_markdown() {

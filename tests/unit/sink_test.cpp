@@ -70,8 +70,13 @@ struct Frame {
     std::vector<SnapshotData::Edge> edges;
     for (std::size_t k = 0; k + 1 < p.size(); ++k) {
       if (k % 100 == 99) continue;
-      SnapshotData::Edge e{static_cast<std::int32_t>(k), static_cast<std::int32_t>(k + 1), 0.1 * std::sin(k * 1.0),
-                           -0.02, k % 3 == 0 ? 0.004 : 0.0, k % 2 == 0, k % 3 == 0};
+      SnapshotData::Edge e{static_cast<std::int32_t>(k),
+                           static_cast<std::int32_t>(k + 1),
+                           0.1 * std::sin(k * 1.0),
+                           -0.02,
+                           k % 3 == 0 ? 0.004 : 0.0,
+                           k % 2 == 0,
+                           k % 3 == 0};
       e.dx = p.x[k] - p.x[k + 1];
       e.dy = p.y[k] - p.y[k + 1];
       e.overlap = 0.5 * (p.d[k] + p.d[k + 1]) - std::hypot(e.dx, e.dy);
@@ -81,7 +86,8 @@ struct Frame {
     SnapshotFrame f{p, dom, 12.5, 0.1, 3, 625, snapshot_data(p, std::move(edges), d2min), {}};
     if (losses) {
       f.data.losses = true;
-      for (std::size_t c = 0; c < f.data.loss.size(); ++c) f.data.loss[c].assign(p.size(), 1e-7 * static_cast<double>(c));
+      for (std::size_t c = 0; c < f.data.loss.size(); ++c)
+        f.data.loss[c].assign(p.size(), 1e-7 * static_cast<double>(c));
     }
     return f;
   }
