@@ -12,9 +12,13 @@
 //    recorded in the last checkpoint and continues them.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <exception>
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -56,6 +60,8 @@ class Sink {
   void num(double v);
   /// What a sink of its own holds.
   std::string str() const { return fmt::to_string(buf_); }
+  std::string_view view() const { return {buf_.data(), buf_.size()}; }
+  void clear() { buf_.clear(); }
   /// Pass on what is held (a sink of its own keeps it).
   void drain();
 
@@ -73,6 +79,43 @@ std::string text_of(Write&& write) {
   Sink s;
   write(s);
   return s.str();
+}
+
+/// Rows of at least this many items are formatted on several threads by put_rows.
+inline constexpr std::size_t kParallelRows = 1 << 14;
+
+/// row(k, sink) for k in [0, n), into `s` in that order. With threads > 1 and n ≥
+/// kParallelRows, each thread formats consecutive rows into a sink of its own, a batch at
+/// a time, and the pieces are passed on in order: the same text as on one thread. `row`
+/// must only read what it formats. An exception of a row is rethrown here.
+template <class Row>
+void put_rows(Sink& s, std::size_t n, int threads, Row&& row) {
+  if (threads <= 1 || n < kParallelRows) {
+    for (std::size_t k = 0; k < n; ++k) row(k, s);
+    return;
+  }
+  const auto nt = static_cast<std::size_t>(threads);
+  const std::size_t per = 1 << 13;  // rows a thread formats between two passes to `s`
+  std::vector<std::unique_ptr<Sink>> part(nt);
+  for (auto& q : part) q = std::make_unique<Sink>();
+  std::vector<std::exception_ptr> err(nt);
+  for (std::size_t lo = 0; lo < n; lo += per * nt) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::ptrdiff_t t = 0; t < static_cast<std::ptrdiff_t>(nt); ++t) {
+      const auto u = static_cast<std::size_t>(t);
+      Sink& q = *part[u];
+      q.clear();
+      try {
+        for (std::size_t k = lo + u * per, e = std::min(n, lo + (u + 1) * per); k < e; ++k) row(k, q);
+      } catch (...) {
+        err[u] = std::current_exception();
+      }
+    }
+    for (std::size_t u = 0; u < nt; ++u) {
+      if (err[u]) std::rethrow_exception(err[u]);
+      s.put(part[u]->view());
+    }
+  }
 }
 
 /// A file written atomically, in pieces: what out() is given goes to PATH.tmp.PID, which

@@ -107,33 +107,39 @@ class Base64Out {
 // text, tuples joined by spaces, 8 tuples a line (the text wetdem has always written).
 // base64: VTK's inline binary, the little-endian values preceded by their byte count as
 // UInt32 (header_type of the VTKFile element), all encoded as one base64 stream.
+/// How a file's arrays are written: base64 or ascii, the ascii text on how many threads.
+struct Enc {
+  bool b64 = false;
+  int threads = 1;
+};
+
 template <class T>
-void data_array(io::Sink& s, const char* type, const char* name, int ncomp, const std::vector<T>& v, bool b64,
+void data_array(io::Sink& s, const char* type, const char* name, int ncomp, const std::vector<T>& v, const Enc& enc,
                 int group = 0) {
   // `group`: values per text item (default: one tuple); the lines' connectivity writes a
   // pair "i j" per item in a one-component array
   if (group == 0) group = ncomp;
   const std::size_t n = v.size() / static_cast<std::size_t>(group);
-  if (b64) {
+  if (enc.b64) {
     s.print("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"binary\">\n          ", type,
             name, ncomp);
     const auto nbytes = static_cast<std::uint32_t>(v.size() * sizeof(T));
-    Base64Out enc(s);
-    enc.add(&nbytes, sizeof nbytes);
-    enc.add(v.data(), v.size() * sizeof(T));
-    enc.finish();
+    Base64Out out(s);
+    out.add(&nbytes, sizeof nbytes);
+    out.add(v.data(), v.size() * sizeof(T));
+    out.finish();
     s += "\n        </DataArray>\n";
     return;
   }
   s.print("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n          ", type,
           name, ncomp);
-  for (std::size_t k = 0; k < n; ++k) {
+  io::put_rows(s, n, enc.threads, [&](std::size_t k, io::Sink& q) {
     for (int c = 0; c < group; ++c) {
-      if (c) s += ' ';
-      s.print("{}", v[k * static_cast<std::size_t>(group) + static_cast<std::size_t>(c)]);
+      if (c) q += ' ';
+      q.print("{}", v[k * static_cast<std::size_t>(group) + static_cast<std::size_t>(c)]);
     }
-    s += (k + 1) % 8 == 0 ? "\n          " : " ";
-  }
+    q += (k + 1) % 8 == 0 ? "\n          " : " ";
+  });
   s += "\n        </DataArray>\n";
 }
 
@@ -167,17 +173,17 @@ std::string base64(const std::string& in) {
   });
 }
 
-void particles_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding) {
+void particles_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding, int threads) {
   const Particles& p = f.p;
   const SnapshotData& d = f.data;
   const std::size_t n = p.size();
-  const bool b = is_b64(encoding);
+  const Enc b{is_b64(encoding), threads};
   using I32 = std::int32_t;
   using I64 = std::int64_t;
   std::vector<double> fd;  // the arrays' values, one array at a time
   std::vector<I32> fi;
   std::vector<I64> fl;
-  s += vtk_open(b);
+  s += vtk_open(b.b64);
   s += fmt::format(
       "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
       "format=\"ascii\">{}</DataArray>\n"
@@ -243,11 +249,11 @@ std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding) {
   return io::text_of([&](io::Sink& s) { particles_vtp(s, f, encoding); });
 }
 
-void contacts_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding) {
+void contacts_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding, int threads) {
   const Particles& p = f.p;
   const SnapshotData& d = f.data;
   const std::size_t n = p.size();
-  const bool b = is_b64(encoding);
+  const Enc b{is_b64(encoding), threads};
   using I32 = std::int32_t;
   using I64 = std::int64_t;
   std::vector<const SnapshotData::Edge*> e;
@@ -267,7 +273,7 @@ void contacts_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encodi
   std::vector<double> fd;  // the arrays' values, one array at a time
   std::vector<I32> fi;
   std::vector<I64> fl;
-  s += vtk_open(b);
+  s += vtk_open(b.b64);
   s += fmt::format(
       "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
       "format=\"ascii\">{}</DataArray>\n    </FieldData>\n",
@@ -376,11 +382,12 @@ void loss_values(io::Sink& s, const SnapshotData& d, const SnapshotData::Edge& e
 }
 }  // namespace
 
-void contacts_csv(io::Sink& s, const SnapshotFrame& f) {
+void contacts_csv(io::Sink& out, const SnapshotFrame& f, int threads) {
   std::string head = contacts_csv_header;
   if (f.data.losses) head.insert(head.size() - 1, loss_names(f.data, ','));
-  s += head;
-  for (const auto& e : f.data.edges) {
+  out += head;
+  io::put_rows(out, f.data.edges.size(), threads, [&](std::size_t k, io::Sink& s) {
+    const SnapshotData::Edge& e = f.data.edges[k];
     const ContactGeom g = contact_geom(f.p, e);
     // the total pair force on i: normal (repulsive) minus the bridge's attraction along n,
     // tangential along t
@@ -391,42 +398,43 @@ void contacts_csv(io::Sink& s, const SnapshotFrame& f) {
             -e.overlap, e.contact ? 1 : 0, e.bridge ? 1 : 0);
     loss_values(s, f.data, e, ',');
     s += '\n';
-  }
+  });
 }
 
 std::string contacts_csv(const SnapshotFrame& f) {
   return io::text_of([&](io::Sink& s) { contacts_csv(s, f); });
 }
 
-void contacts_dump_local(io::Sink& s, const SnapshotFrame& f) {
-  s.print("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF BONDS\n{}\n", f.step, f.data.edges.size());
-  s += lammps_box(f.p, f.dom);
+void contacts_dump_local(io::Sink& out, const SnapshotFrame& f, int threads) {
+  out.print("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF BONDS\n{}\n", f.step, f.data.edges.size());
+  out += lammps_box(f.p, f.dom);
   // ids as in dump.lammpstrj (id + 1): map batom1/batom2 to Particle Identifiers.1/.2 in OVITO
-  s += "ITEM: BONDS batom1 batom2 btype fn ft fcap overlap S contact bridge cx cy" + loss_names(f.data, ' ') + "\n";
-  for (const auto& e : f.data.edges) {
+  out += "ITEM: BONDS batom1 batom2 btype fn ft fcap overlap S contact bridge cx cy" + loss_names(f.data, ' ') + "\n";
+  io::put_rows(out, f.data.edges.size(), threads, [&](std::size_t k, io::Sink& s) {
+    const SnapshotData::Edge& e = f.data.edges[k];
     const ContactGeom g = contact_geom(f.p, e);
     s.print("{} {} {} {} {} {} {} {} {} {} {} {}", f.p.id[static_cast<std::size_t>(e.i)] + 1,
             f.p.id[static_cast<std::size_t>(e.j)] + 1, e.contact ? 1 : 2, e.fn, e.ft, e.fcap, e.overlap, -e.overlap,
             e.contact ? 1 : 0, e.bridge ? 1 : 0, g.x, g.y);
     loss_values(s, f.data, e, ' ');
     s += '\n';
-  }
+  });
 }
 
 std::string contacts_dump_local(const SnapshotFrame& f) {
   return io::text_of([&](io::Sink& s) { contacts_dump_local(s, f); });
 }
 
-void lammps_dump(io::Sink& s, const SnapshotFrame& f) {
+void lammps_dump(io::Sink& out, const SnapshotFrame& f, int threads) {
   const Particles& p = f.p;
   const SnapshotData& d = f.data;
-  s.print("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", f.step, p.size());
-  s += lammps_box(p, f.dom);
-  s += "ITEM: ATOMS id type x y z vx vy vz radius omegaz fn_total fn_norm n_contacts n_bridges d2min fx fy fz tqz";
+  out.print("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", f.step, p.size());
+  out += lammps_box(p, f.dom);
+  out += "ITEM: ATOMS id type x y z vx vy vz radius omegaz fn_total fn_norm n_contacts n_bridges d2min fx fy fz tqz";
   if (d.losses)
-    for (const char* n : kLossColumns) (s += ' ') += n;
-  s += '\n';
-  for (std::size_t k = 0; k < p.size(); ++k) {
+    for (const char* n : kLossColumns) (out += ' ') += n;
+  out += '\n';
+  io::put_rows(out, p.size(), threads, [&](std::size_t k, io::Sink& s) {
     s.print("{} {} {} {} 0 {} {} 0 {} {} {} {} {} {} ", p.id[k] + 1, static_cast<int>(p.group[k]) + 1, p.x[k], p.y[k],
             p.vx[k], p.vy[k], 0.5 * p.d[k], p.omega[k], d.fn_total[k], d.fn_norm[k], d.n_contacts[k], d.n_bridges[k]);
     s.num(d.d2min[k]);
@@ -434,7 +442,7 @@ void lammps_dump(io::Sink& s, const SnapshotFrame& f) {
     if (d.losses)
       for (const auto& v : d.loss) s.print(" {}", v[k]);
     s += '\n';
-  }
+  });
 }
 
 std::string lammps_dump(const SnapshotFrame& f) {
@@ -479,7 +487,7 @@ void SnapshotWriter::open(bool resume, std::int64_t count, std::uint64_t off_ind
   open_ = true;
 }
 
-void SnapshotWriter::write(const SnapshotFrame& f) {
+void SnapshotWriter::write(const SnapshotFrame& f, int threads) {
   if (!open_) return;
   const std::string tag = fmt::format("{:06d}", count_);
   const std::string pf = "snapshots/particles_" + tag + ".vtp", cf = "snapshots/contacts_" + tag + ".vtp";
@@ -491,17 +499,17 @@ void SnapshotWriter::write(const SnapshotFrame& f) {
     file.commit();
   };
   if (format_ == "vtp" || format_ == "both") {
-    whole(out_ + "/" + pf, [&](io::Sink& s) { particles_vtp(s, f, encoding_); });
-    whole(out_ + "/" + cf, [&](io::Sink& s) { contacts_vtp(s, f, encoding_); });
+    whole(out_ + "/" + pf, [&](io::Sink& s) { particles_vtp(s, f, encoding_, threads); });
+    whole(out_ + "/" + cf, [&](io::Sink& s) { contacts_vtp(s, f, encoding_, threads); });
   }
-  whole(out_ + "/snapshots/contacts_" + tag + ".csv", [&](io::Sink& s) { contacts_csv(s, f); });
+  whole(out_ + "/snapshots/contacts_" + tag + ".csv", [&](io::Sink& s) { contacts_csv(s, f, threads); });
   if (h5_.is_open()) h5_.write(f);
   if (gsd_file_.is_open()) gsd_file_.write(f);
   if (dump_.is_open()) {
     io::Sink frame([this](std::string_view piece) { dump_.write(piece); });
-    lammps_dump(frame, f);
+    lammps_dump(frame, f, threads);
     frame.drain();
-    whole(out_ + "/snapshots/contacts_" + tag + ".dump", [&](io::Sink& s) { contacts_dump_local(s, f); });
+    whole(out_ + "/snapshots/contacts_" + tag + ".dump", [&](io::Sink& s) { contacts_dump_local(s, f, threads); });
   }
   index_.write(fmt::format("{},{},{},{}\n", f.step, f.time, pf, cf));
   entries_.push_back({f.time, pf});

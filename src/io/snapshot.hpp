@@ -101,7 +101,8 @@ class SnapshotWriter {
         h5md_(h5md),
         gsd_(gsd) {}
   void open(bool resume, std::int64_t count, std::uint64_t off_index, std::uint64_t off_dump);
-  void write(const SnapshotFrame& f);
+  /// `threads`: the files' rows are formatted on that many threads (the same text).
+  void write(const SnapshotFrame& f, int threads = 1);
   void flush();
   void finish();
   std::int64_t count() const { return count_; }
@@ -124,18 +125,19 @@ class SnapshotWriter {
 /// VTK XML PolyData text for the particles / the contact network (encoding "ascii" or
 /// "base64"), LAMMPS dump text.
 /// Each is written into a sink (an io::AtomicFile's, as SnapshotWriter does) or returned
-/// whole as a string (the same text).
-void particles_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding = "ascii");
-void contacts_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding = "ascii");
-void lammps_dump(io::Sink& s, const SnapshotFrame& f);
+/// whole as a string (the same text). `threads`: the rows of a large frame are formatted on
+/// that many threads (io::put_rows; the same text).
+void particles_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding = "ascii", int threads = 1);
+void contacts_vtp(io::Sink& s, const SnapshotFrame& f, const std::string& encoding = "ascii", int threads = 1);
+void lammps_dump(io::Sink& s, const SnapshotFrame& f, int threads = 1);
 std::string particles_vtp(const SnapshotFrame& f, const std::string& encoding = "ascii");
 std::string contacts_vtp(const SnapshotFrame& f, const std::string& encoding = "ascii");
 std::string lammps_dump(const SnapshotFrame& f);
 /// The contact table of the frame as CSV (header: contacts_csv_header) and as a LAMMPS
 /// `dump local` frame; both in the order of the contact table (pair order).
 extern const char* const contacts_csv_header;
-void contacts_csv(io::Sink& s, const SnapshotFrame& f);
-void contacts_dump_local(io::Sink& s, const SnapshotFrame& f);
+void contacts_csv(io::Sink& s, const SnapshotFrame& f, int threads = 1);
+void contacts_dump_local(io::Sink& s, const SnapshotFrame& f, int threads = 1);
 std::string contacts_csv(const SnapshotFrame& f);
 std::string contacts_dump_local(const SnapshotFrame& f);
 /// Base64 (RFC 4648, with padding) of bytes.

@@ -596,13 +596,15 @@ const Schema<ParticleRow>& final_state_schema() {
   return s;
 }
 
-void final_state_csv(io::Sink& out, const Particles& p, const std::vector<double>* shares) {
+void final_state_csv(io::Sink& out, const Particles& p, const std::vector<double>* shares, int threads) {
   std::vector<std::size_t> order(p.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
   const auto s = final_state_schema().subset(shares ? kDissipation : 0u);
   out += s.header();
-  for (std::size_t k : order) out += s.row(ParticleRow{&p, k, shares});
+  io::put_rows(out, order.size(), threads, [&](std::size_t k, io::Sink& q) {
+    q += s.row(ParticleRow{&p, order[k], shares});
+  });
 }
 
 std::string final_state_csv(const Particles& p, const std::vector<double>* shares) {

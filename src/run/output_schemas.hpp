@@ -70,8 +70,9 @@ const Schema<ParticleRow>& final_state_schema();
 const Schema<BridgeEvent>& events_schema();
 
 /// final_state.csv: every particle, rows sorted by id; with the losses' shares when
-/// `shares` is given (output.dissipation). Into a sink (an io::AtomicFile's), or whole.
-void final_state_csv(io::Sink& out, const Particles& p, const std::vector<double>* shares = nullptr);
+/// `shares` is given (output.dissipation). Into a sink (an io::AtomicFile's; the rows
+/// formatted on `threads` threads), or whole.
+void final_state_csv(io::Sink& out, const Particles& p, const std::vector<double>* shares = nullptr, int threads = 1);
 std::string final_state_csv(const Particles& p, const std::vector<double>* shares = nullptr);
 
 /// The column tables of docs/outputs.md, each between its marker comments

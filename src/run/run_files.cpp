@@ -108,7 +108,7 @@ void RunFiles::snapshot(const Simulation& sim) {
     for (const auto& c : ts_schema_.columns())
       if (c.unit == "energy") f.observables.push_back({c.name, c.unit, cell_number(c.get(row))});
   }
-  snaps_.write(f);
+  snaps_.write(f, sim.threads());
 }
 
 void RunFiles::timeseries(const Simulation& sim, const Sample& s) {

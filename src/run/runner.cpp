@@ -111,7 +111,7 @@ void switch_point(int k) {
 void write_final_state(const std::string& out, const Simulation& sim) {
   const std::vector<double> shares = sim.loss_shares_now();
   io::AtomicFile file(out + "/final_state.csv");
-  run::final_state_csv(file.out(), sim.particles(), sim.loss_shares().on ? &shares : nullptr);
+  run::final_state_csv(file.out(), sim.particles(), sim.loss_shares().on ? &shares : nullptr, sim.threads());
   file.commit();
 }
 

@@ -4,7 +4,8 @@
 // formatted, through a buffer drained every Sink::kDrain bytes, instead of being held
 // whole in a string. The file must be byte for byte the text the whole-string functions
 // give (the formats are contracts), appear only whole (a reader never sees a half file),
-// and leave the old file untouched when writing fails half-way.
+// and leave the old file untouched when writing fails half-way. The rows of a large file
+// may be formatted on several threads: the text must be the one of one thread.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -181,6 +182,40 @@ TEST(Sink, SnapshotFilesAreTheWholeStringsTextByteForByte) {
     EXPECT_EQ(csv.substr(0, csv.find('\n') + 1).find("d_damp_n") != std::string::npos, losses);
   }
   EXPECT_EQ(temporaries(dir), 0);
+}
+
+TEST(Sink, RowsOnTwoThreadsAreTheTextOfOne) {
+  const auto row = [](std::size_t k, io::Sink& s) { s.print("{} {}\n", k, std::sqrt(static_cast<double>(k))); };
+  const std::size_t n = 5 * io::kParallelRows + 17;  // several batches, the last one short
+  const std::string one = io::text_of([&](io::Sink& s) { io::put_rows(s, n, 1, row); });
+  EXPECT_EQ(io::text_of([&](io::Sink& s) { io::put_rows(s, n, 2, row); }), one);
+  EXPECT_EQ(io::text_of([&](io::Sink& s) { io::put_rows(s, n, 3, row); }), one);
+  const std::string dir = temp_dir("sink_rows");
+  EXPECT_EQ(through_file(dir + "/rows.txt", [&](io::Sink& s) { io::put_rows(s, n, 2, row); }), one);
+
+  // a row that throws on a worker thread: the exception comes back to the caller
+  try {
+    io::Sink s;
+    io::put_rows(s, n, 2, [](std::size_t k, io::Sink& q) {
+      if (k == 3 * io::kParallelRows + 5) throw std::runtime_error("row failed");
+      q.print("{}\n", k);
+    });
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "row failed");
+  }
+
+  // every writer that formats rows on threads: the same text as on one
+  const Frame fr(30000);
+  const SnapshotFrame f = fr.frame(true);
+  ASSERT_GT(f.data.edges.size(), io::kParallelRows);
+  for (const char* enc : {"ascii", "base64"}) {
+    EXPECT_EQ(io::text_of([&](io::Sink& s) { particles_vtp(s, f, enc, 2); }), particles_vtp(f, enc)) << enc;
+    EXPECT_EQ(io::text_of([&](io::Sink& s) { contacts_vtp(s, f, enc, 2); }), contacts_vtp(f, enc)) << enc;
+  }
+  EXPECT_EQ(io::text_of([&](io::Sink& s) { contacts_csv(s, f, 2); }), contacts_csv(f));
+  EXPECT_EQ(io::text_of([&](io::Sink& s) { contacts_dump_local(s, f, 2); }), contacts_dump_local(f));
+  EXPECT_EQ(io::text_of([&](io::Sink& s) { lammps_dump(s, f, 2); }), lammps_dump(f));
 }
 
 TEST(Sink, BinWriterModesAgree) {
