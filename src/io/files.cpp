@@ -74,7 +74,7 @@ AtomicFile::~AtomicFile() {
   }
 }
 
-void AtomicFile::fail(const char* what, int err) {
+void AtomicFile::fail(std::string_view what, int err) {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   ::unlink(tmp_.c_str());
@@ -100,16 +100,11 @@ void AtomicFile::commit() {
   sink_.drain();
   if (::fsync(fd_) != 0 && errno != EINVAL) fail(" (fsync)", errno);
   const int fd = fd_;
-  fd_ = -1;
-  if (::close(fd) != 0) {
-    const int e = errno;
-    ::unlink(tmp_.c_str());
-    throw RuntimeError(fmt::format("cannot write '{}' (close): {}", path_, std::strerror(e)));
-  }
+  fd_ = -1;  // closed below, whatever close() says
+  if (::close(fd) != 0) fail(" (close)", errno);
   if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const int e = errno;
-    ::unlink(tmp_.c_str());
-    throw RuntimeError(fmt::format("cannot write '{}': cannot rename '{}' to it: {}", path_, tmp_, std::strerror(e)));
+    fail(fmt::format(": cannot rename '{}' to it", tmp_), e);
   }
   if (sync_dir_) sync_parent_dir(path_);
 }
@@ -272,9 +267,7 @@ void StreamFile::finish() {
 }
 
 std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{}", v);
+  return text_of([&](Sink& s) { s.num(v); });
 }
 
 CsvRow& CsvRow::add(double v) {

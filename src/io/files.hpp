@@ -18,7 +18,6 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
-#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -56,7 +55,8 @@ class Sink {
     put(c);
     return *this;
   }
-  /// A double as num() writes it ("nan", "inf", "-inf", else the shortest round-trip text).
+  /// A double for CSV: "nan", "inf", "-inf", else the shortest text that round-trips
+  /// (io::num() is this, as a string).
   void num(double v);
   /// What a sink of its own holds.
   std::string str() const { return fmt::to_string(buf_); }
@@ -96,14 +96,13 @@ void put_rows(Sink& s, std::size_t n, int threads, Row&& row) {
   }
   const auto nt = static_cast<std::size_t>(threads);
   const std::size_t per = 1 << 13;  // rows a thread formats between two passes to `s`
-  std::vector<std::unique_ptr<Sink>> part(nt);
-  for (auto& q : part) q = std::make_unique<Sink>();
+  std::vector<Sink> part(nt);
   std::vector<std::exception_ptr> err(nt);
   for (std::size_t lo = 0; lo < n; lo += per * nt) {
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::ptrdiff_t t = 0; t < static_cast<std::ptrdiff_t>(nt); ++t) {
       const auto u = static_cast<std::size_t>(t);
-      Sink& q = *part[u];
+      Sink& q = part[u];
       q.clear();
       try {
         for (std::size_t k = lo + u * per, e = std::min(n, lo + (u + 1) * per); k < e; ++k) row(k, q);
@@ -113,7 +112,7 @@ void put_rows(Sink& s, std::size_t n, int threads, Row&& row) {
     }
     for (std::size_t u = 0; u < nt; ++u) {
       if (err[u]) std::rethrow_exception(err[u]);
-      s.put(part[u]->view());
+      s.put(part[u].view());
     }
   }
 }
@@ -135,12 +134,22 @@ class AtomicFile {
 
  private:
   void write_all(std::string_view s);
-  [[noreturn]] void fail(const char* what, int err);
+  /// Close and remove the temporary file, throw "cannot write 'PATH'WHAT: strerror(err)".
+  [[noreturn]] void fail(std::string_view what, int err);
   std::string path_, tmp_;
   bool sync_dir_ = false;
   int fd_ = -1;
   Sink sink_;
 };
+
+/// `path` written atomically with what write(sink) gives, as it is formatted (an AtomicFile
+/// committed after `write`).
+template <class Write>
+void write_atomic_with(const std::string& path, Write&& write, bool sync_dir = false) {
+  AtomicFile file(path, sync_dir);
+  write(file.out());
+  file.commit();
+}
 
 /// Write `content` to `path` atomically (an AtomicFile given it whole). Throws RuntimeError on failure (disk full,
 /// ...). `sync_dir`: also fsync the directory, so that the rename itself survives a crash of the machine (checkpoints;
@@ -189,7 +198,8 @@ class StreamFile {
   std::uint64_t offset_ = 0;
 };
 
-/// Format a double for CSV/JSON: shortest representation that round-trips ("nan", "inf").
+/// Format a double for CSV/JSON: shortest representation that round-trips ("nan", "inf";
+/// Sink::num).
 /// (JSON documents: io/json.hpp.)
 std::string num(double v);
 

@@ -491,25 +491,21 @@ void SnapshotWriter::write(const SnapshotFrame& f, int threads) {
   if (!open_) return;
   const std::string tag = fmt::format("{:06d}", count_);
   const std::string pf = "snapshots/particles_" + tag + ".vtp", cf = "snapshots/contacts_" + tag + ".vtp";
-  // each file written as it is formatted (io::AtomicFile): a large pack's snapshot is
-  // never held whole in memory
-  const auto whole = [](const std::string& path, auto&& write) {
-    io::AtomicFile file(path);
-    write(file.out());
-    file.commit();
-  };
+  // each file written as it is formatted: a large pack's snapshot is never held whole
   if (format_ == "vtp" || format_ == "both") {
-    whole(out_ + "/" + pf, [&](io::Sink& s) { particles_vtp(s, f, encoding_, threads); });
-    whole(out_ + "/" + cf, [&](io::Sink& s) { contacts_vtp(s, f, encoding_, threads); });
+    io::write_atomic_with(out_ + "/" + pf, [&](io::Sink& s) { particles_vtp(s, f, encoding_, threads); });
+    io::write_atomic_with(out_ + "/" + cf, [&](io::Sink& s) { contacts_vtp(s, f, encoding_, threads); });
   }
-  whole(out_ + "/snapshots/contacts_" + tag + ".csv", [&](io::Sink& s) { contacts_csv(s, f, threads); });
+  io::write_atomic_with(out_ + "/snapshots/contacts_" + tag + ".csv",
+                        [&](io::Sink& s) { contacts_csv(s, f, threads); });
   if (h5_.is_open()) h5_.write(f);
   if (gsd_file_.is_open()) gsd_file_.write(f);
   if (dump_.is_open()) {
     io::Sink frame([this](std::string_view piece) { dump_.write(piece); });
     lammps_dump(frame, f, threads);
     frame.drain();
-    whole(out_ + "/snapshots/contacts_" + tag + ".dump", [&](io::Sink& s) { contacts_dump_local(s, f, threads); });
+    io::write_atomic_with(out_ + "/snapshots/contacts_" + tag + ".dump",
+                          [&](io::Sink& s) { contacts_dump_local(s, f, threads); });
   }
   index_.write(fmt::format("{},{},{},{}\n", f.step, f.time, pf, cf));
   entries_.push_back({f.time, pf});

@@ -110,9 +110,9 @@ void switch_point(int k) {
 /// output.dissipation), written atomically.
 void write_final_state(const std::string& out, const Simulation& sim) {
   const std::vector<double> shares = sim.loss_shares_now();
-  io::AtomicFile file(out + "/final_state.csv");
-  run::final_state_csv(file.out(), sim.particles(), sim.loss_shares().on ? &shares : nullptr, sim.threads());
-  file.commit();
+  io::write_atomic_with(out + "/final_state.csv", [&](io::Sink& s) {
+    run::final_state_csv(s, sim.particles(), sim.loss_shares().on ? &shares : nullptr, sim.threads());
+  });
 }
 
 /// Step to the end and finish the outputs; on a failure keep what can be kept.
